@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.20)
+project(vibrobed VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(VIBROBED_BUILD_TESTS "Build the test suite" ON)
+option(VIBROBED_NATIVE "Tune for the build machine (-march=native)" OFF)
+if(VIBROBED_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.9 REQUIRED)
+find_package(CLI11 REQUIRED)
+# valijson is header-only; Debian ships its headers under /usr/include/valijson.
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+
+# The schemas are read at run time; the build records where they live so an installed or
+# build-tree binary finds them without configuration.
+set(VIBROBED_SCHEMA_DIR "${CMAKE_SOURCE_DIR}/schemas")
+
+# One library holds the framework and every component, so component registration (static
+# registrars) is linked as a whole archive into each executable.
+file(GLOB_RECURSE VIBROBED_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/framework/*.cpp
+  ${CMAKE_SOURCE_DIR}/components/*.cpp)
+list(FILTER VIBROBED_SOURCES EXCLUDE REGEX ".*/framework/cli/main\\.cpp$")
+
+add_library(vibrobed_core STATIC ${VIBROBED_SOURCES})
+target_include_directories(vibrobed_core PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS} ${VALIJSON_INCLUDE_DIR})
+target_compile_definitions(vibrobed_core PUBLIC VIBROBED_SCHEMA_DIR="${VIBROBED_SCHEMA_DIR}"
+  VIBROBED_VERSION="${PROJECT_VERSION}")
+target_link_libraries(vibrobed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} yaml-cpp spdlog::spdlog
+  MPI::MPI_CXX OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_executable(vibrobed framework/cli/main.cpp)
+target_link_libraries(vibrobed PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>")
+
+if(VIBROBED_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,182 @@
+#include "components/particles/neighbour_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+namespace vb::dem {
+
+std::vector<PairHistory> NeighbourList::pair_histories() const {
+  std::vector<PairHistory> out;
+  for (std::uint32_t i = 0; i + 1 < row_start.size(); ++i)
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
+      if (!history[k].isZero(0.0)) out.push_back({i, nbr[k], history[k]});
+  return out;
+}
+
+std::vector<WallHistory> NeighbourList::wall_histories() const {
+  std::vector<WallHistory> out;
+  for (std::size_t k = 0; k < wall_particle.size(); ++k)
+    if (!wall_history[k].isZero(0.0)) out.push_back({wall_particle[k], wall_index[k], wall_history[k]});
+  return out;
+}
+
+void NeighbourList::restore(std::vector<PairHistory> pairs, std::vector<WallHistory> walls) {
+  // Orient each pair from its lower index, then merge with the (sorted) rows.
+  for (auto& p : pairs)
+    if (p.i > p.j) std::swap(p.i, p.j), p.xi = -p.xi;
+  std::sort(pairs.begin(), pairs.end(),
+            [](const PairHistory& a, const PairHistory& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  std::fill(history.begin(), history.end(), Eigen::Vector3d::Zero());
+  std::size_t r = 0;
+  for (const auto& p : pairs) {
+    if (p.i >= n_free) continue;
+    const auto b = nbr.begin() + row_start[p.i], e = nbr.begin() + row_start[p.i + 1];
+    const auto it = std::lower_bound(b, e, p.j);
+    if (it != e && *it == p.j) history[it - nbr.begin()] = p.xi, ++r;
+  }
+  std::sort(walls.begin(), walls.end(), [](const WallHistory& a, const WallHistory& b) {
+    return a.particle != b.particle ? a.particle < b.particle : a.wall < b.wall;
+  });
+  std::fill(wall_history.begin(), wall_history.end(), Eigen::Vector3d::Zero());
+  std::size_t k = 0;
+  for (const auto& w : walls) {
+    while (k < wall_particle.size() &&
+           (wall_particle[k] < w.particle || (wall_particle[k] == w.particle && wall_index[k] < w.wall)))
+      ++k;
+    if (k < wall_particle.size() && wall_particle[k] == w.particle && wall_index[k] == w.wall)
+      wall_history[k] = w.xi;
+  }
+}
+
+void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double skin,
+                            bool include_prescribed, const std::vector<Wall>& walls,
+                            const std::vector<WallState>& wall_states,
+                            const std::vector<std::uint32_t>& renumber) {
+  std::vector<PairHistory> old_pairs = pair_histories();
+  std::vector<WallHistory> old_walls = wall_histories();
+  if (!renumber.empty()) {
+    for (auto& p : old_pairs) p.i = renumber[p.i], p.j = renumber[p.j];
+    for (auto& w : old_walls) w.particle = renumber[w.particle];
+  }
+
+  n_free = s.n_free;
+  const std::size_t n = include_prescribed ? s.size() : s.n_free;
+
+  // Cell lists (counting sort of particle indices by cell).
+  const std::size_t ncell = grid.cells();
+  std::vector<std::uint32_t> cell(n), cell_start(ncell + 1, 0), items(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = grid.cell_of(s.pos[i].x, s.pos[i].y, s.pos[i].z);
+    ++cell_start[cell[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) items[fill[cell[i]]++] = std::uint32_t(i);
+  }
+
+  // Rows, built in thread chunks and concatenated in order: the result does not depend on the
+  // thread count.
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> part_nbr(nt), part_len(nt);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t lo = n_free * t / nt, hi = n_free * (t + 1) / nt;
+    auto& out = part_nbr[t];
+    auto& len = part_len[t];
+    len.reserve(hi - lo);
+    out.reserve((hi - lo) * 8);
+    for (std::size_t i = lo; i < hi; ++i) {
+      const PosRad pi = s.pos[i];
+      int ix, iy, iz;
+      grid.coords(pi.x, pi.y, pi.z, ix, iy, iz);
+      const std::size_t first = out.size();
+      for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
+        for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy) {
+          const std::uint32_t c0 = grid.index(std::max(ix - 1, 0), cy, cz);
+          const std::uint32_t c1 = grid.index(std::min(ix + 1, grid.nx - 1), cy, cz);
+          for (std::uint32_t m = cell_start[c0]; m < cell_start[c1 + 1]; ++m) {
+            const std::uint32_t j = items[m];
+            if (j <= i) continue;
+            const PosRad pj = s.pos[j];
+            const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+            const double cut = pi.r + pj.r + skin;
+            if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
+          }
+        }
+      std::sort(out.begin() + first, out.end());
+      len.push_back(std::uint32_t(out.size() - first));
+    }
+  }
+  row_start.assign(n_free + 1, 0);
+  nbr.clear();
+  {
+    std::size_t total = 0;
+    for (int t = 0; t < nt; ++t) total += part_nbr[t].size();
+    nbr.reserve(total);
+    std::size_t i = 0;
+    for (int t = 0; t < nt; ++t) {
+      for (std::uint32_t l : part_len[t]) row_start[i + 1] = row_start[i] + l, ++i;
+      nbr.insert(nbr.end(), part_nbr[t].begin(), part_nbr[t].end());
+    }
+  }
+  history.assign(nbr.size(), Eigen::Vector3d::Zero());
+
+  // Wall candidates.
+  wall_particle.clear();
+  wall_index.clear();
+  for (std::uint32_t i = 0; i < n_free; ++i) {
+    const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
+    const double reach = s.pos[i].r + skin;
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const double d = walls[w].distance(x, wall_states[w]);
+      if (d < reach && d > -reach && walls[w].covers(x, wall_states[w], reach)) {
+        wall_particle.push_back(i);
+        wall_index.push_back(std::uint16_t(w));
+      }
+    }
+  }
+  wall_history.assign(wall_particle.size(), Eigen::Vector3d::Zero());
+
+  built_at.resize(n_free);
+  for (std::size_t i = 0; i < n_free; ++i) built_at[i] = Eigen::Vector3d(s.pos[i].x, s.pos[i].y, s.pos[i].z);
+
+  restore(std::move(old_pairs), std::move(old_walls));
+  partition(threads);
+}
+
+void NeighbourList::partition(int nt) {
+  threads = std::max(nt, 1);
+  row_block.assign(threads + 1, std::uint32_t(n_free));
+  spill_extent.assign(threads, 0);
+  row_block[0] = 0;
+  // Balance rows + pairs.
+  const double total = double(nbr.size() + n_free);
+  std::uint32_t i = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = total * t / threads;
+    while (i < n_free && double(row_start[i] + i) < target) ++i;
+    row_block[t] = i;
+  }
+  for (int t = 0; t < threads; ++t) {
+    const std::uint32_t hi = row_block[t + 1];
+    std::uint32_t maxj = 0;
+    bool any = false;
+    for (std::uint32_t k = row_start[row_block[t]]; k < row_start[hi]; ++k)
+      if (nbr[k] >= hi && nbr[k] < n_free) maxj = std::max(maxj, nbr[k]), any = true;
+    spill_extent[t] = any ? maxj - hi + 1 : 0;
+  }
+  // Wall entries: equal counts, moved forward to a particle boundary.
+  const std::size_t ne = wall_particle.size();
+  wall_block.assign(threads + 1, std::uint32_t(ne));
+  wall_block[0] = 0;
+  for (int t = 1; t < threads; ++t) {
+    std::size_t k = std::max<std::size_t>(ne * t / threads, wall_block[t - 1]);
+    while (k > 0 && k < ne && wall_particle[k] == wall_particle[k - 1]) ++k;
+    wall_block[t] = std::uint32_t(k);
+  }
+}
+
+}  // namespace vb::dem

@@ -1,0 +1,44 @@
+// probe/field_snapshot: cell-centred grid fields to <results>/<file>.h5 with an XDMF index
+// beside it, so ParaView opens the time series directly.
+#include <memory>
+
+#include "framework/core/component.hpp"
+#include "framework/io/field_snapshot.hpp"
+#include "framework/scheduler/output_files.hpp"
+
+namespace vb {
+namespace {
+
+class FieldSnapshot final : public Component {
+ public:
+  FieldSnapshot(const std::string&, const ConfigView& cfg)
+      : every_(cfg.number("every")), fields_(cfg.strings("fields")), file_(cfg.string("file")) {}
+  Role role() const override { return Role::observer; }
+  double period() const override { return every_; }
+  std::vector<DataPort> reads() const override {
+    std::vector<DataPort> out;
+    for (const auto& f : fields_) out.push_back(port<GridField>(f));
+    return out;
+  }
+  void setup(SetupContext& ctx) override {
+    for (const auto& f : fields_) refs_.push_back({f, &ctx.data.get<GridField>(f)});
+    if (!ctx.outputs) return;
+    writer_ = std::make_unique<io::FieldSnapshotWriter>(
+        ctx.outputs->dir().string(), file_,
+        ctx.restarting ? io::FieldSnapshotWriter::Mode::append : io::FieldSnapshotWriter::Mode::create);
+  }
+  void advance(const StepInfo& s) override {
+    if (writer_) writer_->write(s.t_end, refs_);
+  }
+
+ private:
+  double every_;
+  std::vector<std::string> fields_;
+  std::string file_;
+  std::vector<io::FieldRef> refs_;
+  std::unique_ptr<io::FieldSnapshotWriter> writer_;
+};
+
+}  // namespace
+VIBROBED_REGISTER_COMPONENT(FieldSnapshot, "probe/field_snapshot", "grid fields to HDF5 + XDMF (opens in ParaView)");
+}  // namespace vb

@@ -1,0 +1,105 @@
+#include "framework/cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "framework/config/pipeline_file.hpp"
+#include "framework/core/errors.hpp"
+#include "framework/scheduler/run_driver.hpp"
+#include "framework/scheduler/simulation.hpp"
+
+namespace vb::cli {
+namespace {
+
+struct PipelineArgs {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+void add_pipeline_args(CLI::App* cmd, PipelineArgs& a) {
+  cmd->add_option("file", a.file, "pipeline YAML file")->required();
+  cmd->add_option("--set", a.sets, "override a key: --set path.to.key=value (repeatable)");
+}
+
+int check(const PipelineArgs& a) {
+  Simulation sim(resolve_pipeline(a.file, a.sets));
+  sim.setup(nullptr);
+  std::cout << a.file << ": OK (" << sim.schedule().components.size() << " components, "
+            << sim.end_tick() << " base steps of " << sim.schedule().base_dt << " s to t = " << sim.end_time()
+            << " s)\n";
+  return 0;
+}
+
+int graph(const PipelineArgs& a, bool dot) {
+  Simulation sim(resolve_pipeline(a.file, a.sets));
+  std::cout << (dot ? sim.schedule().dot() : sim.schedule().describe());
+  return 0;
+}
+
+int components() {
+  for (const auto& type : ComponentRegistry::instance().types()) {
+    const auto* info = ComponentRegistry::instance().find(type);
+    std::printf("%-28s %s\n", type.c_str(), info->summary.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vibrobed: CFD-DEM of vibrated gas-fluidized beds"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(VIBROBED_VERSION));
+
+  PipelineArgs run_args, check_args, graph_args;
+  RunOptions run_opts;
+  auto* run_cmd = app.add_subcommand("run", "run a pipeline");
+  add_pipeline_args(run_cmd, run_args);
+  run_cmd->add_option("-o,--output", run_opts.output_dir, "results directory (default: run.output_dir)");
+  run_cmd->add_flag("--overwrite", run_opts.overwrite, "replace an existing results directory");
+
+  auto* check_cmd = app.add_subcommand("check", "validate a pipeline and build every component without stepping");
+  add_pipeline_args(check_cmd, check_args);
+
+  bool dot = false;
+  auto* graph_cmd = app.add_subcommand("graph", "print the order of execution within one macro step");
+  add_pipeline_args(graph_cmd, graph_args);
+  graph_cmd->add_flag("--dot", dot, "print the coupling graph in Graphviz DOT instead");
+
+  auto* comps_cmd = app.add_subcommand("components", "list the registered component types");
+
+  DiffArgs diff_args;
+  auto* diff_cmd = app.add_subcommand("diff", "compare two HDF5 result files dataset by dataset");
+  add_diff_args(diff_cmd, diff_args);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*run_cmd) return run_pipeline(run_args.file, run_args.sets, run_opts);
+    if (*check_cmd) return check(check_args);
+    if (*graph_cmd) return graph(graph_args, dot);
+    if (*comps_cmd) return components();
+    if (*diff_cmd) return run_diff(diff_args);
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const RunError& e) {
+    std::cerr << "run stopped: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace vb::cli

@@ -1,0 +1,29 @@
+#pragma once
+// Validation of pipeline values against JSON Schema files in schemas/. valijson decides what is
+// valid; this layer turns its findings into messages with file:line:col, key path, what the
+// schema expects and what was found, and adds "did you mean" for unknown keys.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "framework/config/diagnostics.hpp"
+#include "framework/config/source_map.hpp"
+
+namespace vb {
+
+// The schema file `name` (relative to the schema directory), parsed and cached.
+const nlohmann::json& load_schema(const std::string& name);
+std::string schema_directory();
+
+// Checks `value` (found at `base_path` of the pipeline) against `schema`; appends every error.
+void validate_against_schema(const nlohmann::json& value, const nlohmann::json& schema,
+                             const std::string& base_path, const SourceMap& marks, Diagnostics& out);
+
+// Fills in schema defaults for absent keys, recursively, so the stored resolved pipeline shows
+// every value the run used.
+void apply_defaults(nlohmann::json& value, const nlohmann::json& schema);
+
+// "number > 0", "one of \"a\", \"b\"", ... for messages.
+std::string describe_schema(const nlohmann::json& schema);
+std::string describe_value(const nlohmann::json& value);
+
+}  // namespace vb

@@ -1,0 +1,46 @@
+#include "framework/core/component.hpp"
+
+#include <algorithm>
+
+namespace vb {
+
+ComponentRegistry& ComponentRegistry::instance() {
+  static ComponentRegistry registry;
+  return registry;
+}
+
+void ComponentRegistry::add(ComponentInfo info) {
+  if (find(info.type)) throw std::logic_error("component type '" + info.type + "' registered twice");
+  infos_.push_back(std::move(info));
+  std::sort(infos_.begin(), infos_.end(), [](const auto& a, const auto& b) { return a.type < b.type; });
+}
+
+const ComponentInfo* ComponentRegistry::find(const std::string& type) const {
+  for (const auto& i : infos_)
+    if (i.type == type) return &i;
+  return nullptr;
+}
+
+std::vector<std::string> ComponentRegistry::types() const {
+  std::vector<std::string> out;
+  for (const auto& i : infos_) out.push_back(i.type);
+  return out;
+}
+
+std::unique_ptr<Component> ComponentRegistry::create(const std::string& type, const std::string& name,
+                                                     const ConfigView& cfg) const {
+  const ComponentInfo* info = find(type);
+  if (!info) throw std::logic_error("unknown component type " + type);
+  auto c = info->factory(name, cfg);
+  c->name_ = name;
+  c->type_ = type;
+  return c;
+}
+
+std::string schema_file_for(const std::string& type) {
+  std::string f = type;
+  std::replace(f.begin(), f.end(), '/', '.');
+  return "components/" + f + ".json";
+}
+
+}  // namespace vb

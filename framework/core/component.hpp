@@ -1,0 +1,120 @@
+#pragma once
+// The unit of physics in vibrobed. A component is registered under a type name
+// ("particles/dem", "probe/point_monitor"), declares the named data it reads and writes and its
+// time step, and never calls another component: the scheduler wires it through the DataStore.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/config/config_view.hpp"
+#include "framework/core/data_store.hpp"
+#include "framework/core/state_archive.hpp"
+
+namespace vb {
+
+class OutputFiles;
+
+// One named datum a component reads or writes.
+struct DataPort {
+  std::string name;
+  std::string type;     // DataTypeName<T>::value
+  bool lagged = false;  // reads the value of the previous step of its writer (breaks a cycle)
+};
+template <class T> DataPort port(std::string name, bool lagged = false) {
+  return {std::move(name), DataTypeName<T>::value, lagged};
+}
+
+// The exact interval a component advances over. Times are computed from integer tick counts
+// (t = ticks * base step), so they never accumulate round-off over a long run.
+struct StepInfo {
+  double t_begin = 0.0;
+  double t_end = 0.0;
+  double dt = 0.0;
+  std::int64_t step = 0;  // this component's own step counter, 1 for its first step
+};
+
+struct SetupContext {
+  DataStore& data;
+  OutputFiles* outputs = nullptr;  // null in `vibrobed check`: build everything, write nothing
+  double end_time = 0.0;
+  bool restarting = false;
+};
+
+enum class Role {
+  solver,    // advances physics state
+  observer,  // probes and analysis: sample state at t = 0 and at the end of every interval,
+             // after every solver of that tick
+  source,    // writes its data once at set-up (laws of motion, constants) and never steps
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+
+  const std::string& name() const { return name_; }
+  const std::string& type() const { return type_; }
+
+  virtual Role role() const { return Role::solver; }
+  // Time step (solver) or sampling interval (observer), in seconds. Ignored for sources.
+  virtual double period() const { return 0.0; }
+  virtual std::vector<DataPort> reads() const { return {}; }
+  virtual std::vector<DataPort> writes() const { return {}; }
+
+  // Allocates, reads input files, binds data slots. Called once, in execution order.
+  virtual void setup(SetupContext& ctx) = 0;
+  // Advances from step.t_begin to step.t_end (solvers) or samples at step.t_end (observers).
+  virtual void advance(const StepInfo& step) {}
+  virtual void finish() {}
+  // Complete state for an exact restart.
+  virtual void save_state(StateArchive& out) const {}
+  virtual void load_state(const StateArchive& in) {}
+
+  // A line for the timing table, beyond wall time (e.g. "particle-steps/s 1.2e7").
+  virtual std::string performance_note(double seconds) const { return {}; }
+
+ private:
+  friend class ComponentRegistry;
+  std::string name_, type_;
+};
+
+using ComponentFactory = std::function<std::unique_ptr<Component>(const std::string& name, const ConfigView&)>;
+
+struct ComponentInfo {
+  std::string type;         // "probe/point_monitor"
+  std::string schema;       // file in schemas/, e.g. "components/probe.point_monitor.json"
+  std::string summary;      // one line for `vibrobed components`
+  ComponentFactory factory;
+};
+
+class ComponentRegistry {
+ public:
+  static ComponentRegistry& instance();
+  void add(ComponentInfo info);
+  const ComponentInfo* find(const std::string& type) const;
+  std::vector<std::string> types() const;
+  std::unique_ptr<Component> create(const std::string& type, const std::string& name, const ConfigView& cfg) const;
+
+ private:
+  std::vector<ComponentInfo> infos_;
+};
+
+struct ComponentRegistrar {
+  ComponentRegistrar(ComponentInfo info) { ComponentRegistry::instance().add(std::move(info)); }
+};
+
+// In one .cpp per component:  VIBROBED_REGISTER_COMPONENT(MyClass, "gas/vans", "one line");
+// MyClass has a constructor MyClass(const std::string& name, const ConfigView& cfg).
+// The schema file is schemas/components/<type with '/' as '.'>.json.
+#define VIBROBED_REGISTER_COMPONENT(Class, type_name, summary_text)                             \
+  static const ::vb::ComponentRegistrar vibrobed_registrar_##Class{::vb::ComponentInfo{         \
+      type_name, ::vb::schema_file_for(type_name), summary_text,                                  \
+      [](const std::string& name, const ::vb::ConfigView& cfg) -> std::unique_ptr<::vb::Component> { \
+        return std::make_unique<Class>(name, cfg);                                                \
+      }}}
+
+std::string schema_file_for(const std::string& type);
+
+}  // namespace vb

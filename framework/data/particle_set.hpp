@@ -1,0 +1,33 @@
+#pragma once
+// Particle arrays shared between components (DEM, coupling, probes), structure of arrays.
+// Index layout leaves room for MPI domain decomposition: [0, n_owned) are particles this rank
+// integrates, [n_owned, n_owned + n_ghost) are read-only copies of neighbours' particles.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace vb {
+
+enum class ParticleKind : std::uint8_t {
+  free = 0,        // integrated by the DEM
+  prescribed = 1,  // position and velocity set from a motion law at every DEM step
+};
+
+struct ParticleSet {
+  std::size_t n_owned = 0;
+  std::size_t n_ghost = 0;
+  std::vector<Eigen::Vector3d> position;          // m
+  std::vector<Eigen::Vector3d> velocity;          // m/s
+  std::vector<Eigen::Vector3d> angular_velocity;  // rad/s
+  std::vector<Eigen::Vector3d> force;             // N, total on the particle
+  std::vector<Eigen::Vector3d> torque;            // N m
+  std::vector<double> radius;                     // m
+  std::vector<double> mass;                       // kg
+  std::vector<std::uint8_t> kind;                 // ParticleKind
+  std::vector<std::uint16_t> material;            // index into the material table
+  std::vector<std::uint64_t> id;                  // global id, stable across sorting and ranks
+
+  std::size_t size() const { return n_owned + n_ghost; }
+};
+
+}  // namespace vb

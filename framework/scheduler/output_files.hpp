@@ -1,0 +1,30 @@
+#pragma once
+// The results directory of one run and the files components write into it. Every HDF5 file
+// carries the resolved pipeline (provenance travels with the data, as WarpX does).
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "framework/io/h5.hpp"
+
+namespace vb {
+
+class OutputFiles {
+ public:
+  OutputFiles(std::filesystem::path dir, std::string resolved_pipeline_yaml);
+  ~OutputFiles();
+
+  const std::filesystem::path& dir() const { return dir_; }
+  const std::string& resolved_pipeline() const { return pipeline_yaml_; }
+  // <dir>/probes.h5, shared by every time-series probe; opened on first use.
+  io::H5File& probes();
+  // Stamps a file a component created itself with the pipeline, version and creation time.
+  void stamp(io::H5File& file) const;
+
+ private:
+  std::filesystem::path dir_;
+  std::string pipeline_yaml_;
+  std::unique_ptr<io::H5File> probes_;
+};
+
+}  // namespace vb

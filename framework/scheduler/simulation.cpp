@@ -1,0 +1,235 @@
+#include "framework/scheduler/simulation.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "framework/config/schema_validation.hpp"
+
+namespace vb {
+namespace {
+
+// The component's own schema with the keys every component accepts added.
+const nlohmann::json& component_schema(const ComponentInfo& info) {
+  static std::map<std::string, nlohmann::json> cache;
+  auto it = cache.find(info.type);
+  if (it != cache.end()) return it->second;
+  nlohmann::json s = load_schema(info.schema);
+  s["properties"]["type"] = {{"type", "string"}, {"description", "component type"}};
+  s["properties"]["lagged"] = {{"type", "array"}, {"items", {{"type", "string"}}},
+                               {"description", "reads that see the previous step of their writer"}};
+  if (!s.contains("type")) s["type"] = "object";
+  return cache.emplace(info.type, std::move(s)).first->second;
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "--:--:--";
+  const long s = long(seconds + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+void validate_pipeline(ResolvedPipeline& p) {
+  Diagnostics diag;
+  const nlohmann::json& top = load_schema("pipeline.json");
+  validate_against_schema(p.value, top, "", p.marks, diag);
+  if (p.value.is_object() && p.value.contains("components") && p.value["components"].is_object()) {
+    const auto& registry = ComponentRegistry::instance();
+    for (auto it = p.value["components"].begin(); it != p.value["components"].end(); ++it) {
+      const std::string path = SourceMap::join("components", it.key());
+      auto& spec = it.value();
+      if (!spec.is_object() || !spec.contains("type") || !spec["type"].is_string()) continue;  // reported above
+      const std::string type = spec["type"].get<std::string>();
+      const ComponentInfo* info = registry.find(type);
+      if (!info) {
+        diag.error(p.marks, SourceMap::join(path, "type"),
+                   "unknown component type '" + type + "'; " + did_you_mean(type, registry.types()));
+        continue;
+      }
+      const auto& schema = component_schema(*info);
+      validate_against_schema(spec, schema, path, p.marks, diag);
+      apply_defaults(spec, schema);
+    }
+  }
+  diag.throw_if_any(p.main_file);
+  apply_defaults(p.value, top);
+}
+
+Simulation::Simulation(ResolvedPipeline pipeline) : pipeline_(std::move(pipeline)) {
+  validate_pipeline(pipeline_);
+  Diagnostics diag;
+  std::vector<ScheduleInput> inputs;
+  const auto& comps = pipeline_.value["components"];
+  for (auto it = comps.begin(); it != comps.end(); ++it) {
+    const std::string path = SourceMap::join("components", it.key());
+    ConfigView cfg(it.value(), path, pipeline_.marks);
+    try {
+      components_.push_back(ComponentRegistry::instance().create(cfg.string("type"), it.key(), cfg));
+    } catch (const ConfigError& e) {
+      diag.error_text(e.what());
+      continue;
+    }
+    inputs.push_back({it.key(), components_.back().get(), path, cfg.strings("lagged")});
+  }
+  diag.throw_if_any(pipeline_.main_file);
+  schedule_ = build_schedule(std::move(inputs), pipeline_.marks, diag);
+  end_time_ = pipeline_.value["run"]["end_time"].get<double>();
+  if (schedule_.base_dt > 0.0) {
+    end_tick_ = std::llround(end_time_ / schedule_.base_dt);
+    if (std::abs(double(end_tick_) * schedule_.base_dt - end_time_) > 1e-9 * end_time_)
+      diag.error(pipeline_.marks, "run.end_time",
+                 "end time " + std::to_string(end_time_) + " s is not a whole number of base steps of " +
+                     std::to_string(schedule_.base_dt) + " s");
+  } else if (diag.empty()) {
+    diag.error(pipeline_.marks, "components", "no component steps in time: add a solver or a probe");
+  }
+  diag.throw_if_any(pipeline_.main_file);
+  timing_.assign(components_.size(), {});
+  for (std::size_t i : schedule_.order) {
+    const Role r = schedule_.components[i].component->role();
+    if (r == Role::solver) solver_order_.push_back(i);
+    if (r == Role::observer) observer_order_.push_back(i);
+  }
+}
+
+Simulation::~Simulation() = default;
+
+Component* Simulation::find(const std::string& name) const {
+  for (const auto& c : components_)
+    if (c->name() == name) return c.get();
+  return nullptr;
+}
+
+void Simulation::setup(OutputFiles* outputs) {
+  SetupContext ctx{data_, outputs, end_time_, restarted_};
+  Diagnostics diag;
+  for (std::size_t i : schedule_.order) {
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      schedule_.components[i].component->setup(ctx);
+      timing_[i].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } catch (const ConfigError& e) {
+      diag.error_text(e.what());
+    }
+  }
+  diag.throw_if_any(pipeline_.main_file);
+}
+
+void Simulation::advance_component(std::size_t i, std::int64_t tick) {
+  const std::int64_t k = schedule_.period_ticks[i];
+  StepInfo step;
+  step.t_end = double(tick) * schedule_.base_dt;
+  step.t_begin = double(tick - k) * schedule_.base_dt;
+  step.dt = double(k) * schedule_.base_dt;
+  step.step = tick / k;
+  const auto t0 = std::chrono::steady_clock::now();
+  schedule_.components[i].component->advance(step);
+  timing_[i].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++timing_[i].calls;
+}
+
+void Simulation::run(std::ostream* progress, const std::function<bool()>& stop_requested) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const double interval = run_settings().value("progress_interval", 5.0);
+  auto next_report = start + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(interval));
+  const std::int64_t first_tick = tick_;
+
+  if (tick_ == 0 && !restarted_) {
+    // Observers record the initial state.
+    for (std::size_t i : observer_order_) {
+      const auto t0 = clock::now();
+      schedule_.components[i].component->advance(StepInfo{0.0, 0.0, 0.0, 0});
+      timing_[i].seconds += std::chrono::duration<double>(clock::now() - t0).count();
+      ++timing_[i].calls;
+    }
+  }
+  auto report = [&](bool final_line) {
+    const double wall = std::chrono::duration<double>(clock::now() - start).count();
+    const double done = double(tick_ - first_tick);
+    const double rate = wall > 0 ? done / wall : 0.0;
+    const double left = double(end_tick_ - tick_);
+    char line[256];
+    std::snprintf(line, sizeof line, "%s t = %.6g s of %.6g s (%5.1f%%) | %.4g steps/s | elapsed %s | ETA %s",
+                  final_line ? "[done]    " : "[progress]", time(), end_time_,
+                  end_tick_ ? 100.0 * double(tick_) / double(end_tick_) : 100.0, rate, clock_text(wall).c_str(),
+                  clock_text(rate > 0 ? left / rate : -1).c_str());
+    *progress << line << std::endl;
+  };
+
+  while (tick_ < end_tick_) {
+    const std::int64_t next = tick_ + 1;
+    for (std::size_t i : solver_order_)
+      if (next % schedule_.period_ticks[i] == 0) advance_component(i, next);
+    tick_ = next;
+    for (std::size_t i : observer_order_)
+      if (tick_ % schedule_.period_ticks[i] == 0) advance_component(i, tick_);
+    if ((tick_ & 255) == 0 || tick_ == end_tick_) {
+      if (stop_requested && stop_requested()) break;
+      if (progress && clock::now() >= next_report) {
+        report(false);
+        next_report = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(interval));
+      }
+    }
+  }
+  wall_seconds_ += std::chrono::duration<double>(clock::now() - start).count();
+  if (progress) report(true);
+}
+
+void Simulation::finish() {
+  for (std::size_t i : schedule_.order) schedule_.components[i].component->finish();
+}
+
+std::map<std::string, StateArchive> Simulation::save_state() const {
+  std::map<std::string, StateArchive> out;
+  StateArchive clock;
+  clock.put_int("tick", tick_);
+  clock.put_real("base_dt", schedule_.base_dt);
+  out["__scheduler__"] = std::move(clock);
+  for (const auto& c : components_) c->save_state(out[c->name()]);
+  return out;
+}
+
+void Simulation::load_state(const std::map<std::string, StateArchive>& state) {
+  auto it = state.find("__scheduler__");
+  if (it == state.end()) throw RunError("checkpoint has no scheduler clock");
+  if (it->second.real("base_dt") != schedule_.base_dt)
+    throw RunError("checkpoint was written with base step " + std::to_string(it->second.real("base_dt")) +
+                   " s, this pipeline has " + std::to_string(schedule_.base_dt) + " s");
+  tick_ = it->second.integer("tick");
+  for (const auto& c : components_) {
+    auto cs = state.find(c->name());
+    if (cs == state.end()) throw RunError("checkpoint has no state for component '" + c->name() + "'");
+    c->load_state(cs->second);
+  }
+  restarted_ = true;
+}
+
+std::string Simulation::timing_table() const {
+  std::ostringstream o;
+  double total = 0.0;
+  for (const auto& t : timing_) total += t.seconds;
+  o << "Timing breakdown (wall time in each component, set-up included):\n";
+  o << std::left << std::setw(22) << "component" << std::setw(22) << "type" << std::right << std::setw(12) << "calls"
+    << std::setw(12) << "seconds" << std::setw(9) << "%" << std::setw(14) << "us/call" << "  note\n";
+  for (std::size_t i : schedule_.order) {
+    const auto& c = *schedule_.components[i].component;
+    const auto& t = timing_[i];
+    o << std::left << std::setw(22) << c.name() << std::setw(22) << c.type() << std::right << std::setw(12) << t.calls
+      << std::setw(12) << std::fixed << std::setprecision(3) << t.seconds << std::setw(9) << std::setprecision(1)
+      << (total > 0 ? 100.0 * t.seconds / total : 0.0) << std::setw(14) << std::setprecision(2)
+      << (t.calls ? 1e6 * t.seconds / double(t.calls) : 0.0) << "  " << c.performance_note(t.seconds) << "\n";
+    o.unsetf(std::ios::fixed);
+  }
+  o << "total in components " << std::fixed << std::setprecision(3) << total << " s; stepping loop " << wall_seconds_
+    << " s\n";
+  return o.str();
+}
+
+}  // namespace vb

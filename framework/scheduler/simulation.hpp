@@ -1,0 +1,73 @@
+#pragma once
+// A validated, wired pipeline: its components, their data and the execution plan.
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "framework/config/pipeline_file.hpp"
+#include "framework/core/component.hpp"
+#include "framework/scheduler/schedule.hpp"
+
+namespace vb {
+
+struct ComponentTiming {
+  std::int64_t calls = 0;
+  double seconds = 0.0;
+};
+
+class Simulation {
+ public:
+  // Validates the whole pipeline against the schemas, constructs every component and builds the
+  // schedule. Every error found is reported at once in one ConfigError.
+  explicit Simulation(ResolvedPipeline pipeline);
+  ~Simulation();
+
+  // Calls every component's set-up in execution order. `outputs` is null for `vibrobed check`.
+  void setup(OutputFiles* outputs);
+  // Steps until run.end_time (or `stop_requested` turns true, checked every tick). Progress
+  // lines go to `progress` every run.progress_interval wall seconds.
+  void run(std::ostream* progress = nullptr, const std::function<bool()>& stop_requested = {});
+  void finish();
+
+  const Schedule& schedule() const { return schedule_; }
+  const ResolvedPipeline& pipeline() const { return pipeline_; }
+  const nlohmann::json& run_settings() const { return pipeline_.value["run"]; }
+  Component* find(const std::string& name) const;
+  DataStore& data() { return data_; }
+
+  double end_time() const { return end_time_; }
+  double time() const { return double(tick_) * schedule_.base_dt; }
+  std::int64_t tick() const { return tick_; }
+  std::int64_t end_tick() const { return end_tick_; }
+
+  // Complete state (scheduler clock and every component) for checkpoint/restart.
+  std::map<std::string, StateArchive> save_state() const;
+  void load_state(const std::map<std::string, StateArchive>& state);
+
+  // LAMMPS-style breakdown of where the wall time went.
+  std::string timing_table() const;
+
+ private:
+  void advance_component(std::size_t i, std::int64_t tick);
+
+  ResolvedPipeline pipeline_;
+  std::vector<std::unique_ptr<Component>> components_;
+  Schedule schedule_;
+  DataStore data_;
+  std::vector<ComponentTiming> timing_;
+  std::vector<std::size_t> solver_order_, observer_order_;
+  std::int64_t tick_ = 0, end_tick_ = 0;
+  double end_time_ = 0.0;
+  double wall_seconds_ = 0.0;
+  bool restarted_ = false;
+};
+
+// Validates a resolved pipeline (top-level schema, each component's schema, defaults filled in)
+// without constructing anything. Throws ConfigError listing every error.
+void validate_pipeline(ResolvedPipeline& pipeline);
+
+}  // namespace vb

@@ -1,0 +1,348 @@
+// HDF5 wrapper and time-series writer: round trips, error messages, restart appends.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+
+#include "framework/core/errors.hpp"
+#include "framework/io/h5.hpp"
+#include "framework/io/time_series.hpp"
+
+namespace fs = std::filesystem;
+using namespace vb::io;
+
+namespace {
+
+// A fresh directory per test, removed afterwards, so tests can run in parallel.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() / ("vibrobed_" + std::string(info->test_suite_name()) + "_" +
+                                         info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+class IoH5 : public ::testing::Test {
+ protected:
+  TempDir tmp;
+};
+class IoTimeSeries : public ::testing::Test {
+ protected:
+  TempDir tmp;
+};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const vb::RunError& e) {
+    return e.what();
+  }
+  return "<no RunError thrown>";
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
+  return true;
+}
+
+// ---- H5File -----------------------------------------------------------------------------------
+
+TEST_F(IoH5, CreateFailsIfExistsUnlessTruncate) {
+  const std::string path = tmp.file("a.h5");
+  H5File::create(path).close();
+  EXPECT_NE(error_of([&] { H5File::create(path); }).find("already exists"), std::string::npos);
+  H5File f = H5File::create(path, /*truncate=*/true);
+  EXPECT_TRUE(f.is_open());
+  EXPECT_EQ(f.path(), path);
+}
+
+TEST_F(IoH5, OpenMissingOrInvalidFileNamesPath) {
+  const std::string missing = tmp.file("missing.h5");
+  EXPECT_NE(error_of([&] { H5File::open_read(missing); }).find(missing), std::string::npos);
+  const std::string text = tmp.file("text.h5");
+  std::ofstream(text) << "not hdf5\n";
+  const std::string msg = error_of([&] { H5File::open_rw(text); });
+  EXPECT_NE(msg.find(text), std::string::npos) << msg;
+}
+
+TEST_F(IoH5, AttributesRoundTrip) {
+  const std::string path = tmp.file("attrs.h5");
+  {
+    H5File f = H5File::create(path);
+    H5Group g = create_group(f.id(), "/a/b");  // parents are created
+    write_string_attribute(g.id(), "units", "m/s");
+    write_string_attribute(g.id(), "empty", "");
+    write_double_attribute(g.id(), "time", 0.1);
+    write_doubles_attribute(g.id(), "origin", std::vector<double>{1, 2, 3});
+    write_string_attribute(g.id(), "units", "Pa");  // replacing is allowed
+    write_string_attribute(f.id(), "format", "test");
+  }
+  H5File f = H5File::open_read(path);
+  H5Group g = open_group(f.id(), "/a/b");
+  EXPECT_TRUE(has_attribute(g.id(), "units"));
+  EXPECT_FALSE(has_attribute(g.id(), "nothing"));
+  EXPECT_EQ(read_string_attribute(g.id(), "units"), "Pa");
+  EXPECT_EQ(read_string_attribute(g.id(), "empty"), "");
+  EXPECT_EQ(read_double_attribute(g.id(), "time"), 0.1);
+  EXPECT_EQ(read_doubles_attribute(g.id(), "origin"), (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(read_string_attribute(f.id(), "format"), "test");
+  const std::string msg = error_of([&] { read_double_attribute(g.id(), "nothing"); });
+  EXPECT_NE(msg.find("nothing"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/a/b"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+}
+
+TEST_F(IoH5, NumericDatasetsRoundTripBitwise) {
+  const std::string path = tmp.file("data.h5");
+  const double nan_payload = std::bit_cast<double>(std::uint64_t(0x7ff800000000beefULL));
+  const std::vector<double> v1 = {0.1, -0.0, std::numeric_limits<double>::denorm_min(),
+                                  std::numeric_limits<double>::infinity(), nan_payload};
+  const std::vector<double> v2 = {1, 2, 3, 4, 5, 6};
+  const std::vector<std::int64_t> ints = {std::numeric_limits<std::int64_t>::min(), -1, 0,
+                                          std::numeric_limits<std::int64_t>::max()};
+  {
+    H5File f = H5File::create(path);
+    write_double_dataset(f.id(), "/g/v1", v1);
+    write_double_dataset_2d(f.id(), "/g/v2", v2, 2, 3);
+    write_int64_dataset(f.id(), "ints", ints);
+    write_double_dataset(f.id(), "empty", std::vector<double>{});
+  }
+  H5File f = H5File::open_read(path);
+  Dims shape;
+  EXPECT_TRUE(same_bits(read_double_dataset(f.id(), "/g/v1", &shape), v1));
+  EXPECT_EQ(shape, Dims{5});
+  EXPECT_EQ(read_double_dataset(f.id(), "/g/v2", &shape), v2);
+  EXPECT_EQ(shape, (Dims{2, 3}));
+  EXPECT_EQ(read_int64_dataset(f.id(), "ints"), ints);
+  EXPECT_TRUE(read_double_dataset(f.id(), "empty", &shape).empty());
+  EXPECT_EQ(shape, Dims{0});
+  // Integers read as doubles; doubles never silently read as integers.
+  EXPECT_EQ(read_double_dataset(f.id(), "ints")[1], -1.0);
+  EXPECT_NE(error_of([&] { read_int64_dataset(f.id(), "/g/v1"); }).find("/g/v1"),
+            std::string::npos);
+  EXPECT_EQ(dataset_shape(f.id(), "/g/v2"), (Dims{2, 3}));
+}
+
+TEST_F(IoH5, ShapeMustMatchValueCount) {
+  H5File f = H5File::create(tmp.file("bad.h5"));
+  const std::string msg =
+      error_of([&] { write_double_dataset(f.id(), "x", std::vector<double>{1, 2, 3}, {2, 2}); });
+  EXPECT_NE(msg.find("/x"), std::string::npos) << msg;
+}
+
+TEST_F(IoH5, StringDatasetsVariableAndFixed) {
+  const std::string path = tmp.file("strings.h5");
+  const std::vector<std::string> words = {"alpha", "", "a much longer string", "ü"};
+  {
+    H5File f = H5File::create(path);
+    write_string_dataset(f.id(), "var", words, StringLayout::variable);
+    write_string_dataset(f.id(), "fixed", words, StringLayout::fixed);
+  }
+  H5File f = H5File::open_read(path);
+  EXPECT_EQ(read_string_dataset(f.id(), "var"), words);
+  EXPECT_EQ(read_string_dataset(f.id(), "fixed"), words);
+  H5Dataset ds = open_dataset(f.id(), "fixed");
+  H5Type type(H5Dget_type(ds.id()));
+  EXPECT_EQ(H5Tis_variable_str(type.id()), 0);
+}
+
+TEST_F(IoH5, ErrorsNameFileAndObject) {
+  const std::string path = tmp.file("err.h5");
+  H5File f = H5File::create(path);
+  create_group(f.id(), "/g");
+  H5Group g = open_group(f.id(), "/g");
+  const std::string msg = error_of([&] { open_dataset(g.id(), "missing"); });
+  EXPECT_NE(msg.find("/g/missing"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("open dataset"), std::string::npos) << msg;
+}
+
+TEST_F(IoH5, LinkExistsAndListing) {
+  H5File f = H5File::create(tmp.file("list.h5"));
+  write_double_dataset(f.id(), "/b/x", std::vector<double>{1});
+  write_double_dataset(f.id(), "/a", std::vector<double>{1});
+  write_double_dataset(f.id(), "/b/c/y", std::vector<double>{1});
+  EXPECT_TRUE(link_exists(f.id(), "/b/c/y"));
+  EXPECT_FALSE(link_exists(f.id(), "/nope/deeper/still"));  // missing parent is just "no"
+  EXPECT_EQ(list_datasets(f.id()), (std::vector<std::string>{"a", "b/c/y", "b/x"}));
+  H5Group b = open_group(f.id(), "b");
+  EXPECT_EQ(list_datasets(b.id()), (std::vector<std::string>{"c/y", "x"}));
+}
+
+TEST_F(IoH5, HandlesAreMoveOnlyAndClose) {
+  H5File f = H5File::create(tmp.file("h.h5"));
+  H5Group g = create_group(f.id(), "g");
+  const Hid id = g.id();
+  H5Group moved = std::move(g);
+  EXPECT_FALSE(g);
+  EXPECT_EQ(moved.id(), id);
+  moved.reset();
+  EXPECT_LE(H5Iis_valid(id), 0);
+}
+
+// ---- TimeSeriesWriter -------------------------------------------------------------------------
+
+TEST_F(IoTimeSeries, RoundTrip) {
+  const std::string path = tmp.file("ts.h5");
+  {
+    H5File f = H5File::create(path);
+    TimeSeriesWriter w(f, "probes", /*chunk_rows=*/2);  // several chunks for 5 rows
+    w.add_column("pressure", "Pa");
+    w.add_column("velocity", "m/s", 3);
+    EXPECT_EQ(w.row_width(), 4u);
+    for (int r = 0; r < 5; ++r) w.append(0.1 * r, {1.0 / (r + 1), r + 0.5, r + 0.25, -double(r)});
+    EXPECT_EQ(w.rows(), 5u);
+  }
+  H5File f = H5File::open_read(path);
+  Dims shape;
+  const auto t = read_double_dataset(f.id(), "/probes/time", &shape);
+  EXPECT_EQ(shape, Dims{5});
+  for (int r = 0; r < 5; ++r) EXPECT_EQ(t[r], 0.1 * r);  // exact: stored bitwise
+  const auto p = read_double_dataset(f.id(), "/probes/pressure", &shape);
+  EXPECT_EQ(shape, Dims{5});
+  for (int r = 0; r < 5; ++r) EXPECT_EQ(p[r], 1.0 / (r + 1));
+  const auto v = read_double_dataset(f.id(), "/probes/velocity", &shape);
+  EXPECT_EQ(shape, (Dims{5, 3}));
+  for (int r = 0; r < 5; ++r) {
+    EXPECT_EQ(v[3 * r + 0], r + 0.5);
+    EXPECT_EQ(v[3 * r + 2], -double(r));
+  }
+  for (const char* ds : {"time", "pressure", "velocity"}) {
+    H5Dataset d = open_dataset(f.id(), std::string("/probes/") + ds);
+    EXPECT_TRUE(has_attribute(d.id(), "units")) << ds;
+  }
+  H5Dataset d = open_dataset(f.id(), "/probes/time");
+  EXPECT_EQ(read_string_attribute(d.id(), "units"), "s");
+  H5Dataset vel = open_dataset(f.id(), "/probes/velocity");
+  EXPECT_EQ(read_string_attribute(vel.id(), "units"), "m/s");
+}
+
+TEST_F(IoTimeSeries, ReopenAndAppend) {
+  const std::string path = tmp.file("ts.h5");
+  {
+    H5File f = H5File::create(path);
+    TimeSeriesWriter w(f, "/monitors/bed");
+    w.add_column("zeta", "m", 2);  // declared first, so first in every row
+    w.add_column("alpha", "1");
+    w.append(0.0, {1, 2, 3});
+    w.append(0.5, {4, 5, 6});
+  }
+  {
+    H5File f = H5File::open_rw(path);
+    TimeSeriesWriter w = TimeSeriesWriter::reopen(f, "/monitors/bed");
+    EXPECT_EQ(w.rows(), 2u);
+    ASSERT_EQ(w.columns().size(), 2u);
+    EXPECT_EQ(w.columns()[0].name, "zeta");  // declaration order, not alphabetical
+    EXPECT_EQ(w.columns()[0].width, 2u);
+    EXPECT_EQ(w.columns()[0].units, "m");
+    EXPECT_EQ(w.columns()[1].name, "alpha");
+    w.append(1.0, {7, 8, 9});
+    EXPECT_NE(error_of([&] { w.add_column("late", "m"); }).find("late"), std::string::npos);
+  }
+  H5File f = H5File::open_read(path);
+  EXPECT_EQ(read_double_dataset(f.id(), "/monitors/bed/time"), (std::vector<double>{0, 0.5, 1}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/monitors/bed/zeta"),
+            (std::vector<double>{1, 2, 4, 5, 7, 8}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/monitors/bed/alpha"), (std::vector<double>{3, 6, 9}));
+}
+
+TEST_F(IoTimeSeries, ReopenTrimsPartialRow) {
+  const std::string path = tmp.file("ts.h5");
+  {
+    H5File f = H5File::create(path);
+    TimeSeriesWriter w(f, "s");
+    w.add_column("a", "m");
+    w.add_column("b", "m");
+    w.append(0.0, {1, 2});
+    w.append(1.0, {3, 4});
+    // Simulate a crash inside append: column `a` already has a third row, the rest do not.
+    H5Dataset a = open_dataset(f.id(), "/s/a");
+    const hsize_t three = 3;
+    ASSERT_GE(H5Dset_extent(a.id(), &three), 0);
+  }
+  {
+    H5File f = H5File::open_rw(path);
+    TimeSeriesWriter w = TimeSeriesWriter::reopen(f, "s");
+    EXPECT_EQ(w.rows(), 2u);
+    w.append(2.0, {5, 6});
+  }
+  H5File f = H5File::open_read(path);
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/a"), (std::vector<double>{1, 3, 5}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/b"), (std::vector<double>{2, 4, 6}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/time"), (std::vector<double>{0, 1, 2}));
+}
+
+TEST_F(IoTimeSeries, TruncateAfterDropsLaterRows) {
+  H5File f = H5File::create(tmp.file("ts.h5"));
+  TimeSeriesWriter w(f, "s");
+  w.add_column("a", "m", 2);
+  for (int r = 0; r < 5; ++r) w.append(r, {double(r), double(-r)});
+  w.truncate_after(2.5);
+  EXPECT_EQ(w.rows(), 3u);
+  w.append(3.0, {30, -30});
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/time"), (std::vector<double>{0, 1, 2, 3}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/a"), (std::vector<double>{0, 0, 1, -1, 2, -2, 30, -30}));
+}
+
+TEST_F(IoTimeSeries, MisuseIsReported) {
+  H5File f = H5File::create(tmp.file("ts.h5"));
+  TimeSeriesWriter w(f, "s");
+  w.add_column("a", "m");
+  EXPECT_NE(error_of([&] { w.add_column("a", "m"); }).find("twice"), std::string::npos);
+  EXPECT_NE(error_of([&] { w.add_column("time", "s"); }).find("reserved"), std::string::npos);
+  EXPECT_NE(error_of([&] { w.add_column("x/y", "m"); }).find("invalid"), std::string::npos);
+  const std::string msg = error_of([&] { w.append(0, {1, 2}); });
+  EXPECT_NE(msg.find("expected 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/s"), std::string::npos) << msg;
+  EXPECT_NE(error_of([&] { TimeSeriesWriter again(f, "s"); }).find("already exists"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { TimeSeriesWriter::reopen(f, "nothing"); }).find("does not exist"),
+            std::string::npos);
+}
+
+// A process that dies without closing the file must leave every appended row readable.
+TEST_F(IoTimeSeries, RowsSurviveAProcessThatDies) {
+  const std::string path = tmp.file("ts.h5");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      H5File f = H5File::create(path);
+      TimeSeriesWriter w(f, "s");
+      w.add_column("a", "m");
+      for (int r = 0; r < 3; ++r) w.append(r, {10.0 * r});
+      _exit(0);  // no destructors, no H5Fclose: as if killed
+    } catch (...) {
+      _exit(3);
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  H5File f = H5File::open_read(path);
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/time"), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/a"), (std::vector<double>{0, 10, 20}));
+}
+
+}  // namespace

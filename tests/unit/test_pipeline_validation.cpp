@@ -1,0 +1,143 @@
+// Invalid pipelines: each error names file:line:col, the key path, what was expected and what
+// was found; all errors come in one pass.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "framework/config/pipeline_file.hpp"
+#include "framework/scheduler/simulation.hpp"
+
+namespace vb {
+namespace {
+
+std::string build_error(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    Simulation sim(resolve_pipeline_text(yaml, "bad.yaml", sets));
+    sim.setup(nullptr);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+const char* kGood = R"(run:
+  end_time: 0.01
+components:
+  a:
+    type: test/node
+    dt: 0.001
+    writes: [x]
+  b:
+    type: test/node
+    dt: 0.001
+    reads: [x]
+)";
+
+TEST(PipelineValidation, GoodPipelineBuilds) { EXPECT_EQ(build_error(kGood), "<no error>"); }
+
+TEST(PipelineValidation, UnknownKeySuggestsTheValidName) {
+  const auto msg = build_error("run:\n  end_time: 0.01\n  progres_interval: 1\ncomponents:\n  a: {type: test/node, dtt: 0.1}\n");
+  EXPECT_NE(msg.find("bad.yaml:3:3: run.progres_interval: unknown key 'progres_interval'; did you mean 'progress_interval'?"),
+            std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.yaml:5:24: components.a.dtt: unknown key 'dtt'; did you mean 'dt'?"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2 errors"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, WrongTypeSaysExpectedAndFound) {
+  const auto msg = build_error("run:\n  end_time: soon\ncomponents:\n  a: {type: test/node}\n");
+  EXPECT_NE(msg.find("bad.yaml:2:3: run.end_time: expected number > 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("found string \"soon\""), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, OutOfRangeValue) {
+  const auto msg = build_error("run: {end_time: 0.01}\ncomponents:\n  a:\n    type: test/node\n    restitution: 1.2\n");
+  EXPECT_NE(msg.find("bad.yaml:5:5: components.a.restitution: expected number >= 0 <= 1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("found number 1.2"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, DuplicateKeyRejected) {
+  const auto msg = build_error("run: {end_time: 0.01}\ncomponents:\n  a: {type: test/node}\n  a: {type: test/node}\n");
+  EXPECT_NE(msg.find("bad.yaml:4:3: components.a: duplicate key 'a' (first given at bad.yaml:3:3)"), std::string::npos)
+      << msg;
+}
+
+TEST(PipelineValidation, MissingFileNamesKeyAndLine) {
+  const auto msg = build_error("run: {end_time: 0.01}\ncomponents:\n  a:\n    type: test/node\n    input_file: nowhere.csv\n");
+  EXPECT_NE(msg.find("bad.yaml:5:5: components.a.input_file: file 'nowhere.csv' not found"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, UnknownComponentTypeSuggests) {
+  const auto msg = build_error("run: {end_time: 0.01}\ncomponents:\n  a: {type: test/nod}\n");
+  EXPECT_NE(msg.find("bad.yaml:3:7: components.a.type: unknown component type 'test/nod'; did you mean 'test/node'?"),
+            std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, UnwiredInputSuggestsWrittenNames) {
+  const auto msg = build_error(kGood, {"components.b.reads=[xx]"});
+  EXPECT_NE(msg.find("components.b: reads 'xx' (scalar), which no component writes; did you mean 'x'?"),
+            std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, TwoWritersOfOneDatum) {
+  const auto msg = build_error(kGood, {"components.b.writes=[x]", "components.b.reads=[]"});
+  EXPECT_NE(msg.find("components.b: writes 'x', which component 'a' also writes"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, RatesMustBeIntegerMultiples) {
+  const auto msg = build_error(kGood, {"components.a.dt=0.003", "components.b.dt=0.002"});
+  EXPECT_NE(msg.find("components.a: period 0.003 s is not an integer multiple of the period 0.002 s of 'b'"),
+            std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, CycleNamesItsMembers) {
+  const auto msg = build_error(kGood, {"components.a.reads=[y]", "components.b.writes=[y]"});
+  EXPECT_NE(msg.find("same-step cycle of 2 components: a, b"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a -> b via 'x'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("b -> a via 'y'"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, LaggedEdgeBreaksTheCycle) {
+  EXPECT_EQ(build_error(kGood, {"components.a.reads=[y]", "components.b.writes=[y]", "components.a.lagged=[y]"}),
+            "<no error>");
+}
+
+TEST(PipelineValidation, LaggingSomethingNotReadIsAnError) {
+  const auto msg = build_error(kGood, {"components.a.lagged=[q]"});
+  EXPECT_NE(msg.find("components.a.lagged: declares 'q' lagged, but the component does not read it"), std::string::npos)
+      << msg;
+}
+
+TEST(PipelineValidation, AllErrorsInOnePassAcrossComponents) {
+  const auto msg = build_error("run: {end_time: -1}\ncomponents:\n  a: {type: test/node, dt: x}\n  b: {type: nope}\n");
+  EXPECT_NE(msg.find("3 errors"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("run.end_time"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("components.a.dt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("components.b.type"), std::string::npos) << msg;
+}
+
+TEST(PipelineValidation, DefaultsAreFilledIntoTheResolvedPipeline) {
+  Simulation sim(resolve_pipeline_text(kGood, "good.yaml"));
+  EXPECT_EQ(sim.pipeline().value["run"]["output_dir"], "results");
+  EXPECT_EQ(sim.pipeline().value["components"]["a"]["role"], "solver");
+}
+
+TEST(PipelineValidation, EveryShippedPipelinePassesCheck) {
+  namespace fs = std::filesystem;
+  int checked = 0;
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(VIBROBED_SOURCE_DIR) / "pipelines")) {
+    if (e.path().extension() != ".yaml") continue;
+    // Scene files are completed by the method files that extend them.
+    if (e.path().filename().string().rfind("scene", 0) == 0) continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW({
+      Simulation sim(resolve_pipeline(e.path().string()));
+      sim.setup(nullptr);
+    });
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+}  // namespace
+}  // namespace vb
