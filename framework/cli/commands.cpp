@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   PipelineArgs run_args, check_args, graph_args;
   RunOptions run_opts;
   auto* run_cmd = app.add_subcommand("run", "run a pipeline");
-  add_pipeline_args(run_cmd, run_args);
+  run_cmd->add_option("file", run_args.file, "pipeline YAML file (with --resume: defaults to RUN_DIR/pipeline.yaml)");
+  run_cmd->add_option("--set", run_args.sets, "override a key: --set path.to.key=value (repeatable)");
+  run_cmd->add_option("--restart", run_opts.restart_file, "continue from this checkpoint, appending to its run's outputs");
+  run_cmd->add_option("--resume", run_opts.resume_dir, "continue the run in RUN_DIR from its latest checkpoint");
   run_cmd->add_option("-o,--output", run_opts.output_dir, "results directory (default: run.output_dir)");
   run_cmd->add_flag("--overwrite", run_opts.overwrite, "replace an existing results directory");
 
@@ -84,6 +87,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*run_cmd && run_args.file.empty() && run_opts.resume_dir.empty()) {
+      std::cerr << "error: vibrobed run needs a pipeline FILE (or --resume RUN_DIR)\n";
+      return 2;
+    }
     if (*run_cmd) return run_pipeline(run_args.file, run_args.sets, run_opts);
     if (*check_cmd) return check(check_args);
     if (*graph_cmd) return graph(graph_args, dot);

@@ -40,7 +40,8 @@ struct SetupContext {
   DataStore& data;
   OutputFiles* outputs = nullptr;  // null in `vibrobed check`: build everything, write nothing
   double end_time = 0.0;
-  bool restarting = false;
+  bool restarting = false;    // continuing from a checkpoint: append to existing outputs
+  double restart_time = 0.0;  // time of that checkpoint; outputs after it are discarded
 };
 
 enum class Role {

@@ -98,7 +98,10 @@ std::string short_num(double v) {
 
 std::string shape_text(const Dims& shape) {
   std::string s = "(";
-  for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (i) s += ',';
+    s += std::to_string(shape[i]);
+  }
   return s + ")";
 }
 
@@ -353,8 +356,8 @@ H5File open_input(const std::string& path, const char* label) {
 }
 
 std::vector<std::string> absolute_datasets(const H5File& f) {
-  std::vector<std::string> names = list_datasets(f.id());
-  for (std::string& n : names) n.insert(0, "/");
+  std::vector<std::string> names;
+  for (const std::string& n : list_datasets(f.id())) names.push_back(std::string(1, '/').append(n));
   return names;
 }
 
@@ -426,6 +429,7 @@ bool glob_match(std::string_view p, std::string_view t) {
 bool within_tolerance(double a, double b, Tolerance tol) {
   if (std::isnan(a) || std::isnan(b)) return false;
   if (a == b) return true;  // also equal infinities, whose difference is NaN
+  if (std::isinf(a) || std::isinf(b)) return false;  // else rtol*inf would accept anything
   return std::abs(a - b) <= std::max(tol.rtol * std::max(std::abs(a), std::abs(b)), tol.atol);
 }
 

@@ -119,7 +119,10 @@ std::string render_attribute(const std::string& h5_name, const std::string& grou
                              const GridSpec& g) {
   std::ostringstream x;
   std::string dims;
-  for (auto d : field_shape(g, components)) dims += (dims.empty() ? "" : " ") + std::to_string(d);
+  for (auto d : field_shape(g, components)) {
+    if (!dims.empty()) dims += ' ';
+    dims += std::to_string(d);
+  }
   x << "        <Attribute Name=\"" << xml_escape(name) << "\" AttributeType=\""
     << attribute_type(components) << "\" Center=\"Cell\">\n";
   if (!units.empty())

@@ -249,18 +249,16 @@ void throw_h5_error(Hid loc, const std::string& action, const std::string& objec
 
 std::string object_path(Hid loc, const std::string& name) {
   if (!name.empty() && name.front() == '/') return name;
-  std::string base;
-  if (loc >= 0) {
-    const ssize_t n = H5Iget_name(loc, nullptr, 0);
-    if (n > 0) {
-      base.resize(std::size_t(n) + 1);
-      H5Iget_name(loc, base.data(), base.size());
-      base.resize(std::size_t(n));
-    }
+  std::string path(1, '/');  // when `loc` has no name (or is -1), treat it as the root
+  const ssize_t n = loc >= 0 ? H5Iget_name(loc, nullptr, 0) : -1;
+  if (n > 0) {
+    path.resize(std::size_t(n) + 1);
+    H5Iget_name(loc, path.data(), path.size());
+    path.resize(std::size_t(n));
   }
-  if (base.empty()) base = "/";
-  if (name.empty()) return base;
-  return base == "/" ? "/" + name : base + "/" + name;
+  if (name.empty()) return path;
+  if (path.back() != '/') path.push_back('/');
+  return path.append(name);
 }
 
 std::string file_name(Hid loc) {
@@ -391,12 +389,12 @@ bool has_attribute(Hid obj, const std::string& name) {
 }
 
 void write_string_attribute(Hid obj, const std::string& name, const std::string& value) {
-  H5Type type = fixed_string_type(std::max<std::size_t>(1, value.size()));
+  // Variable-length UTF-8, as h5py writes them, so Python reads back a str rather than bytes.
+  H5Type type = variable_string_type(H5T_CSET_UTF8);
   H5Dataspace space(H5Screate(H5S_SCALAR));
   H5Attribute attr = recreate_attribute(obj, name, type.id(), space.id());
-  std::string buf = value;
-  buf.resize(std::max<std::size_t>(1, value.size()), '\0');
-  if (H5Awrite(attr.id(), type.id(), buf.data()) < 0) throw_attr_error(obj, "write", name);
+  const char* text = value.c_str();
+  if (H5Awrite(attr.id(), type.id(), &text) < 0) throw_attr_error(obj, "write", name);
 }
 
 std::string read_string_attribute(Hid obj, const std::string& name) {

@@ -2,17 +2,19 @@
 
 #include <CLI/CLI.hpp>
 #include <omp.h>
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "framework/config/pipeline_file.hpp"
+#include "framework/io/checkpoint_io.hpp"
 #include "framework/io/diff.hpp"
 #include "framework/scheduler/output_files.hpp"
 #include "framework/scheduler/simulation.hpp"
@@ -43,54 +45,125 @@ class TeeBuf : public std::streambuf {
 
 }  // namespace
 
-int run_pipeline(const std::string& file, const std::vector<std::string>& overrides, const RunOptions& opts) {
+std::vector<std::string> list_checkpoints(const std::string& results_dir) {
+  std::vector<std::string> out;
+  const fs::path dir = fs::path(results_dir) / "checkpoints";
+  if (!fs::is_directory(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());  // zero-padded tick numbers sort in time order
+  return out;
+}
+
+namespace {
+
+std::string checkpoint_name(std::int64_t tick) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "checkpoint_%015lld.h5", static_cast<long long>(tick));
+  return buf;
+}
+
+// Checkpoint period in ticks: run.checkpoint.every rounded up to whole macro steps, so every
+// checkpoint falls where all solvers are at the same time. every = 0 picks end_time / 20.
+std::int64_t checkpoint_ticks(const Simulation& sim) {
+  const auto& c = sim.run_settings()["checkpoint"];
+  double every = c.value("every", 0.0);
+  if (every < 0) return 0;
+  if (every == 0) every = sim.end_time() / 20.0;
+  const std::int64_t macro = sim.schedule().macro_ticks;
+  const auto ticks = std::int64_t(std::ceil(every / sim.schedule().base_dt - 1e-9));
+  return std::max<std::int64_t>(macro, (ticks + macro - 1) / macro * macro);
+}
+
+}  // namespace
+
+int run_pipeline(const std::string& file_arg, const std::vector<std::string>& overrides, const RunOptions& opts) {
+  // Where a restart comes from, and therefore which pipeline and results directory it uses.
+  std::string checkpoint = opts.restart_file;
+  std::string file = file_arg;
+  if (!opts.resume_dir.empty()) {
+    const auto all = list_checkpoints(opts.resume_dir);
+    if (all.empty()) throw ConfigError("--resume " + opts.resume_dir + ": no checkpoints in " + opts.resume_dir + "/checkpoints");
+    checkpoint = all.back();
+    if (file.empty()) file = (fs::path(opts.resume_dir) / "pipeline.yaml").string();
+  }
+  if (file.empty()) throw ConfigError("no pipeline file given");
+  const bool restarting = !checkpoint.empty();
+  if (restarting && !fs::exists(checkpoint)) throw ConfigError("--restart: checkpoint '" + checkpoint + "' not found");
+
   // 1. Validate and build everything once without an output directory: a pipeline that fails
   //    here leaves no trace on disk.
   {
     Simulation dry(resolve_pipeline(file, overrides));
     dry.setup(nullptr);
   }
-  ResolvedPipeline pipeline = resolve_pipeline(file, overrides);
-  Simulation sim(std::move(pipeline));
-  const fs::path dir = opts.output_dir.empty() ? fs::path(sim.run_settings()["output_dir"].get<std::string>())
-                                               : fs::path(opts.output_dir);
-  if (fs::exists(dir)) {
-    if (!opts.overwrite)
-      throw ConfigError("results directory '" + dir.string() +
-                        "' already exists; choose another with -o DIR or pass --overwrite to replace it");
-    fs::remove_all(dir);
-  }
-  fs::create_directories(dir);
+  Simulation sim(resolve_pipeline(file, overrides));
+  fs::path dir = opts.output_dir.empty() ? fs::path(sim.run_settings()["output_dir"].get<std::string>())
+                                         : fs::path(opts.output_dir);
+  if (restarting && opts.output_dir.empty()) dir = fs::path(checkpoint).parent_path().parent_path();
   const std::string yaml = to_yaml(sim.pipeline().value);
-  std::ofstream(dir / "pipeline.yaml") << "# resolved pipeline of " << file << " (extends and --set applied)\n" << yaml;
+  io::CheckpointData state;
+  if (restarting) {
+    state = io::read_checkpoint(checkpoint);
+    sim.restart_at(Simulation::checkpoint_tick(state));
+    fs::create_directories(dir);
+  } else {
+    if (fs::exists(dir)) {
+      if (!opts.overwrite)
+        throw ConfigError("results directory '" + dir.string() +
+                          "' already exists; choose another with -o DIR, pass --overwrite to replace it, or "
+                          "--resume it");
+      fs::remove_all(dir);
+    }
+    fs::create_directories(dir);
+    std::ofstream(dir / "pipeline.yaml") << "# resolved pipeline of " << file << " (extends and --set applied)\n" << yaml;
+  }
 
-  std::ofstream log(dir / "run.log");
+  std::ofstream log(dir / "run.log", restarting ? std::ios::app : std::ios::trunc);
   TeeBuf tee(std::cout.rdbuf(), log.rdbuf());
   std::ostream out(&tee);
-
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((dir / "run.log").string(), false);
-  auto console = std::make_shared<spdlog::sinks::stdout_sink_mt>();
-  auto logger = std::make_shared<spdlog::logger>("vibrobed", spdlog::sinks_init_list{console, file_sink});
-  logger->set_pattern("[%Y-%m-%d %H:%M:%S] [%l] %v");
-  logger->flush_on(spdlog::level::info);
-  auto previous = spdlog::default_logger();
+  // Component warnings (time-step checks, diagnostics) land in the same terminal and log.
+  auto logger = std::make_shared<spdlog::logger>("vibrobed", std::make_shared<spdlog::sinks::ostream_sink_mt>(out, true));
+  logger->set_pattern("[%l] %v");
+  auto previous_logger = spdlog::default_logger();
   spdlog::set_default_logger(logger);
+  struct RestoreLogger {
+    std::shared_ptr<spdlog::logger> p;
+    ~RestoreLogger() { spdlog::set_default_logger(p); }
+  } restore{previous_logger};
 
   const int threads = sim.run_settings().value("threads", 0);
   if (threads > 0) omp_set_num_threads(threads);
   out << "vibrobed " << VIBROBED_VERSION << ": " << file << " -> " << dir.string() << " (" << omp_get_max_threads()
-      << " threads)\n"
-      << sim.schedule().describe() << std::flush;
+      << " threads)\n";
+  if (restarting) out << "restarting from " << checkpoint << " at t = " << sim.time() << " s\n";
+  out << sim.schedule().describe() << std::flush;
 
   OutputFiles outputs(dir, yaml);
   sim.setup(&outputs);
+  if (restarting) sim.load_state(state);
+
+  const fs::path ckpt_dir = dir / "checkpoints";
+  fs::create_directories(ckpt_dir);
+  const int keep = sim.run_settings()["checkpoint"].value("keep", 3);
+  auto write_checkpoint = [&] {
+    io::write_checkpoint((ckpt_dir / checkpoint_name(sim.tick())).string(), sim.save_state());
+    auto all = list_checkpoints(dir.string());
+    for (std::size_t i = 0; i + std::size_t(keep) < all.size(); ++i) fs::remove(all[i]);
+  };
 
   g_signal = 0;
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
+  RunHooks hooks;
+  hooks.stop_requested = [] { return g_signal.load() != 0; };
+  hooks.checkpoint_ticks = checkpoint_ticks(sim);
+  hooks.checkpoint = write_checkpoint;
   int code = 0;
   try {
-    sim.run(&out, [] { return g_signal.load() != 0; });
+    sim.run(&out, hooks);
   } catch (const RunError& e) {
     out << "run stopped at t = " << sim.time() << " s: " << e.what() << "\n";
     code = 2;
@@ -98,13 +171,16 @@ int run_pipeline(const std::string& file, const std::vector<std::string>& overri
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   if (g_signal) {
-    out << "stopped by signal " << g_signal << " at t = " << sim.time() << " s; outputs so far are kept in "
-        << dir.string() << "\n";
+    write_checkpoint();
+    out << "stopped by signal " << g_signal << " at t = " << sim.time() << " s; outputs so far and a checkpoint are in "
+        << dir.string() << " (continue with: vibrobed run --resume " << dir.string() << ")\n";
     code = 128 + g_signal;
+  } else if (code == 0 && (list_checkpoints(dir.string()).empty() ||
+                           list_checkpoints(dir.string()).back() != (ckpt_dir / checkpoint_name(sim.tick())).string())) {
+    write_checkpoint();  // the final state, so a finished run can be extended with --resume
   }
   sim.finish();
   out << sim.timing_table() << std::flush;
-  spdlog::set_default_logger(previous);
   return code;
 }
 

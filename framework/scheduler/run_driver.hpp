@@ -11,9 +11,14 @@ class App;
 namespace vb {
 
 struct RunOptions {
-  std::string output_dir;  // empty: the pipeline's run.output_dir
+  std::string output_dir;    // empty: the pipeline's run.output_dir
   bool overwrite = false;
+  std::string restart_file;  // continue from this checkpoint, appending to its run's outputs
+  std::string resume_dir;    // continue from the latest checkpoint of this results directory
 };
+
+// Checkpoint files of a results directory, oldest first.
+std::vector<std::string> list_checkpoints(const std::string& results_dir);
 
 // Validates and builds the whole pipeline first (a run that fails validation writes nothing),
 // then creates the results directory, runs, and prints the timing table. Exit code.

@@ -107,7 +107,7 @@ Component* Simulation::find(const std::string& name) const {
 }
 
 void Simulation::setup(OutputFiles* outputs) {
-  SetupContext ctx{data_, outputs, end_time_, restarted_};
+  SetupContext ctx{data_, outputs, end_time_, restarted_, time()};
   Diagnostics diag;
   for (std::size_t i : schedule_.order) {
     try {
@@ -134,7 +134,7 @@ void Simulation::advance_component(std::size_t i, std::int64_t tick) {
   ++timing_[i].calls;
 }
 
-void Simulation::run(std::ostream* progress, const std::function<bool()>& stop_requested) {
+void Simulation::run(std::ostream* progress, const RunHooks& hooks) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const double interval = run_settings().value("progress_interval", 5.0);
@@ -170,8 +170,9 @@ void Simulation::run(std::ostream* progress, const std::function<bool()>& stop_r
     tick_ = next;
     for (std::size_t i : observer_order_)
       if (tick_ % schedule_.period_ticks[i] == 0) advance_component(i, tick_);
+    if (hooks.checkpoint_ticks > 0 && tick_ % hooks.checkpoint_ticks == 0 && hooks.checkpoint) hooks.checkpoint();
     if ((tick_ & 255) == 0 || tick_ == end_tick_) {
-      if (stop_requested && stop_requested()) break;
+      if (hooks.stop_requested && hooks.stop_requested()) break;
       if (progress && clock::now() >= next_report) {
         report(false);
         next_report = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(interval));
@@ -196,6 +197,17 @@ std::map<std::string, StateArchive> Simulation::save_state() const {
   return out;
 }
 
+std::int64_t Simulation::checkpoint_tick(const std::map<std::string, StateArchive>& state) {
+  auto it = state.find("__scheduler__");
+  if (it == state.end()) throw RunError("checkpoint has no scheduler clock");
+  return it->second.integer("tick");
+}
+
+void Simulation::restart_at(std::int64_t tick) {
+  tick_ = tick;
+  restarted_ = true;
+}
+
 void Simulation::load_state(const std::map<std::string, StateArchive>& state) {
   auto it = state.find("__scheduler__");
   if (it == state.end()) throw RunError("checkpoint has no scheduler clock");
@@ -203,6 +215,9 @@ void Simulation::load_state(const std::map<std::string, StateArchive>& state) {
     throw RunError("checkpoint was written with base step " + std::to_string(it->second.real("base_dt")) +
                    " s, this pipeline has " + std::to_string(schedule_.base_dt) + " s");
   tick_ = it->second.integer("tick");
+  if (tick_ > end_tick_)
+    throw RunError("checkpoint is at t = " + std::to_string(time()) + " s, past run.end_time = " +
+                   std::to_string(end_time_) + " s");
   for (const auto& c : components_) {
     auto cs = state.find(c->name());
     if (cs == state.end()) throw RunError("checkpoint has no state for component '" + c->name() + "'");

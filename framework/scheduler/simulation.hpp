@@ -19,6 +19,12 @@ struct ComponentTiming {
   double seconds = 0.0;
 };
 
+struct RunHooks {
+  std::function<bool()> stop_requested;  // polled every 256 ticks
+  std::int64_t checkpoint_ticks = 0;     // call `checkpoint` every this many ticks (0: never)
+  std::function<void()> checkpoint;
+};
+
 class Simulation {
  public:
   // Validates the whole pipeline against the schemas, constructs every component and builds the
@@ -28,9 +34,9 @@ class Simulation {
 
   // Calls every component's set-up in execution order. `outputs` is null for `vibrobed check`.
   void setup(OutputFiles* outputs);
-  // Steps until run.end_time (or `stop_requested` turns true, checked every tick). Progress
-  // lines go to `progress` every run.progress_interval wall seconds.
-  void run(std::ostream* progress = nullptr, const std::function<bool()>& stop_requested = {});
+  // Steps until run.end_time (or until hooks.stop_requested() turns true). Progress lines go to
+  // `progress` every run.progress_interval wall seconds.
+  void run(std::ostream* progress = nullptr, const RunHooks& hooks = {});
   void finish();
 
   const Schedule& schedule() const { return schedule_; }
@@ -46,7 +52,11 @@ class Simulation {
 
   // Complete state (scheduler clock and every component) for checkpoint/restart.
   std::map<std::string, StateArchive> save_state() const;
+  // Restores a checkpoint. Call before setup() with the state's tick via restart_at(), then
+  // load_state() after setup().
+  void restart_at(std::int64_t tick);
   void load_state(const std::map<std::string, StateArchive>& state);
+  static std::int64_t checkpoint_tick(const std::map<std::string, StateArchive>& state);
 
   // LAMMPS-style breakdown of where the wall time went.
   std::string timing_table() const;

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Exact restart at the framework level: a run of T continued from its checkpoint at T/2 gives
+# probe outputs identical (bitwise) to the uninterrupted run.
+set -u
+vb="$1"; src="$2"; data="$src/tests/cli/data"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+run() { "$@" >"$work/out.txt" 2>&1 || { cat "$work/out.txt"; fail "'$*' exited $?"; }; }
+
+run "$vb" run "$data/tiny_probe.yaml" -o "$work/full" --set run.end_time=0.04
+run "$vb" run "$data/tiny_probe.yaml" -o "$work/split" --set run.end_time=0.02
+ls "$work/split/checkpoints/"*.h5 >/dev/null 2>&1 || fail "no checkpoint written"
+run "$vb" run --resume "$work/split" --set run.end_time=0.04
+grep -q "restarting from" "$work/out.txt" || fail "no restart line"
+run "$vb" diff "$work/full/probes.h5" "$work/split/probes.h5" --rtol 0 --atol 0
+"$vb" run "$data/tiny_probe.yaml" --restart "$work/nothere.h5" >"$work/out.txt" 2>&1 && fail "missing checkpoint accepted"
+grep -q "checkpoint '.*nothere.h5' not found" "$work/out.txt" || fail "missing checkpoint message: $(cat "$work/out.txt")"
+echo "cli restart: all checks passed"
