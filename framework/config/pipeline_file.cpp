@@ -22,6 +22,8 @@ ResolvedPipeline resolve_loaded(LoadedYaml loaded, const std::string& file, std:
                                 std::vector<std::string>& files) {
   ResolvedPipeline out;
   out.main_file = file;
+  // Errors about the document as a whole (a missing top-level key) point at its start.
+  if (loaded.marks.entries().count("") == 0) loaded.marks.set("", SourceLocation{file, 1, 1});
   if (loaded.value.is_null()) loaded.value = nlohmann::json::object();
   if (!loaded.value.is_object())
     throw ConfigError(loaded.marks.find("").str() + ": a pipeline must be a mapping of keys, found " +

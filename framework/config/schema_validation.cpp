@@ -5,6 +5,7 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -132,7 +133,21 @@ bool is_wrapper_error(const std::string& d) {
   return d.rfind("Failed to validate against schema associated with property", 0) == 0 ||
          d.rfind("Failed to validate item #", 0) == 0 ||
          d.rfind("Failed to validate against child schema", 0) == 0 ||
-         d.rfind("Failed to validate value against", 0) == 0;
+         d.rfind("Failed to validate value against", 0) == 0 ||
+         d.rfind("Failed to validate against additional properties schema", 0) == 0 ||
+         d.rfind("Failed to validate against schema associated with pattern", 0) == 0;
+}
+
+// JSON Schema has no notion of NaN or infinity; YAML has (.nan, .inf). No pipeline value may be
+// either: a NaN time step or an infinite end time can only be a mistake.
+void check_finite(const nlohmann::json& value, const std::string& path, const SourceMap& marks, Diagnostics& out) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) {
+    out.error(marks, path, "expected a finite number, found " + std::string(std::isnan(value.get<double>()) ? ".nan" : ".inf"));
+  } else if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it) check_finite(it.value(), SourceMap::join(path, it.key()), marks, out);
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) check_finite(value[i], SourceMap::index(path, i), marks, out);
+  }
 }
 
 void check_unknown_keys(const nlohmann::json& value, const nlohmann::json& schema, const std::string& path,
@@ -244,6 +259,7 @@ std::string describe_schema(const nlohmann::json& s) {
 void validate_against_schema(const nlohmann::json& value, const nlohmann::json& schema, const std::string& base_path,
                              const SourceMap& marks, Diagnostics& out) {
   check_unknown_keys(value, schema, base_path, marks, out);
+  check_finite(value, base_path, marks, out);
 
   valijson::Validator validator;
   valijson::ValidationResults results;

@@ -81,11 +81,20 @@ Simulation::Simulation(ResolvedPipeline pipeline) : pipeline_(std::move(pipeline
   schedule_ = build_schedule(std::move(inputs), pipeline_.marks, diag);
   end_time_ = pipeline_.value["run"]["end_time"].get<double>();
   if (schedule_.base_dt > 0.0) {
-    end_tick_ = std::llround(end_time_ / schedule_.base_dt);
-    if (std::abs(double(end_tick_) * schedule_.base_dt - end_time_) > 1e-9 * end_time_)
-      diag.error(pipeline_.marks, "run.end_time",
-                 "end time " + std::to_string(end_time_) + " s is not a whole number of base steps of " +
-                     std::to_string(schedule_.base_dt) + " s");
+    const double steps = end_time_ / schedule_.base_dt;
+    char msg[256];
+    if (!(steps < 9.0e15)) {
+      std::snprintf(msg, sizeof msg, "end time %g s needs %g base steps of %g s; more than this build can count",
+                    end_time_, steps, schedule_.base_dt);
+      diag.error(pipeline_.marks, "run.end_time", msg);
+    } else {
+      end_tick_ = std::llround(steps);
+      if (std::abs(double(end_tick_) * schedule_.base_dt - end_time_) > 1e-9 * end_time_) {
+        std::snprintf(msg, sizeof msg, "end time %g s is not a whole number of base steps of %g s (%.6g steps)",
+                      end_time_, schedule_.base_dt, steps);
+        diag.error(pipeline_.marks, "run.end_time", msg);
+      }
+    }
   } else if (diag.empty()) {
     diag.error(pipeline_.marks, "components", "no component steps in time: add a solver or a probe");
   }

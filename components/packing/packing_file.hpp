@@ -1,0 +1,29 @@
+#pragma once
+// Initial particle packings from files: how packings from other codes come in (MFiX writes
+// particle_input.dat; our own pours write the same columns). Formats:
+//  - CSV with a header naming the columns x, y, z, d (metres) and an optional kind
+//    (0 = free, 1 = prescribed); other columns are ignored. Blank lines and lines starting with
+//    '#' are skipped.
+//  - HDF5 with 1-D datasets /x, /y, /z, /d and optionally /kind.
+// Every problem (missing column, unreadable number, NaN, non-positive diameter) is reported as
+// file:line: column: message, all of them in one pass.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vb {
+
+struct Packing {
+  std::vector<Eigen::Vector3d> position;  // m
+  std::vector<double> diameter;           // m
+  std::vector<std::uint8_t> kind;         // ParticleKind
+  std::size_t size() const { return diameter.size(); }
+};
+
+Packing read_packing(const std::string& path);
+Packing parse_packing_csv(const std::string& text, const std::string& name);
+void write_packing_csv(const std::string& path, const Packing& p);
+void write_packing_h5(const std::string& path, const Packing& p);
+
+}  // namespace vb

@@ -1,0 +1,77 @@
+// Particle files: CSV and HDF5 packings, with every bad row reported by file:line and column.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "components/packing/packing_file.hpp"
+#include "framework/core/errors.hpp"
+
+namespace vb {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(PackingFile, CsvWithHeaderAnyColumnOrderAndKind) {
+  auto p = parse_packing_csv("# comment\nd,z,y,x,kind\n5e-4,1,2,3,0\n\n4e-4,4,5,6,1\n", "t.csv");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p.position[0], Eigen::Vector3d(3, 2, 1));
+  EXPECT_EQ(p.diameter[1], 4e-4);
+  EXPECT_EQ(p.kind[1], 1);
+}
+
+TEST(PackingFile, EveryBadRowNamedWithLineAndColumn) {
+  const auto msg = error_of([] { parse_packing_csv("x,y,z,d\n1,2,3,-1\n1,abc,3,0.1\n1,2,3\n1,2,nan,1e-3\n", "bad.csv"); });
+  EXPECT_NE(msg.find("4 problems in particle file bad.csv"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.csv:2: d: diameter must be positive"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.csv:3: y: expected a number, found 'abc'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.csv:4: d: expected a number, found '<missing>'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("bad.csv:5: position is not finite"), std::string::npos) << msg;
+}
+
+TEST(PackingFile, MissingHeaderColumnAndMissingFile) {
+  EXPECT_NE(error_of([] { parse_packing_csv("x,y,d\n1,2,3\n", "h.csv"); }).find("h.csv:1: header has no column 'z'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { read_packing("/nonexistent/p.csv"); }).find("particle file not found"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_packing_csv("", "e.csv"); }).find("no header line"), std::string::npos);
+}
+
+TEST(PackingFile, CsvAndHdf5RoundTripBitwise) {
+  Packing p;
+  for (int i = 0; i < 50; ++i) {
+    p.position.emplace_back(0.1 * i / 3.0, 1e-3 / (i + 1), 2.0 / 7.0 * i);
+    p.diameter.push_back(4e-4 + 1e-6 * i / 3.0);
+    p.kind.push_back(std::uint8_t(i % 2));
+  }
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto csv = (dir / "vb_packing_rt.csv").string(), h5 = (dir / "vb_packing_rt.h5").string();
+  write_packing_csv(csv, p);
+  write_packing_h5(h5, p);
+  for (const auto& path : {csv, h5}) {
+    const auto q = read_packing(path);
+    ASSERT_EQ(q.size(), p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      EXPECT_EQ(q.position[i], p.position[i]);
+      EXPECT_EQ(q.diameter[i], p.diameter[i]);
+      EXPECT_EQ(q.kind[i], p.kind[i]);
+    }
+  }
+  std::filesystem::remove(csv);
+  std::filesystem::remove(h5);
+}
+
+TEST(PackingFile, ReadsThePeerScene) {
+  const auto p = read_packing(std::string(VIBROBED_SOURCE_DIR) + "/../shared/peer-scene/packing.csv");
+  EXPECT_EQ(p.size(), 21193u);
+  EXPECT_EQ(p.diameter[0], 5e-4);
+}
+
+}  // namespace
+}  // namespace vb
