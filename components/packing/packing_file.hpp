@@ -7,19 +7,11 @@
 //  - HDF5 with 1-D datasets /x, /y, /z, /d and optionally /kind.
 // Every problem (missing column, unreadable number, NaN, non-positive diameter) is reported as
 // file:line: column: message, all of them in one pass.
-#include <Eigen/Core>
-#include <cstdint>
 #include <string>
-#include <vector>
+
+#include "framework/data/packing.hpp"
 
 namespace vb {
-
-struct Packing {
-  std::vector<Eigen::Vector3d> position;  // m
-  std::vector<double> diameter;           // m
-  std::vector<std::uint8_t> kind;         // ParticleKind
-  std::size_t size() const { return diameter.size(); }
-};
 
 Packing read_packing(const std::string& path);
 Packing parse_packing_csv(const std::string& text, const std::string& name);

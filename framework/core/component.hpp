@@ -34,6 +34,7 @@ struct StepInfo {
   double t_end = 0.0;
   double dt = 0.0;
   std::int64_t step = 0;  // this component's own step counter, 1 for its first step
+  std::int64_t tick = 0;  // scheduler tick at t_end (t_end = tick * base step)
 };
 
 struct SetupContext {
@@ -42,6 +43,9 @@ struct SetupContext {
   double end_time = 0.0;
   bool restarting = false;    // continuing from a checkpoint: append to existing outputs
   double restart_time = 0.0;  // time of that checkpoint; outputs after it are discarded
+  // Ticks between the moments some reader needs `data` (gcd of its readers' periods; 0 if
+  // nothing reads it), so a writer publishes only when it will be read.
+  std::function<std::int64_t(const std::string& data)> read_interval_ticks;
 };
 
 enum class Role {

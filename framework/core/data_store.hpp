@@ -13,6 +13,7 @@
 #include "framework/core/errors.hpp"
 #include "framework/data/grid_field.hpp"
 #include "framework/data/particle_set.hpp"
+#include "framework/data/scene.hpp"
 #include "framework/motion/motion_law.hpp"
 #include "framework/motion/vector_law.hpp"
 
@@ -25,6 +26,8 @@ template <> struct DataTypeName<Eigen::Vector3d> { static constexpr const char* 
 template <> struct DataTypeName<MotionLawPtr> { static constexpr const char* value = "motion_law"; };
 template <> struct DataTypeName<VectorLawPtr> { static constexpr const char* value = "vector_law"; };
 template <> struct DataTypeName<ParticleSet> { static constexpr const char* value = "particles"; };
+template <> struct DataTypeName<WallSet> { static constexpr const char* value = "walls"; };
+template <> struct DataTypeName<ParticleGroup> { static constexpr const char* value = "particle_group"; };
 template <> struct DataTypeName<GridField> { static constexpr const char* value = "grid_field"; };
 
 class DataStore {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <numeric>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -116,7 +117,16 @@ Component* Simulation::find(const std::string& name) const {
 }
 
 void Simulation::setup(OutputFiles* outputs) {
-  SetupContext ctx{data_, outputs, end_time_, restarted_, time()};
+  SetupContext ctx{data_, outputs, end_time_, restarted_, time(), {}};
+  ctx.read_interval_ticks = [this](const std::string& data) {
+    std::int64_t g = 0;
+    for (std::size_t i = 0; i < schedule_.components.size(); ++i) {
+      const auto* c = schedule_.components[i].component;
+      for (const auto& r : c->reads())
+        if (r.name == data) g = std::gcd(g, schedule_.period_ticks[i] > 0 ? schedule_.period_ticks[i] : 1);
+    }
+    return g;
+  };
   Diagnostics diag;
   for (std::size_t i : schedule_.order) {
     try {
@@ -137,6 +147,7 @@ void Simulation::advance_component(std::size_t i, std::int64_t tick) {
   step.t_begin = double(tick - k) * schedule_.base_dt;
   step.dt = double(k) * schedule_.base_dt;
   step.step = tick / k;
+  step.tick = tick;
   const auto t0 = std::chrono::steady_clock::now();
   schedule_.components[i].component->advance(step);
   timing_[i].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,0 +1,205 @@
+// particles/dem: the Hertz-Mindlin DEM (components/particles) wired into a pipeline. It gathers
+// the particle groups and wall sets that other components describe, reads gravity as a law of
+// time (so the moving frame's oscillating gravity is evaluated at every DEM step's own time),
+// and publishes the particles only at the ticks where some reader needs them.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "components/particles/dem_solver.hpp"
+#include "framework/config/diagnostics.hpp"
+#include "framework/core/component.hpp"
+
+namespace vb {
+namespace {
+
+class DemComponent final : public Component {
+ public:
+  DemComponent(const std::string& name, const ConfigView& cfg)
+      : name_(name), dt_(cfg.number("dt")), gravity_(cfg.string("gravity")), groups_(cfg.strings("groups")),
+        wall_sets_(cfg.strings("walls")), output_(cfg.string("writes")), where_(cfg.location().str() + ": " + cfg.path()) {
+    const auto mats = cfg.child("materials");
+    for (const auto& m : mats.keys()) {
+      const auto c = mats.child(m);
+      dem::Material mat;
+      mat.density = c.number("density");
+      mat.young = c.number("youngs_modulus");
+      mat.poisson = c.number("poisson_ratio");
+      mat.restitution_normal = c.number("restitution_normal");
+      mat.restitution_tangential = c.number("restitution_tangential");
+      mat.friction = c.number("friction");
+      mat.rolling_friction = c.number("rolling_friction");
+      material_names_.push_back(m);
+      materials_.push_back(mat);
+    }
+    settings_.dt = dt_;
+    const auto dom = cfg.child("domain");
+    const auto lo = dom.numbers("lo"), hi = dom.numbers("hi");
+    settings_.domain_lo = {lo[0], lo[1], lo[2]};
+    settings_.domain_hi = {hi[0], hi[1], hi[2]};
+    if (!(settings_.domain_hi.array() > settings_.domain_lo.array()).all()) dom.fail("hi", "every component must exceed 'lo'");
+    settings_.skin = cfg.has("skin") ? cfg.number("skin") : -1.0;
+    settings_.sort_interval = int(cfg.integer("sort_interval"));
+    settings_.allow_large_dt = cfg.boolean("allow_large_dt");
+    settings_.characteristic_speed = cfg.number("impact_speed");
+    if (cfg.has("separating_wall")) separating_wall_ = cfg.string("separating_wall");
+  }
+
+  double period() const override { return dt_; }
+  std::vector<DataPort> reads() const override {
+    std::vector<DataPort> out{port<VectorLawPtr>(gravity_)};
+    for (const auto& g : groups_) out.push_back(port<ParticleGroup>(g));
+    for (const auto& w : wall_sets_) out.push_back(port<WallSet>(w));
+    return out;
+  }
+  std::vector<DataPort> writes() const override {
+    return {port<ParticleSet>(output_), port<double>(output_ + ".kinetic_energy"),
+            port<double>(output_ + ".bed_height"), port<double>(output_ + ".outside")};
+  }
+
+  void setup(SetupContext& ctx) override {
+    dem::MaterialTable table;
+    for (const auto& m : materials_) table.add(m);
+    table.finalise();
+
+    data_ = &ctx.data;
+    particles_ = &ctx.data.get<ParticleSet>(output_);
+    ParticleSet& p = *particles_;
+    p = ParticleSet{};
+    MotionLawPtr prescribed_law;
+    Eigen::Vector3d prescribed_axis = Eigen::Vector3d::UnitZ();
+    std::uint64_t next_id = 0;
+    for (const auto& gname : groups_) {
+      const ParticleGroup& g = ctx.data.get<ParticleGroup>(gname);
+      const std::uint16_t mat = material_index(g.material, "particle group '" + gname + "'");
+      if (g.prescribed) {
+        if (prescribed_law && g.motion != prescribed_law)
+          throw ConfigError(where_ + ": groups: prescribed groups follow different motion laws; one DEM supports one");
+        prescribed_law = g.motion;
+        prescribed_axis = g.motion_axis;
+      }
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double r = 0.5 * g.diameter[i];
+        p.position.push_back(g.position[i]);
+        p.velocity.push_back(Eigen::Vector3d::Zero());
+        p.angular_velocity.push_back(Eigen::Vector3d::Zero());
+        p.force.push_back(Eigen::Vector3d::Zero());
+        p.torque.push_back(Eigen::Vector3d::Zero());
+        p.radius.push_back(r);
+        p.mass.push_back(materials_[mat].density * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+        p.kind.push_back(std::uint8_t(g.prescribed ? ParticleKind::prescribed : ParticleKind::free));
+        p.material.push_back(mat);
+        p.id.push_back(next_id++);
+      }
+    }
+    p.n_owned = p.position.size();
+    if (p.n_owned == 0) throw ConfigError(where_ + ": groups: the particle groups hold no particles");
+
+    // Only a DEM that a separating wall cuts off from its prescribed particles may drop them from
+    // the contact search (CASE.md: the plate above the distributor).
+    int separating = -1;
+    int index = 0;
+    for (const auto& wname : wall_sets_) {
+      for (const WallSpec& w : ctx.data.get<WallSet>(wname).walls) {
+        dem::Wall wall(w.point, w.normal, material_index(w.material, "wall '" + w.name + "'"), wname + "." + w.name);
+        if (w.motion) wall.moving(w.motion, w.motion_axis);
+        walls_.push_back(wall);
+        if (!separating_wall_.empty() && (wname == separating_wall_ || wname + "." + w.name == separating_wall_))
+          separating = index;
+        ++index;
+      }
+    }
+    if (!separating_wall_.empty() && separating < 0)
+      throw ConfigError(where_ + ": separating_wall: no wall named '" + separating_wall_ + "' among " + [&] {
+        std::string s;
+        for (const auto& w : walls_) s += (s.empty() ? "" : ", ") + w.name();
+        return s;
+      }());
+    settings_.exclude_prescribed_from_search = separating >= 0;
+    settings_.separating_wall = separating;
+
+    solver_ = std::make_unique<dem::DemSolver>(settings_, table);
+    for (const auto& w : walls_) solver_->add_wall(w);
+    const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
+    solver_->set_gravity([gravity](double t) { return gravity->at(t); });
+    if (prescribed_law) solver_->set_prescribed_motion({prescribed_law, prescribed_axis});
+    try {
+      solver_->initialise(p, ctx.restarting ? ctx.restart_time : 0.0);
+    } catch (const RunError& e) {
+      throw ConfigError(where_ + ": " + e.what());
+    }
+    spdlog::info("{}: {} particles ({} prescribed), {} walls; {}", name_, p.n_owned,
+                 std::count(p.kind.begin(), p.kind.end(), std::uint8_t(ParticleKind::prescribed)), walls_.size(),
+                 solver_->time_step_report().message);
+    publish_ticks_ = 0;
+    for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
+    publish();
+  }
+
+  void advance(const StepInfo& step) override {
+    solver_->step();
+    if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
+  }
+  void finish() override { publish(); }
+
+  void save_state(StateArchive& a) const override { solver_->save_state(a); }
+  void load_state(const StateArchive& a) override {
+    solver_->load_state(a);
+    publish();
+  }
+  std::string performance_note(double seconds) const override {
+    if (!solver_ || seconds <= 0) return {};
+    const auto& t = solver_->timings();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.3g particle-steps/s; contacts %.0f%%, neighbours %.0f%%, integrate %.0f%%, walls %.0f%%",
+                  double(particles_->n_owned) * double(solver_->steps_done()) / seconds,
+                  100 * t.contacts / seconds, 100 * t.neighbour / seconds, 100 * t.integrate / seconds,
+                  100 * t.walls / seconds);
+    return buf;
+  }
+
+ private:
+  std::uint16_t material_index(const std::string& name, const std::string& user) const {
+    for (std::size_t i = 0; i < material_names_.size(); ++i)
+      if (material_names_[i] == name) return std::uint16_t(i);
+    throw ConfigError(where_ + ".materials: " + user + " uses material '" + name + "', which is not defined; " +
+                      did_you_mean(name, material_names_));
+  }
+
+  void publish() {
+    solver_->copy_to(*particles_);
+    const ParticleSet& p = *particles_;
+    double ke = 0.0, top = -1e300;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      if (p.kind[i] != std::uint8_t(ParticleKind::free)) continue;
+      ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+      top = std::max(top, p.position[i].z() + p.radius[i]);
+    }
+    *kinetic_energy_ptr() = ke;
+    *bed_height_ptr() = top;
+    *outside_ptr() = double(solver_->count_outside_domain());
+  }
+  double* kinetic_energy_ptr() { return &data_->get<double>(output_ + ".kinetic_energy"); }
+  double* bed_height_ptr() { return &data_->get<double>(output_ + ".bed_height"); }
+  double* outside_ptr() { return &data_->get<double>(output_ + ".outside"); }
+
+  std::string name_;
+  double dt_;
+  std::string gravity_;
+  std::vector<std::string> groups_, wall_sets_;
+  std::string output_, where_, separating_wall_;
+  std::vector<std::string> material_names_;
+  std::vector<dem::Material> materials_;
+  dem::DemSettings settings_;
+  std::vector<dem::Wall> walls_;
+  std::unique_ptr<dem::DemSolver> solver_;
+  ParticleSet* particles_ = nullptr;
+  DataStore* data_ = nullptr;
+  std::int64_t publish_ticks_ = 0;
+};
+
+}  // namespace
+VIBROBED_REGISTER_COMPONENT(DemComponent, "particles/dem", "Hertz-Mindlin DEM of spheres, walls and prescribed particles");
+}  // namespace vb
