@@ -2,7 +2,7 @@
 
 #include <omp.h>
 
-#include <Eigen/Geometry>
+#include <algorithm>
 
 #include "components/particles/kernels/rolling_friction.hpp"
 
@@ -10,65 +10,67 @@ namespace vb::dem {
 
 namespace {
 
+VB_DEM_INLINE void add(ForceTorque& o, Vec3 f, Vec3 t) {
+  o.fx += f.x, o.fy += f.y, o.fz += f.z;
+  o.tx += t.x, o.ty += t.y, o.tz += t.z;
+}
+
 template <bool Rolling>
 std::size_t pair_block(ParticleStore& s, NeighbourList& nl, const ContactContext& c, int t,
-                       std::vector<ForceTorque>& spill) {
+                       ForceTorque* spill) {
   const std::uint32_t lo = nl.row_block[t], hi = nl.row_block[t + 1];
   const std::uint32_t n_free = std::uint32_t(s.n_free);
-  const PosRad* pos = s.pos.data();
-  const VelSpin* vel = s.vel.data();
-  ForceTorque* ft = s.ft.data();
-  const std::uint32_t* nbr = nl.nbr.data();
-  Eigen::Vector3d* hist = nl.history.data();
-  const std::uint32_t* row = nl.row_start.data();
+  const PosRad* __restrict pos = s.pos.data();
+  const VelSpin* __restrict vel = s.vel.data();
+  ForceTorque* __restrict ft = s.ft.data();
+  const std::uint32_t* __restrict nbr = nl.nbr.data();
+  Vec3* __restrict hist = nl.history.data();
+  const std::uint32_t* __restrict row = nl.row_start.data();
   const double dt = c.dt;
   std::size_t contacts = 0;
 
   for (std::uint32_t i = lo; i < hi; ++i) {
     const PosRad pi = pos[i];
-    const VelSpin& vi = vel[i];
-    const Eigen::Vector3d xi(pi.x, pi.y, pi.z), v_i(vi.vx, vi.vy, vi.vz), w_i(vi.wx, vi.wy, vi.wz);
+    const VelSpin vi = vel[i];
+    const Vec3 v_i{vi.vx, vi.vy, vi.vz}, w_i{vi.wx, vi.wy, vi.wz};
     const PairCoefficients* crow = c.table + std::size_t(vi.material) * c.n_materials;
-    Eigen::Vector3d f_i = Eigen::Vector3d::Zero(), t_i = Eigen::Vector3d::Zero();
-    for (std::uint32_t k = row[i]; k < row[i + 1]; ++k) {
+    Vec3 f_i{}, t_i{};
+    const std::uint32_t end = row[i + 1];
+    for (std::uint32_t k = row[i]; k < end; ++k) {
       const std::uint32_t j = nbr[k];
       const PosRad pj = pos[j];
-      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+      const Vec3 d{pi.x - pj.x, pi.y - pj.y, pi.z - pj.z};
       const double rsum = pi.r + pj.r;
-      const double r2 = dx * dx + dy * dy + dz * dz;
+      const double r2 = norm2(d);
       if (r2 >= rsum * rsum) {
-        if (hist[k].x() != 0.0 || hist[k].y() != 0.0 || hist[k].z() != 0.0) hist[k].setZero();
+        if (!is_zero(hist[k])) hist[k] = Vec3{};
         continue;
       }
       ++contacts;
       const VelSpin& vj = vel[j];
       const double r = std::sqrt(r2);
-      const Eigen::Vector3d n = Eigen::Vector3d(dx, dy, dz) / r;
-      const double r_eff = pi.r * pj.r / rsum;
-      const double m_eff = vi.mass * vj.mass / (vi.mass + vj.mass);
-      const Eigen::Vector3d w_j(vj.wx, vj.wy, vj.wz);
-      const Eigen::Vector3d v_rel =
-          v_i - Eigen::Vector3d(vj.vx, vj.vy, vj.vz) - (pi.r * w_i + pj.r * w_j).cross(n);
+      const double msum = vi.mass + vj.mass;
+      // One division for 1/r, R* = R_i R_j / (R_i + R_j) and m* = m_i m_j / (m_i + m_j).
+      const double inv = 1.0 / (r * rsum * msum);
+      const Vec3 n = (rsum * msum * inv) * d;
+      const double r_eff = pi.r * pj.r * (r * msum * inv);
+      const double m_eff = vi.mass * vj.mass * (r * rsum * inv);
+      const Vec3 w_j{vj.wx, vj.wy, vj.wz};
+      const Vec3 v_rel = v_i - Vec3{vj.vx, vj.vy, vj.vz} - cross(pi.r * w_i + pj.r * w_j, n);
       const PairCoefficients& cc = crow[vj.material];
-      const ContactForce f = hertz_mindlin(n, pi.r + pj.r - r, r_eff, m_eff, v_rel, hist[k], cc, dt);
-      const Eigen::Vector3d nxf = n.cross(f.tangential);
-      Eigen::Vector3d tq_i = -pi.r * nxf, tq_j = -pj.r * nxf;
+      const ContactForce f = hertz_mindlin(n, rsum - r, r_eff, m_eff, v_rel, hist[k], cc, dt);
+      const Vec3 nxf = cross(n, f.tangential);
+      Vec3 tq_i = -pi.r * nxf, tq_j = -pj.r * nxf;
       if constexpr (Rolling) {
-        const Eigen::Vector3d m = rolling_resistance_torque(w_i - w_j, r_eff, f.normal, cc.rolling_friction);
+        const Vec3 m = rolling_resistance_torque(w_i - w_j, r_eff, f.normal, cc.rolling_friction);
         tq_i += m;
         tq_j -= m;
       }
       f_i += f.force;
       t_i += tq_i;
-      if (j < n_free) {
-        ForceTorque& o = j < hi ? ft[j] : spill[j - hi];
-        o.fx -= f.force.x(), o.fy -= f.force.y(), o.fz -= f.force.z();
-        o.tx += tq_j.x(), o.ty += tq_j.y(), o.tz += tq_j.z();
-      }
+      if (j < n_free) add(j < hi ? ft[j] : spill[j - hi], -f.force, tq_j);
     }
-    ForceTorque& o = ft[i];
-    o.fx += f_i.x(), o.fy += f_i.y(), o.fz += f_i.z();
-    o.tx += t_i.x(), o.ty += t_i.y(), o.tz += t_i.z();
+    add(ft[i], f_i, t_i);
   }
   return contacts;
 }
@@ -79,13 +81,17 @@ std::size_t add_pair_forces(ParticleStore& s, NeighbourList& nl, const ContactCo
                             std::vector<std::vector<ForceTorque>>& spill) {
   const int nt = nl.threads;
   spill.resize(nt);
+  auto block = [&](int t) {
+    auto& buf = spill[t];
+    buf.assign(nl.spill_extent[t], ForceTorque{0, 0, 0, 0, 0, 0});
+    return c.rolling ? pair_block<true>(s, nl, c, t, buf.data()) : pair_block<false>(s, nl, c, t, buf.data());
+  };
+  if (nt == 1) return block(0);  // no OpenMP region: a team costs microseconds per call
   std::size_t contacts = 0;
 #pragma omp parallel num_threads(nt) reduction(+ : contacts)
   {
     const int t = omp_get_thread_num();
-    auto& buf = spill[t];
-    buf.assign(nl.spill_extent[t], ForceTorque{0, 0, 0, 0, 0, 0});
-    contacts = c.rolling ? pair_block<true>(s, nl, c, t, buf) : pair_block<false>(s, nl, c, t, buf);
+    contacts = block(t);
 #pragma omp barrier
     // Add the spills in thread order; each thread adds those landing in its own block.
     const std::uint32_t lo = nl.row_block[t], hi = nl.row_block[t + 1];
@@ -94,47 +100,51 @@ std::size_t add_pair_forces(ParticleStore& s, NeighbourList& nl, const ContactCo
       const std::uint32_t end = base + nl.spill_extent[u];
       for (std::uint32_t k = std::max(lo, base); k < std::min(hi, end); ++k) {
         const ForceTorque& a = spill[u][k - base];
-        ForceTorque& o = s.ft[k];
-        o.fx += a.fx, o.fy += a.fy, o.fz += a.fz, o.tx += a.tx, o.ty += a.ty, o.tz += a.tz;
+        add(s.ft[k], {a.fx, a.fy, a.fz}, {a.tx, a.ty, a.tz});
       }
     }
   }
   return contacts;
 }
 
+namespace {
+std::size_t wall_block(ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
+                       const std::vector<WallState>& states, const ContactContext& c, int t) {
+  std::size_t contacts = 0;
+  for (std::uint32_t k = nl.wall_block[t]; k < nl.wall_block[t + 1]; ++k) {
+    const std::uint32_t i = nl.wall_particle[k];
+    const std::uint16_t w = nl.wall_index[k];
+    const WallState& ws = states[w];
+    const PosRad p = s.pos[i];
+    const Vec3 x{p.x, p.y, p.z};
+    const Vec3 n = ws.normal;
+    const double d = dot(x - Vec3(ws.point), n);
+    if (d >= p.r || d <= -p.r || (walls[w].is_bounded() && !walls[w].covers({p.x, p.y, p.z}, ws))) {
+      if (!is_zero(nl.wall_history[k])) nl.wall_history[k] = Vec3{};
+      continue;
+    }
+    ++contacts;
+    const VelSpin& v = s.vel[i];
+    const Vec3 w_i{v.wx, v.wy, v.wz};
+    // The wall's own surface velocity enters the relative velocity (CASE.md, "plate velocity").
+    const Vec3 v_rel = Vec3{v.vx, v.vy, v.vz} - Vec3(ws.velocity) - p.r * cross(w_i, n);
+    const PairCoefficients& cc = c.table[std::size_t(v.material) * c.n_materials + walls[w].material()];
+    const ContactForce f = hertz_mindlin(n, p.r - d, p.r, v.mass, v_rel, nl.wall_history[k], cc, c.dt);
+    Vec3 tq = -p.r * cross(n, f.tangential);
+    if (c.rolling) tq += rolling_resistance_torque(w_i, p.r, f.normal, cc.rolling_friction);
+    add(s.ft[i], f.force, tq);
+  }
+  return contacts;
+}
+}  // namespace
+
 std::size_t add_wall_forces(ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
                             const std::vector<WallState>& states, const ContactContext& c) {
   const int nt = nl.threads;
+  if (nt == 1) return wall_block(s, nl, walls, states, c, 0);
   std::size_t contacts = 0;
 #pragma omp parallel num_threads(nt) reduction(+ : contacts)
-  {
-    const int t = omp_get_thread_num();
-    for (std::uint32_t k = nl.wall_block[t]; k < nl.wall_block[t + 1]; ++k) {
-      const std::uint32_t i = nl.wall_particle[k];
-      const std::uint16_t w = nl.wall_index[k];
-      const WallState& ws = states[w];
-      const PosRad p = s.pos[i];
-      const Eigen::Vector3d x(p.x, p.y, p.z);
-      const double d = walls[w].distance(x, ws);
-      if (d >= p.r || d <= -p.r || !walls[w].covers(x, ws)) {
-        nl.wall_history[k].setZero();
-        continue;
-      }
-      ++contacts;
-      const VelSpin& v = s.vel[i];
-      const Eigen::Vector3d& n = ws.normal;
-      const Eigen::Vector3d w_i(v.wx, v.wy, v.wz);
-      // The wall's own surface velocity enters the relative velocity (CASE.md, "plate velocity").
-      const Eigen::Vector3d v_rel = Eigen::Vector3d(v.vx, v.vy, v.vz) - ws.velocity - p.r * w_i.cross(n);
-      const PairCoefficients& cc = c.table[std::size_t(v.material) * c.n_materials + walls[w].material()];
-      const ContactForce f = hertz_mindlin(n, p.r - d, p.r, v.mass, v_rel, nl.wall_history[k], cc, c.dt);
-      Eigen::Vector3d tq = -p.r * n.cross(f.tangential);
-      if (c.rolling) tq += rolling_resistance_torque(w_i, p.r, f.normal, cc.rolling_friction);
-      ForceTorque& o = s.ft[i];
-      o.fx += f.force.x(), o.fy += f.force.y(), o.fz += f.force.z();
-      o.tx += tq.x(), o.ty += tq.y(), o.tz += tq.z();
-    }
-  }
+  contacts = wall_block(s, nl, walls, states, c, omp_get_thread_num());
   return contacts;
 }
 

@@ -1,6 +1,8 @@
 #include "components/particles/damping_calibration.hpp"
 
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 namespace vb::dem {
@@ -37,10 +39,8 @@ HertzImpact hertz_impact_for_beta(double beta, double h) {
   throw std::runtime_error("hertz_impact_for_beta: the impact did not end");
 }
 
-double calibrated_damping_ratio(double restitution) {
-  if (!(restitution > 0.0) || restitution > 1.0)
-    throw std::invalid_argument("calibrated_damping_ratio: restitution must lie in (0, 1]");
-  if (restitution == 1.0) return 0.0;
+namespace {
+double solve_damping_ratio(double restitution) {
   // e(beta) falls monotonically as |beta| grows; bracket, then bisect.
   double lo = 0.0, hi = 1.0;
   while (hertz_impact_for_beta(-hi).restitution > restitution) {
@@ -55,6 +55,20 @@ double calibrated_damping_ratio(double restitution) {
     (e > restitution ? lo : hi) = mid;
   }
   return -0.5 * (lo + hi);
+}
+}  // namespace
+
+double calibrated_damping_ratio(double restitution) {
+  if (!(restitution > 0.0) || restitution > 1.0)
+    throw std::invalid_argument("calibrated_damping_ratio: restitution must lie in (0, 1]");
+  if (restitution == 1.0) return 0.0;
+  // The map e -> beta is universal; solve each e once per process.
+  static std::mutex mutex;
+  static std::map<double, double> solved;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = solved.find(restitution);
+  if (it == solved.end()) it = solved.emplace(restitution, solve_damping_ratio(restitution)).first;
+  return it->second;
 }
 
 }  // namespace vb::dem

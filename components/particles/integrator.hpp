@@ -3,8 +3,15 @@
 // the angular velocity obeys I dw/dt = T exactly as the velocity obeys m dv/dt = F):
 //   first half:  v += dt/2 F(t)/m;  x += dt v;  w += dt/2 T(t)/I       (then F(t+dt) is computed)
 //   second half: v += dt/2 F(t+dt)/m;  w += dt/2 T(t+dt)/I
-// The contact forces see the half-step velocities, as in LAMMPS/LIGGGHTS. Prescribed particles
-// are never integrated: their position and velocity are set from the law at the step's time.
+// As in LAMMPS/LIGGGHTS the contacts see positions at t + dt and the half-step velocities
+// v(t + dt/2): the tangential history then integrates the sliding velocity by the midpoint rule
+// (second order), while the velocity-dependent damping is first order in dt (the realised
+// restitution at dt = 1e-6 differs from the target by 1e-4, see test_dem_impacts.cpp).
+// Walls and prescribed particles enter the contacts at the same time levels: position at t + dt,
+// velocity at t + dt/2 (both from their law at those exact times). Mixing levels (wall velocity
+// at t + dt against particle velocity at t + dt/2) would give a wall accelerating at a a false
+// relative velocity a dt/2 in the lab frame that the shaker's frame does not have; with matched
+// levels the two frames agree to O(dt^2). Prescribed particles are never integrated.
 #include <Eigen/Core>
 #include <vector>
 
@@ -22,8 +29,9 @@ double verlet_first_half(ParticleStore& s, const std::vector<Eigen::Vector3d>& b
 // not finite (the caller names the particle).
 bool verlet_second_half(ParticleStore& s, double dt, int threads);
 
-// Prescribed particles: x = reference + delta(t) axis, v = delta'(t) axis, w = 0, exactly.
-void set_prescribed(ParticleStore& s, const Kinematics& k, const Eigen::Vector3d& axis, int threads);
+// Prescribed particles: x = reference + delta(t) axis exactly, with the contact velocity
+// `velocity` (the law's at the contacts' velocity time level) and w = 0.
+void set_prescribed(ParticleStore& s, double displacement, double velocity, const Eigen::Vector3d& axis, int threads);
 
 // Body force only (F = m g + F_ext, T = 0), for the initial force evaluation.
 void reset_forces(ParticleStore& s, const Eigen::Vector3d& gravity, int threads);

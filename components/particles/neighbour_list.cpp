@@ -10,14 +10,14 @@ std::vector<PairHistory> NeighbourList::pair_histories() const {
   std::vector<PairHistory> out;
   for (std::uint32_t i = 0; i + 1 < row_start.size(); ++i)
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k)
-      if (!history[k].isZero(0.0)) out.push_back({i, nbr[k], history[k]});
+      if (!is_zero(history[k])) out.push_back({i, nbr[k], history[k]});
   return out;
 }
 
 std::vector<WallHistory> NeighbourList::wall_histories() const {
   std::vector<WallHistory> out;
   for (std::size_t k = 0; k < wall_particle.size(); ++k)
-    if (!wall_history[k].isZero(0.0)) out.push_back({wall_particle[k], wall_index[k], wall_history[k]});
+    if (!is_zero(wall_history[k])) out.push_back({wall_particle[k], wall_index[k], wall_history[k]});
   return out;
 }
 
@@ -27,18 +27,17 @@ void NeighbourList::restore(std::vector<PairHistory> pairs, std::vector<WallHist
     if (p.i > p.j) std::swap(p.i, p.j), p.xi = -p.xi;
   std::sort(pairs.begin(), pairs.end(),
             [](const PairHistory& a, const PairHistory& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
-  std::fill(history.begin(), history.end(), Eigen::Vector3d::Zero());
-  std::size_t r = 0;
+  std::fill(history.begin(), history.end(), Vec3{});
   for (const auto& p : pairs) {
     if (p.i >= n_free) continue;
     const auto b = nbr.begin() + row_start[p.i], e = nbr.begin() + row_start[p.i + 1];
     const auto it = std::lower_bound(b, e, p.j);
-    if (it != e && *it == p.j) history[it - nbr.begin()] = p.xi, ++r;
+    if (it != e && *it == p.j) history[it - nbr.begin()] = p.xi;
   }
   std::sort(walls.begin(), walls.end(), [](const WallHistory& a, const WallHistory& b) {
     return a.particle != b.particle ? a.particle < b.particle : a.wall < b.wall;
   });
-  std::fill(wall_history.begin(), wall_history.end(), Eigen::Vector3d::Zero());
+  std::fill(wall_history.begin(), wall_history.end(), Vec3{});
   std::size_t k = 0;
   for (const auto& w : walls) {
     while (k < wall_particle.size() &&
@@ -122,7 +121,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       nbr.insert(nbr.end(), part_nbr[t].begin(), part_nbr[t].end());
     }
   }
-  history.assign(nbr.size(), Eigen::Vector3d::Zero());
+  history.assign(nbr.size(), Vec3{});
 
   // Wall candidates.
   wall_particle.clear();
@@ -138,7 +137,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       }
     }
   }
-  wall_history.assign(wall_particle.size(), Eigen::Vector3d::Zero());
+  wall_history.assign(wall_particle.size(), Vec3{});
 
   built_at.resize(n_free);
   for (std::size_t i = 0; i < n_free; ++i) built_at[i] = Eigen::Vector3d(s.pos[i].x, s.pos[i].y, s.pos[i].z);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "components/particles/cell_grid.hpp"
+#include "components/particles/kernels/vec3.hpp"
 #include "components/particles/particle_store.hpp"
 #include "components/particles/wall.hpp"
 
@@ -22,12 +23,12 @@ namespace vb::dem {
 
 struct PairHistory {
   std::uint32_t i, j;  // store indices, i < j
-  Eigen::Vector3d xi;  // tangential displacement of i relative to j
+  Vec3 xi;  // tangential displacement of i relative to j
 };
 struct WallHistory {
   std::uint32_t particle;
   std::uint16_t wall;
-  Eigen::Vector3d xi;
+  Vec3 xi;
 };
 
 class NeighbourList {
@@ -53,11 +54,11 @@ class NeighbourList {
   // Pair rows, CSR over free particles.
   std::vector<std::uint32_t> row_start;
   std::vector<std::uint32_t> nbr;
-  std::vector<Eigen::Vector3d> history;
+  std::vector<Vec3> history;
   // Wall entries.
   std::vector<std::uint32_t> wall_particle;
   std::vector<std::uint16_t> wall_index;
-  std::vector<Eigen::Vector3d> wall_history;
+  std::vector<Vec3> wall_history;
   // Positions of the free particles at the build; the prescribed and wall displacements at the
   // build are kept by the solver.
   std::vector<Eigen::Vector3d> built_at;

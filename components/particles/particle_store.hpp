@@ -16,12 +16,16 @@ struct alignas(32) PosRad {
   double x, y, z, r;
 };
 
+// Velocity, angular velocity and what else a neighbour's contact needs. For free particles the
+// integrated velocities (whole steps between steps, the half step inside one, see integrator.hpp);
+// for prescribed ones the law's velocity at the contacts' time level.
 struct alignas(64) VelSpin {
   double vx, vy, vz, wx, wy, wz;
   double mass;
   std::int32_t material;
   std::int32_t unused;
 };
+
 
 struct ForceTorque {
   double fx, fy, fz, tx, ty, tz;

@@ -31,17 +31,11 @@ Wall& Wall::bounded(const Eigen::Vector3d& u_axis, double u_min, double u_max, d
   return *this;
 }
 
-WallState Wall::state(double t) const {
+WallState Wall::state(double t, double t_velocity) const {
   if (!law_) return {point0_, normal_, Eigen::Vector3d::Zero(), 0.0};
   const Kinematics k = law_->at(t);
-  return {point0_ + k.displacement * axis_, normal_, k.velocity * axis_, k.displacement};
-}
-
-bool Wall::covers(const Eigen::Vector3d& x, const WallState& s, double margin) const {
-  if (!bounded_) return true;
-  const Eigen::Vector3d d = x - s.point;
-  const double u = d.dot(u_axis_), v = d.dot(v_axis_);
-  return u >= u_min_ - margin && u <= u_max_ + margin && v >= v_min_ - margin && v <= v_max_ + margin;
+  const double v = t_velocity == t ? k.velocity : law_->at(t_velocity).velocity;
+  return {point0_ + k.displacement * axis_, normal_, v * axis_, k.displacement};
 }
 
 double Wall::approach_bound(const WallState& from, const WallState& to) const {

@@ -33,11 +33,18 @@ class Wall {
   // v in [v_min, v_max] (moving with the wall). `u_axis` must lie in the plane.
   Wall& bounded(const Eigen::Vector3d& u_axis, double u_min, double u_max, double v_min, double v_max);
 
-  WallState state(double t) const;
+  WallState state(double t) const { return state(t, t); }
+  // Position at t and surface velocity at t_velocity (the contacts' time levels, integrator.hpp).
+  WallState state(double t, double t_velocity) const;
   // Signed distance of x from the plane at state s (> 0 on the particle side).
   double distance(const Eigen::Vector3d& x, const WallState& s) const { return (x - s.point).dot(s.normal); }
   // Whether x projects inside the bounds, widened by `margin` (always true when unbounded).
-  bool covers(const Eigen::Vector3d& x, const WallState& s, double margin = 0.0) const;
+  bool covers(const Eigen::Vector3d& x, const WallState& s, double margin = 0.0) const {
+    if (!bounded_) return true;
+    const Eigen::Vector3d d = x - s.point;
+    const double u = d.dot(u_axis_), v = d.dot(v_axis_);
+    return u >= u_min_ - margin && u <= u_max_ + margin && v >= v_min_ - margin && v <= v_max_ + margin;
+  }
   // How far the plane can have come towards a particle between two states: the normal part of
   // the translation for an infinite wall, the whole translation for a bounded one.
   double approach_bound(const WallState& from, const WallState& to) const;

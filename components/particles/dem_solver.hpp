@@ -1,0 +1,147 @@
+#pragma once
+// The DEM engine: spheres with Hertz-Mindlin contacts, plane walls with motion laws, prescribed
+// particles, velocity Verlet, cell + Verlet neighbour lists, OpenMP. Standalone of the component
+// framework; copy-in/copy-out with vb::ParticleSet (whose order it never changes).
+//
+// Typical use:
+//   MaterialTable mats; mats.add(Material{...}); mats.finalise();
+//   DemSolver dem(settings, mats);
+//   dem.add_wall(Wall({0,0,0}, {0,0,1}).moving(shaker, {0,0,1}));
+//   dem.set_gravity(constant_gravity({0,0,-9.81}));
+//   dem.initialise(particles, 0.0);
+//   dem.run(1000); dem.copy_to(particles);
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "components/particles/contact_forces.hpp"
+#include "components/particles/material.hpp"
+#include "components/particles/neighbour_list.hpp"
+#include "components/particles/particle_store.hpp"
+#include "components/particles/time_step_check.hpp"
+#include "components/particles/wall.hpp"
+#include "framework/core/state_archive.hpp"
+#include "framework/data/particle_set.hpp"
+#include "framework/motion/motion_law.hpp"
+
+namespace vb::dem {
+
+// Gravity (or any uniform body acceleration) as a function of time, evaluated at each step's time.
+using GravityLaw = std::function<Eigen::Vector3d(double)>;
+GravityLaw constant_gravity(const Eigen::Vector3d& g);
+// The moving frame of a shaker displaced by law(t) along `axis`: g - delta''(t) axis.
+GravityLaw moving_frame_gravity(const Eigen::Vector3d& g, MotionLawPtr shaker, const Eigen::Vector3d& axis);
+
+// The motion of every prescribed particle: x(t) = x_ref + delta(t) axis, v(t) = delta'(t) axis,
+// with x_ref = x(t0) - delta(t0) axis taken at initialise().
+struct PrescribedMotion {
+  MotionLawPtr law;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+};
+
+struct DemSettings {
+  double dt = 1e-6;                 // s
+  Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero();  // the cell grid, and the "outside" count
+  Eigen::Vector3d domain_hi = Eigen::Vector3d::Ones();
+  double skin = -1.0;               // m; < 0 picks 0.1 x the largest diameter
+  int sort_interval = 10;           // spatial sort every this many rebuilds (0: only at set-up)
+  // Leave prescribed particles out of the neighbour search (no contacts at all). Only valid when
+  // a wall separates them from the free particles: give its index as `separating_wall` and it is
+  // checked at set-up and at every rebuild.
+  bool exclude_prescribed_from_search = false;
+  int separating_wall = -1;
+  bool allow_large_dt = false;      // accept dt > T_R
+  double characteristic_speed = 1.0;  // m/s, for the reported Hertz contact duration
+  bool check_finite = true;         // NaN/Inf check after every step
+  int threads = 0;                  // 0: omp_get_max_threads() at each step
+};
+
+// Wall-clock seconds per phase, summed over steps.
+struct DemTimings {
+  double contacts = 0.0, neighbour = 0.0, integrate = 0.0, walls = 0.0;
+};
+
+struct DemStats {
+  std::int64_t rebuilds = 0, sorts = 0;
+  std::size_t pair_candidates = 0, pair_contacts = 0, wall_candidates = 0, wall_contacts = 0;
+};
+
+class DemSolver {
+ public:
+  DemSolver(DemSettings settings, MaterialTable materials);
+
+  // Set-up, before initialise().
+  std::size_t add_wall(Wall wall);
+  void set_gravity(GravityLaw g);
+  void set_prescribed_motion(PrescribedMotion m);
+
+  // Copies the particles in (all n_owned; ghosts are not supported yet), checks the time step,
+  // builds the lists and evaluates the forces at t0.
+  void initialise(const ParticleSet& particles, double t0 = 0.0);
+
+  void step();
+  void run(std::int64_t steps);
+
+  // External force per particle (e.g. gas drag), in ParticleSet order; kept until replaced.
+  void set_external_forces(const std::vector<Eigen::Vector3d>& f);
+  // Copies position, velocity, angular velocity, force and torque out, in ParticleSet order.
+  // Prescribed particles get their law's state and zero force (their contact forces are not
+  // accumulated).
+  void copy_to(ParticleSet& particles) const;
+
+  // Rebuilds the neighbour lists now (optionally with a spatial sort); the physics is unchanged.
+  void force_rebuild(bool sort);
+  // Forgets every contact's tangential history (diagnostics: shows what the history carries).
+  void clear_contact_history() { list_.restore({}, {}); }
+
+  // Complete state (particles in the solver's order, contact histories keyed by global id, the
+  // lists' reference positions and counters): a run continued from load_state() is bitwise the
+  // run that was saved. Load into a solver constructed with the same settings, materials, walls,
+  // gravity and prescribed motion (initialise() is not needed).
+  void save_state(StateArchive& archive) const;
+  void load_state(const StateArchive& archive);
+
+  double time() const { return t0_ + double(steps_) * settings_.dt; }
+  std::int64_t steps_done() const { return steps_; }
+  const DemSettings& settings() const { return settings_; }
+  const TimeStepReport& time_step_report() const { return dt_report_; }
+  std::size_t count_outside_domain() const;
+  const DemTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = {}; }
+  DemStats stats() const;
+  const std::vector<Wall>& walls() const { return walls_; }
+  double skin() const { return skin_; }
+
+ private:
+  int thread_count() const;
+  void rebuild(bool sort);
+  void check_separation() const;
+  void compute_forces(double t, double history_dt);
+  bool rebuild_needed(double max_free_d2) const;
+  void finish_setup();
+
+  DemSettings settings_;
+  MaterialTable materials_;
+  std::vector<Wall> walls_;
+  GravityLaw gravity_;
+  PrescribedMotion prescribed_;
+  bool initialised_ = false;
+
+  ParticleStore store_;
+  NeighbourList list_;
+  CellGrid grid_;
+  std::vector<std::vector<ForceTorque>> spill_;
+  std::vector<WallState> wall_now_, wall_built_;
+  Kinematics prescribed_built_;
+  double skin_ = 0.0;
+  double t0_ = 0.0, t_built_ = 0.0;
+  std::int64_t steps_ = 0;
+  std::int64_t rebuilds_ = 0, sorts_ = 0, rebuilds_since_sort_ = 0;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0;
+  bool rolling_ = false;
+  TimeStepReport dt_report_;
+  DemTimings timings_;
+};
+
+}  // namespace vb::dem
