@@ -23,12 +23,19 @@ class FieldSnapshot final : public Component {
   void setup(SetupContext& ctx) override {
     for (const auto& f : fields_) refs_.push_back({f, &ctx.data.get<GridField>(f)});
     if (!ctx.outputs) return;
+    outputs_ = ctx.outputs;
     writer_ = std::make_unique<io::FieldSnapshotWriter>(
         ctx.outputs->dir().string(), file_,
         ctx.restarting ? io::FieldSnapshotWriter::Mode::append : io::FieldSnapshotWriter::Mode::create);
   }
   void advance(const StepInfo& s) override {
-    if (writer_) writer_->write(s.t_end, refs_);
+    if (!writer_) return;
+    writer_->write(s.t_end, refs_);
+    if (!stamped_) {  // provenance: the resolved pipeline travels inside the file
+      auto f = io::H5File::open_rw(writer_->h5_path());
+      outputs_->stamp(f);
+      stamped_ = true;
+    }
   }
 
  private:
@@ -37,6 +44,8 @@ class FieldSnapshot final : public Component {
   std::string file_;
   std::vector<io::FieldRef> refs_;
   std::unique_ptr<io::FieldSnapshotWriter> writer_;
+  OutputFiles* outputs_ = nullptr;
+  bool stamped_ = false;
 };
 
 }  // namespace

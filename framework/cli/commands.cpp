@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "components/analysis/analyze_run.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/core/errors.hpp"
 #include "framework/scheduler/run_driver.hpp"
@@ -80,6 +81,18 @@ int main(int argc, char** argv) {
   auto* diff_cmd = app.add_subcommand("diff", "compare two HDF5 result files dataset by dataset");
   add_diff_args(diff_cmd, diff_args);
 
+  analysis::AnalyzeOptions an;
+  auto* analyze_cmd = app.add_subcommand("analyze", "CC, bubble size and spacing of a run's void fraction frames");
+  analyze_cmd->add_option("run_dir", an.run_dir, "results directory of a run")->required();
+  analyze_cmd->add_option("--probe", an.probe, "probe/void_fraction_map group (default: the first)");
+  analyze_cmd->add_option("--lag", an.cc.lag, "s between correlated frames (default 0.4 = two periods at 5 Hz)");
+  analyze_cmd->add_option("--t-start", an.cc.t_start, "analysis window start, s (default 2)");
+  analyze_cmd->add_option("--t-end", an.cc.t_end, "analysis window end, s (default 8)");
+  analyze_cmd->add_option("--segments", an.cc.segments, "segments of the window (default 3)");
+  analyze_cmd->add_option("--z-min", an.cc.roi.z_min, "region of interest bottom, m (default 0.064)");
+  analyze_cmd->add_option("--z-max", an.cc.roi.z_max, "region of interest top, m (default 0.126)");
+  analyze_cmd->add_option("--threshold", an.bubbles.threshold, "bubble void fraction threshold (default 0.8)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +109,10 @@ int main(int argc, char** argv) {
     if (*graph_cmd) return graph(graph_args, dot);
     if (*comps_cmd) return components();
     if (*diff_cmd) return run_diff(diff_args);
+    if (*analyze_cmd) {
+      an.bubbles.roi = an.cc.roi;
+      return analysis::analyze_run(an, std::cout);
+    }
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -22,6 +22,7 @@ expect_code 2 "$vb" run "$data/tiny_probe.yaml" -o "$work/never" --set component
 expect_code 0 "$vb" run "$data/tiny_probe.yaml" -o "$work/a"
 grep -q "^\[progress\] t = " "$work/a/run.log" || grep -q "^\[done\] " "$work/a/run.log" || fail "no progress line in run.log"
 grep -q "Timing breakdown" "$work/out.txt" || fail "no timing table"
+/usr/bin/python3 -c "import h5py,sys; [sys.exit(\"no pipeline attribute in \"+p) for p in sys.argv[1:] if \"pipeline\" not in h5py.File(p).attrs]" "$work/a/probes.h5" "$work/a/fields.h5" || fail "resolved pipeline not stored in every output file"
 for f in pipeline.yaml probes.h5 fields.h5 fields.xmf run.log; do [ -s "$work/a/$f" ] || fail "missing $f"; done
 grep -q 'TimeType="List"\|Time ' "$work/a/fields.xmf" || fail "fields.xmf has no time information"
 

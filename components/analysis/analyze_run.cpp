@@ -1,0 +1,117 @@
+#include "components/analysis/analyze_run.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+
+#include "components/analysis/image.hpp"
+#include "components/analysis/summary.hpp"
+#include "framework/core/errors.hpp"
+#include "framework/io/h5.hpp"
+
+namespace vb::analysis {
+namespace fs = std::filesystem;
+namespace {
+
+struct Frames {
+  std::vector<Field2D> fields;
+  std::vector<double> times;
+};
+
+Frames read_frames(const std::string& file, std::string& probe) {
+  auto f = io::H5File::open_read(file);
+  if (probe.empty()) {
+    for (const auto& g : io::list_members(f.id()))
+      if (io::link_exists(f.id(), g + "/void_fraction")) {
+        probe = g;
+        break;
+      }
+    if (probe.empty()) throw ConfigError(file + ": no probe/void_fraction_map frames in this run");
+  }
+  if (!io::link_exists(f.id(), probe + "/void_fraction"))
+    throw ConfigError(file + ": group '" + probe + "' holds no void_fraction frames");
+  const auto g = io::open_group(f.id(), probe);
+  const int nx = int(io::read_double_attribute(g.id(), "nx")), nz = int(io::read_double_attribute(g.id(), "nz"));
+  const double x0 = io::read_double_attribute(g.id(), "x0"), z0 = io::read_double_attribute(g.id(), "z0");
+  const double dx = io::read_double_attribute(g.id(), "dx"), dz = io::read_double_attribute(g.id(), "dz");
+  io::Dims shape;
+  const auto values = io::read_double_dataset(f.id(), probe + "/void_fraction", &shape);
+  Frames out;
+  out.times = io::read_double_dataset(f.id(), probe + "/time");
+  const std::size_t per = std::size_t(nx) * std::size_t(nz);
+  for (std::size_t r = 0; r < out.times.size(); ++r) {
+    Field2D fr = Field2D::filled(nx, nz, x0, z0, dx, dz);
+    std::copy(values.begin() + std::ptrdiff_t(r * per), values.begin() + std::ptrdiff_t((r + 1) * per), fr.values.begin());
+    out.fields.push_back(std::move(fr));
+  }
+  return out;
+}
+
+}  // namespace
+
+int analyze_run(const AnalyzeOptions& o, std::ostream& log) {
+  const fs::path probes = fs::path(o.run_dir) / "probes.h5";
+  if (!fs::exists(probes)) {
+    log << "error: " << probes.string() << " not found (is " << o.run_dir << " a results directory?)\n";
+    return 2;
+  }
+  std::string probe = o.probe;
+  const Frames frames = read_frames(probes.string(), probe);
+  if (frames.fields.empty()) {
+    log << "error: " << probes.string() << ": " << probe << " has no frames yet\n";
+    return 2;
+  }
+  const CcResult cc = correlation_protocol(frames.fields, frames.times, o.cc);
+  const BubbleSequenceResult bubbles =
+      analyse_bubble_sequence(frames.fields, frames.times, o.cc.t_start, o.cc.t_end, o.bubbles);
+
+  const fs::path out = fs::path(o.run_dir) / "analysis";
+  fs::create_directories(out);
+  Summary s;
+  s.add("run", o.run_dir);
+  s.add("frames", static_cast<long long>(frames.fields.size()));
+  add_correlation(s, cc, o.cc, "cc");
+  add_bubbles(s, bubbles, o.bubbles, "bubbles");
+  s.write(out / "summary.txt");
+
+  {
+    auto h5 = io::H5File::create((out / "analysis.h5").string(), true);
+    std::vector<double> t1, t2, c;
+    for (const auto& p : cc.pairs) {
+      t1.push_back(p.t_first);
+      t2.push_back(p.t_second);
+      c.push_back(p.cc);
+    }
+    io::create_group(h5.id(), "cc");
+    io::write_double_dataset(h5.id(), "cc/t_first", t1);
+    io::write_double_dataset(h5.id(), "cc/t_second", t2);
+    io::write_double_dataset(h5.id(), "cc/value", c);
+    std::vector<double> seg;
+    for (const auto& sg : cc.segments) seg.push_back(sg.mean);
+    io::write_double_dataset(h5.id(), "cc/segment_means", seg);
+    io::write_double_attribute(h5.id(), "cc_mean", cc.summary.mean);
+    io::write_double_attribute(h5.id(), "cc_std", cc.summary.std_sample);
+    io::write_double_attribute(h5.id(), "bubble_diameter_mean", bubbles.diameter.mean);
+    io::write_double_attribute(h5.id(), "bubble_spacing_mean", bubbles.spacing.mean);
+  }
+
+  // A strip over one lag (two periods), like the paper's Figs. 3-7.
+  std::vector<GreyImage> strip;
+  const double t_from = std::max(o.cc.t_start, frames.times.front());
+  for (int k = 0; k < o.strip_frames; ++k) {
+    const double want = t_from + o.cc.lag * k / std::max(1, o.strip_frames);
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < frames.times.size(); ++i)
+      if (std::abs(frames.times[i] - want) < std::abs(frames.times[best] - want)) best = i;
+    GreyscaleOptions g;
+    g.upscale = 4;
+    strip.push_back(greyscale_image(frames.fields[best], g));
+  }
+  write_png(out / "strip.png", horizontal_strip(strip));
+
+  log << s.text();
+  log << "wrote " << (out / "summary.txt").string() << ", analysis.h5, strip.png\n";
+  return 0;
+}
+
+}  // namespace vb::analysis
