@@ -11,6 +11,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(VIBROBED_BUILD_TESTS "Build the test suite" ON)
+option(VIBROBED_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(VIBROBED_NATIVE "Tune for the build machine (-march=native)" OFF)
 if(VIBROBED_NATIVE)
   add_compile_options(-march=native)
@@ -47,6 +48,12 @@ target_link_libraries(vibrobed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} yam
 
 add_executable(vibrobed framework/cli/main.cpp)
 target_link_libraries(vibrobed PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>")
+
+if(VIBROBED_FUZZ)
+  # Sanitize the whole library so the fuzzers see memory errors anywhere in the readers.
+  target_compile_options(vibrobed_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(VIBROBED_BUILD_TESTS)
   enable_testing()
