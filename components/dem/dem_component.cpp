@@ -45,6 +45,7 @@ class DemComponent final : public Component {
     settings_.allow_large_dt = cfg.boolean("allow_large_dt");
     settings_.characteristic_speed = cfg.number("impact_speed");
     if (cfg.has("separating_wall")) separating_wall_ = cfg.string("separating_wall");
+    if (cfg.has("fluid_forces")) fluid_forces_name_ = cfg.string("fluid_forces");
   }
 
   double period() const override { return dt_; }
@@ -52,6 +53,9 @@ class DemComponent final : public Component {
     std::vector<DataPort> out{port<VectorLawPtr>(gravity_)};
     for (const auto& g : groups_) out.push_back(port<ParticleGroup>(g));
     for (const auto& w : wall_sets_) out.push_back(port<WallSet>(w));
+    // The coupling computes the gas force from the particles before this step, then the step
+    // uses it: a same-step read of forces written from a lagged read of the particles.
+    if (!fluid_forces_name_.empty()) out.push_back(port<ParticleForces>(fluid_forces_name_));
     return out;
   }
   std::vector<DataPort> writes() const override {
@@ -120,6 +124,7 @@ class DemComponent final : public Component {
     settings_.exclude_prescribed_from_search = separating >= 0;
     settings_.separating_wall = separating;
 
+    if (!fluid_forces_name_.empty()) fluid_forces_ = &ctx.data.get<ParticleForces>(fluid_forces_name_);
     solver_ = std::make_unique<dem::DemSolver>(settings_, table);
     for (const auto& w : walls_) solver_->add_wall(w);
     const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
@@ -139,6 +144,7 @@ class DemComponent final : public Component {
   }
 
   void advance(const StepInfo& step) override {
+    if (fluid_forces_ && fluid_forces_->force.size() == particles_->n_owned) solver_->set_external_forces(fluid_forces_->force);
     solver_->step();
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
   }
@@ -189,7 +195,8 @@ class DemComponent final : public Component {
   double dt_;
   std::string gravity_;
   std::vector<std::string> groups_, wall_sets_;
-  std::string output_, where_, separating_wall_;
+  std::string output_, where_, separating_wall_, fluid_forces_name_;
+  const ParticleForces* fluid_forces_ = nullptr;
   std::vector<std::string> material_names_;
   std::vector<dem::Material> materials_;
   dem::DemSettings settings_;

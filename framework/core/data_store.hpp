@@ -26,6 +26,7 @@ template <> struct DataTypeName<Eigen::Vector3d> { static constexpr const char* 
 template <> struct DataTypeName<MotionLawPtr> { static constexpr const char* value = "motion_law"; };
 template <> struct DataTypeName<VectorLawPtr> { static constexpr const char* value = "vector_law"; };
 template <> struct DataTypeName<ParticleSet> { static constexpr const char* value = "particles"; };
+template <> struct DataTypeName<ParticleForces> { static constexpr const char* value = "particle_forces"; };
 template <> struct DataTypeName<WallSet> { static constexpr const char* value = "walls"; };
 template <> struct DataTypeName<ParticleGroup> { static constexpr const char* value = "particle_group"; };
 template <> struct DataTypeName<GridField> { static constexpr const char* value = "grid_field"; };

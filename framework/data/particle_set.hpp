@@ -30,4 +30,10 @@ struct ParticleSet {
   std::size_t size() const { return n_owned + n_ghost; }
 };
 
+// A force on each particle from another phase (the gas), in ParticleSet order; the DEM adds it
+// to the contact forces and gravity of its next step.
+struct ParticleForces {
+  std::vector<Eigen::Vector3d> force;  // N
+};
+
 }  // namespace vb

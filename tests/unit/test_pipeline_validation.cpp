@@ -127,8 +127,10 @@ TEST(PipelineValidation, EveryShippedPipelinePassesCheck) {
   int checked = 0;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(VIBROBED_SOURCE_DIR) / "pipelines")) {
     if (e.path().extension() != ".yaml") continue;
-    // Scene files are completed by the method files that extend them.
+    // Scene files are completed by the method files that extend them, and the files in
+    // pipelines/methods/ are the fragments those method files add to a scene.
     if (e.path().filename().string().rfind("scene", 0) == 0) continue;
+    if (e.path().parent_path().filename() == "methods") continue;
     SCOPED_TRACE(e.path().string());
     EXPECT_NO_THROW({
       Simulation sim(resolve_pipeline(e.path().string()));

@@ -1,0 +1,100 @@
+// coupling/cfd_dem: the two-way coupling of the gas and the particles (paper eqs. 2, 8-11).
+//
+// Scheme (explicit coupling with sub-cycling, as in the reference case):
+//  - At every DEM step, before the DEM, it interpolates the gas of the last completed gas step
+//    (a lagged read) to the particles as they were after the previous DEM step and writes the
+//    fluid force F = -V_p grad p + V_p beta (u_g - u_p); the DEM adds it over its step.
+//  - It accumulates the drag reaction of every sub-step, weighted by the sub-step's length
+//    (gas::DragAccumulator), and at the end of each gas interval hands the gas the time average,
+//    implicit in u_g, with the void fraction deposited from the particles.
+// The distributor's particles take part like any other: they act on the gas only through void
+// fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
+#include "components/gas/coupling/drag_coupling.hpp"
+#include "components/gas/coupling/void_fraction.hpp"
+#include "components/vans/gas_view.hpp"
+#include "framework/core/component.hpp"
+
+namespace vb {
+namespace {
+
+class CfdDemCoupling final : public Component {
+ public:
+  CfdDemCoupling(const std::string& name, const ConfigView& cfg)
+      : name_(name), dt_(cfg.number("dt")), particles_name_(cfg.string("particles")), gas_name_(cfg.string("gas")),
+        forces_name_(cfg.string("forces")), eps_name_(cfg.string("void_fraction")), exchange_name_(cfg.string("exchange")) {
+    const std::string law = cfg.string("drag_law");
+    drag_.law = law == "wen_yu" ? gas::DragLaw::wen_yu : law == "di_felice" ? gas::DragLaw::di_felice : gas::DragLaw::gidaspow;
+    drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
+    const auto v = cfg.child("void_fraction_method");
+    eps_.method = v.string("method") == "centroid" ? gas::VoidFractionMethod::centroid
+                                                   : gas::VoidFractionMethod::divided_particle_volume;
+    eps_.filter_width = v.number("filter_width");
+    eps_.smoothing_passes = int(v.integer("smoothing_passes"));
+    eps_.minimum = v.number("minimum");
+  }
+  double period() const override { return dt_; }
+  std::vector<DataPort> reads() const override {
+    return {port<ParticleSet>(particles_name_, true), port<GasView>(gas_name_, true)};
+  }
+  std::vector<DataPort> writes() const override {
+    return {port<ParticleForces>(forces_name_), port<GridField>(eps_name_), port<gas::InterphaseExchange>(exchange_name_)};
+  }
+  void setup(SetupContext& ctx) override {
+    particles_ = &ctx.data.get<ParticleSet>(particles_name_);
+    gas_ = &ctx.data.get<GasView>(gas_name_);
+    forces_ = &ctx.data.get<ParticleForces>(forces_name_);
+    eps_out_ = &ctx.data.get<GridField>(eps_name_);
+    exchange_ = &ctx.data.get<gas::InterphaseExchange>(exchange_name_);
+    exchange_ticks_ = ctx.read_interval_ticks(exchange_name_);
+    // The void fraction of the initial packing, for the gas's first step.
+    if (gas_->layout) deposit();
+  }
+  void advance(const StepInfo& step) override {
+    if (!coupling_) initialise();
+    forces_->force.resize(particles_->n_owned);
+    accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
+                              gas::owned_particles(*particles_), forces_->force, step.dt);
+    if (exchange_ticks_ > 0 && step.tick % exchange_ticks_ == 0) {
+      accumulator_->average_into(*exchange_);
+      accumulator_->reset();
+      deposit();
+    }
+  }
+
+ private:
+  void initialise() {
+    if (!gas_->layout) throw RunError("coupling '" + name_ + "': gas '" + gas_name_ + "' has not published its grid");
+    coupling_ = std::make_unique<gas::DragCoupling>(*gas_->layout);
+    accumulator_ = std::make_unique<gas::DragAccumulator>(gas_->layout->grid());
+    exchange_->allocate(gas_->layout->grid());
+    deposit();
+  }
+  void deposit() {
+    const auto& grid = gas_->layout->grid();
+    if (solid_.values.empty()) solid_.allocate(grid.cells(), 1, 0.0);
+    eps_out_->allocate(grid.cells(), 1, 1.0);
+    eps_out_->units = "1";
+    std::fill(solid_.values.begin(), solid_.values.end(), 0.0);
+    gas::compute_void_fraction(*gas_->layout, eps_, std::span(particles_->position.data(), particles_->n_owned),
+                               std::span(particles_->radius.data(), particles_->n_owned), solid_, *eps_out_);
+  }
+
+  std::string name_;
+  double dt_;
+  std::string particles_name_, gas_name_, forces_name_, eps_name_, exchange_name_;
+  gas::DragSettings drag_;
+  gas::VoidFractionSettings eps_;
+  const ParticleSet* particles_ = nullptr;
+  const GasView* gas_ = nullptr;
+  ParticleForces* forces_ = nullptr;
+  GridField* eps_out_ = nullptr;
+  GridField solid_;
+  gas::InterphaseExchange* exchange_ = nullptr;
+  std::unique_ptr<gas::DragCoupling> coupling_;
+  std::unique_ptr<gas::DragAccumulator> accumulator_;
+  std::int64_t exchange_ticks_ = 0;
+};
+
+}  // namespace
+VIBROBED_REGISTER_COMPONENT(CfdDemCoupling, "coupling/cfd_dem", "gas-particle drag, pressure force and void fraction, sub-cycled");
+}  // namespace vb

@@ -1,0 +1,226 @@
+#include "components/gas/boundary.hpp"
+
+#include <stdexcept>
+
+namespace vb::gas {
+
+namespace {
+
+AxisKind side_kind(SideWall w) {
+  switch (w) {
+    case SideWall::no_slip:
+      return AxisKind::no_slip;
+    case SideWall::free_slip:
+      return AxisKind::free_slip;
+    case SideWall::periodic:
+      return AxisKind::periodic;
+  }
+  return AxisKind::no_slip;
+}
+
+int wrap(int n, int N) {
+  const int m = n % N;
+  return m < 0 ? m + N : m;
+}
+
+}  // namespace
+
+BoundaryLayout::BoundaryLayout(const StaggeredGrid& grid, SideWall x, SideWall y) : grid_(grid) {
+  kind_[0] = side_kind(x);
+  kind_[1] = side_kind(y);
+  kind_[2] = AxisKind::inlet_outlet;
+}
+
+std::size_t BoundaryLayout::unknowns(int c) const {
+  std::size_t n = 1;
+  for (int d = 0; d < 3; ++d) n *= std::size_t(std::max(0, count(c, d)));
+  return n;
+}
+
+NodeImage BoundaryLayout::face_image(int c, int d, int n) const {
+  const int N = grid_.n(d);
+  NodeImage r;
+  const int lo = core_lo(c, d), hi = core_hi(c, d);
+  // Compose single reflections until the node is inside the core range (only tiny grids
+  // need more than one).
+  for (int guard = 0; (n < lo || n > hi) && guard < 64; ++guard) {
+    double s = 1.0, wf = 0.0;
+    if (kind_[d] == AxisKind::periodic) {
+      n = wrap(n, N);
+    } else if (c == d) {
+      if (kind_[d] == AxisKind::inlet_outlet) {
+        n = n < 0 ? 0 : N;  // inlet ghosts copy the inlet face, outlet ghosts the outlet face
+      } else {
+        n = n < 0 ? -n : 2 * N - n;  // wall-normal velocity is odd about the wall
+        s = -1.0;
+      }
+    } else {
+      const bool below = n < 0;
+      n = below ? -1 - n : 2 * N - 1 - n;
+      switch (kind_[d]) {
+        case AxisKind::no_slip:
+          s = -1.0;
+          wf = c == 2 ? 2.0 : 0.0;  // walls move only along z
+          break;
+        case AxisKind::free_slip:
+          s = 1.0;
+          break;
+        case AxisKind::inlet_outlet:
+          s = below ? -1.0 : 1.0;
+          break;  // no tangential inflow
+        case AxisKind::periodic:
+          break;
+      }
+    }
+    // So far value = sign u[m] + wall_factor U, and u[m] = s u[n] + wf U.
+    r.wall_factor += r.sign * wf;
+    r.sign *= s;
+  }
+  r.image = n;
+  return r;
+}
+
+int BoundaryLayout::cell_image(int d, int n, bool& outlet) const {
+  const int N = grid_.n(d);
+  outlet = false;
+  for (int guard = 0; (n < 0 || n >= N) && guard < 64; ++guard) {
+    if (kind_[d] == AxisKind::periodic) {
+      n = wrap(n, N);
+    } else {
+      if (d == 2 && n >= N) outlet = !outlet;  // an odd number of outlet reflections
+      n = n < 0 ? -1 - n : 2 * N - 1 - n;
+    }
+  }
+  return n;
+}
+
+BoundaryValues evaluate_boundaries(const BoundaryConditions& bc, double t) {
+  BoundaryValues v;
+  v.inlet_superficial_velocity =
+      bc.inlet_superficial_velocity ? bc.inlet_superficial_velocity(t) : 0.0;
+  v.wall_velocity_z = bc.wall_velocity_z ? bc.wall_velocity_z(t) : 0.0;
+  v.outlet_pressure = bc.outlet_pressure;
+  return v;
+}
+
+namespace {
+
+// Visits every node of a lattice with extents lo..hi (inclusive, per axis) that lies outside
+// the core along axis d but inside it along the axes after d (the sequential x, y, z fill
+// composes corner ghosts).
+template <class F>
+void for_halo_along(int d, const int lo[3], const int hi[3], const int core_lo[3],
+                    const int core_hi[3], F&& f) {
+  int a0[3], a1[3];
+  for (int e = 0; e < 3; ++e) {
+    if (e < d) {
+      a0[e] = lo[e];
+      a1[e] = hi[e];
+    } else {
+      a0[e] = core_lo[e];
+      a1[e] = core_hi[e];
+    }
+  }
+  for (int k = (d == 2 ? lo[2] : a0[2]); k <= (d == 2 ? hi[2] : a1[2]); ++k)
+    for (int j = (d == 1 ? lo[1] : a0[1]); j <= (d == 1 ? hi[1] : a1[1]); ++j)
+      for (int i = (d == 0 ? lo[0] : a0[0]); i <= (d == 0 ? hi[0] : a1[0]); ++i) {
+        const int n[3] = {i, j, k};
+        if (n[d] >= core_lo[d] && n[d] <= core_hi[d]) continue;
+        f(i, j, k);
+      }
+}
+
+}  // namespace
+
+void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure) {
+  const StaggeredGrid& g = b.grid();
+  const int h = f.grid.halo;
+  int lo[3], hi[3], clo[3], chi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = -h;
+    hi[d] = g.n(d) + h - 1;
+    clo[d] = 0;
+    chi[d] = g.n(d) - 1;
+  }
+  for (int d = 0; d < 3; ++d) {
+    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
+      int n[3] = {i, j, k};
+      bool outlet = false;
+      n[d] = b.cell_image(d, n[d], outlet);
+      const double v = f(n[0], n[1], n[2]);
+      f(i, j, k) = (outlet && kind == CellHalo::pressure) ? 2.0 * outlet_pressure - v : v;
+    });
+  }
+}
+
+void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const BoundaryValues& v,
+                        const GridField& eps) {
+  const StaggeredGrid& g = b.grid();
+  const int h = u.grid.halo;
+  int lo[3], hi[3], clo[3], chi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = -h;
+    hi[d] = u.grid.cells[d] + h - 1;
+    clo[d] = b.core_lo(c, d);
+    chi[d] = b.core_hi(c, d);
+  }
+  // Fixed core nodes first: wall-normal velocity and the inlet.
+  for (int d = 0; d < 3; ++d) {
+    if (d != c) continue;
+    for (int k = clo[2]; k <= chi[2]; ++k)
+      for (int j = clo[1]; j <= chi[1]; ++j)
+        for (int i = clo[0]; i <= chi[0]; ++i) {
+          const int n[3] = {i, j, k};
+          if (b.is_fixed(c, d, n[d])) u(i, j, k) = 0.0;
+          if (b.is_inlet(c, d, n[d])) u(i, j, k) = v.inlet_superficial_velocity / eps(i, j, 0);
+        }
+  }
+  (void)g;
+  for (int d = 0; d < 3; ++d) {
+    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
+      int n[3] = {i, j, k};
+      const NodeImage im = b.face_image(c, d, n[d]);
+      n[d] = im.image;
+      u(i, j, k) = im.sign * u(n[0], n[1], n[2]) + im.wall_factor * v.wall_velocity_z;
+    });
+  }
+}
+
+void fill_gradient_halo(const BoundaryLayout& b, int c, GridField& f) {
+  const int h = f.grid.halo;
+  int lo[3], hi[3], clo[3], chi[3];
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = -h;
+    hi[d] = f.grid.cells[d] + h - 1;
+    clo[d] = b.core_lo(c, d);
+    chi[d] = b.core_hi(c, d);
+  }
+  // Boundary faces take the value of their active neighbour (zero-order extrapolation).
+  const int N = b.grid().n(c);
+  const bool periodic = b.kind(c) == AxisKind::periodic;
+  if (!periodic) {
+    for (int k = clo[2]; k <= chi[2]; ++k)
+      for (int j = clo[1]; j <= chi[1]; ++j)
+        for (int i = clo[0]; i <= chi[0]; ++i) {
+          int n[3] = {i, j, k};
+          const bool fixed = b.is_fixed(c, c, n[c]) || b.is_inlet(c, c, n[c]);
+          if (!fixed) continue;
+          const int from = n[c] == 0 ? 1 : N - 1;
+          if (from < b.active_lo(c, c) || from > b.active_hi(c, c)) {
+            f(i, j, k) = 0.0;
+            continue;
+          }
+          n[c] = from;
+          f(i, j, k) = f(n[0], n[1], n[2]);
+        }
+  }
+  for (int d = 0; d < 3; ++d) {
+    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
+      int n[3] = {i, j, k};
+      n[d] = b.face_image(c, d, n[d]).image;
+      f(i, j, k) = f(n[0], n[1], n[2]);
+    });
+  }
+}
+
+}  // namespace vb::gas

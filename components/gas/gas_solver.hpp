@@ -1,0 +1,180 @@
+#pragma once
+// Volume-averaged, isothermal, weakly compressible gas (paper eqs. 1-4) on a staggered grid.
+//
+//   d(eps rho)/dt + div(eps rho u) = 0
+//   d(eps rho u)/dt + div(eps rho u u) = -eps grad p + div tau + eps rho g + S - K u
+//   rho = p M / (R T),  tau = mu (grad u + grad u^T) - 2/3 mu (div u) I
+//
+// S - K u is the interphase momentum from the particles per unit volume (K = sum beta V_p/V_c,
+// S = sum beta V_p u_p / V_c, paper eq. 2), K implicit on the diagonal.
+//
+// Discretisation: finite volumes, implicit Euler in time; momentum convection by first-order
+// upwind plus, optionally, a limited higher-order face value (van Leer, SMART, minmod) by
+// deferred correction; the Laplacian part of the stress implicit, its remainder (for constant
+// mu: mu/3 grad(div u)) explicit from the current iterate. Pressure-velocity coupling: SIMPLEC
+// with outer iterations (optionally several pressure correctors per iteration), the density
+// correction rho' = p' M/(R T) in the pressure equation (compressible SIMPLE, Van Doormaal,
+// Raithby & McDonald 1987, J. Turbomach. 109:268), upwinded in its convective part; the
+// pressure equation is solved by BiCGSTAB with an aggregation-multigrid preconditioner by
+// default. Face values of eps and rho are the means of the two cells; the ghost cells above the
+// outlet carry p_g = 2 p_out - p, which puts p_out exactly on the top face. As in paper eq. 2 the
+// viscous stress carries no eps.
+//
+// A step is converged when, at the start of an outer iteration, both
+//   max over cells |mass imbalance| / (rho_ref U_ref A_z)   < mass_tolerance and
+//   max over faces |momentum residual| / (a_P U_ref)         < momentum_tolerance,
+// U_ref = max(|U_inlet|, max |u|, velocity_scale). A step that does not converge within
+// max_iterations (or produces a non-finite value) throws vb::RunError with the time and the
+// residuals, after restoring the state of the start of the step; advance() first retries with
+// halved steps down to dt_min.
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <memory>
+
+#include "components/gas/boundary.hpp"
+#include "components/gas/fields.hpp"
+#include "components/gas/kernels/ideal_gas.hpp"
+#include "components/gas/kernels/tvd.hpp"
+#include "components/gas/linear_solver.hpp"
+#include "framework/motion/vector_law.hpp"
+
+namespace vb::gas {
+
+enum class PressureCoupling {
+  simplec,  // d = eps A / (a_P - sum a_nb): no pressure relaxation needed when a_P is dominated
+            // by the time and drag terms (dt ~ 1e-4 s, packed beds)
+  simple,   // d = eps A / a_P: better when viscous links dominate a_P; in several dimensions it
+            // needs pressure_relaxation < 1 (about 0.3)
+};
+
+struct SolverSettings {
+  ConvectionScheme convection = ConvectionScheme::smart;
+  PressureCoupling coupling = PressureCoupling::simplec;
+  int max_iterations = 40;      // outer iterations per step
+  int pressure_correctors = 1;  // pressure corrections per outer iteration
+  double mass_tolerance = 1e-6;
+  double momentum_tolerance = 1e-4;
+  double velocity_scale = 0.01;      // m/s, lower bound of U_ref in the residuals
+  double divergence_residual = 1e6;  // a residual above this ends the step early as diverged
+  // Threads Eigen may use inside a step (its OpenMP sparse products); 0 leaves Eigen's setting.
+  // 1 by default: on a shared or oversubscribed machine the per-product parallel regions cost
+  // far more than they save on these systems (measured 10x slower on 2 loaded cores).
+  int eigen_threads = 1;
+  bool log_iterations = false;       // print the residuals of every outer iteration to stdout
+  double momentum_relaxation = 1.0;  // implicit under-relaxation of the momentum predictor
+  double pressure_relaxation = 1.0;
+  LinearSolverSettings pressure_solver{KrylovMethod::bicgstab, Preconditioner::multigrid, 1e-6,
+                                       500};
+  LinearSolverSettings momentum_solver{KrylovMethod::bicgstab, Preconditioner::diagonal, 1e-8, 500};
+  // advance(): steps between dt_min and dt_max, halved on failure, grown by 1.5 after easy steps.
+  double dt_min = 1e-6;
+  double dt_max = 1e-4;
+};
+
+// Gravity from a framework vector law, e.g. vb::MovingFrameGravity for the paper's Method 1.
+inline std::function<Eigen::Vector3d(double)> gravity_from(VectorLawPtr law) {
+  return [law = std::move(law)](double t) { return law->at(t); };
+}
+
+struct GasConfig {
+  GridSpec grid;
+  GasProperties gas;
+  BoundaryConditions boundaries;
+  std::function<Eigen::Vector3d(double)> gravity;  // m/s^2 at time t; empty = (0, 0, -9.81)
+  SolverSettings solver;
+};
+
+// Momentum from the particles, on the face lattices of the velocity: the gas receives
+// source - coefficient * u per unit volume (N/m^3). Written by coupling/drag_coupling.hpp.
+struct InterphaseExchange {
+  std::array<GridField, 3> coefficient;  // K, kg/(m^3 s)
+  std::array<GridField, 3> source;       // S, N/m^3
+  void allocate(const StaggeredGrid& g) {
+    for (int a = 0; a < 3; ++a) {
+      coefficient[a].allocate(g.faces(a), 1, 0.0);
+      source[a].allocate(g.faces(a), 1, 0.0);
+    }
+  }
+  void clear() {
+    for (int a = 0; a < 3; ++a) {
+      std::fill(coefficient[a].values.begin(), coefficient[a].values.end(), 0.0);
+      std::fill(source[a].values.begin(), source[a].values.end(), 0.0);
+    }
+  }
+};
+
+struct StepTimings {
+  double assemble_s = 0.0;  // momentum and pressure-equation assembly, residuals
+  double solve_s = 0.0;     // linear solves (incl. preconditioner set-up)
+  double other_s = 0.0;     // halo fills, corrections, fluxes
+};
+
+struct StepReport {
+  double t_end = 0.0;
+  double dt = 0.0;
+  int iterations = 0;
+  double mass_residual = 0.0;
+  double momentum_residual = 0.0;
+  bool converged = false;
+  int pressure_iterations = 0;  // Krylov iterations, summed over the step
+  int momentum_iterations = 0;
+  StepTimings timings;
+};
+
+struct AdvanceReport {
+  int steps = 0;
+  int rejected = 0;
+  double dt_last = 0.0;
+  StepTimings timings;
+};
+
+class GasSolver {
+ public:
+  explicit GasSolver(GasConfig config);
+  ~GasSolver();
+  GasSolver(const GasSolver&) = delete;
+  GasSolver& operator=(const GasSolver&) = delete;
+
+  // Hydrostatic pressure below the outlet for gravity(t0), plug flow U(t0)/eps along z, and the
+  // current void fraction taken as the previous one as well.
+  void initialise(double t0);
+
+  const GasConfig& config() const { return config_; }
+  const StaggeredGrid& grid() const { return grid_; }
+  const BoundaryLayout& layout() const { return layout_; }
+  const GasFields& fields() const { return fields_; }
+  GasFields& fields() { return fields_; }
+
+  // The void fraction of the coming step; write the owned cells, the solver fills the halo.
+  GridField& void_fraction() { return fields_.void_fraction; }
+  // Make the current void fraction also the previous one (no d eps/dt in the next step).
+  void commit_void_fraction_history();
+  InterphaseExchange& exchange() { return exchange_; }
+  const InterphaseExchange& exchange() const { return exchange_; }
+
+  // One implicit step from t to t + dt. Throws RunError (state restored) if it does not converge.
+  StepReport step(double t, double dt);
+  // As step(), but returns converged = false instead of throwing (state restored).
+  StepReport try_step(double t, double dt);
+  // From t0 to t1 with adaptive steps in [dt_min, dt_max]; throws RunError below dt_min.
+  AdvanceReport advance(double t0, double t1);
+
+  // Diagnostics of the current state.
+  double gas_mass() const;          // sum eps rho V over the owned cells, kg
+  double inlet_mass_flow() const;   // kg/s into the domain through the bottom
+  double outlet_mass_flow() const;  // kg/s out of the domain through the top
+  // Fills the halos and the face pressure gradient from the owned values (after external edits).
+  void refresh(double t);
+
+ private:
+  struct Impl;
+  GasConfig config_;
+  StaggeredGrid grid_;
+  BoundaryLayout layout_;
+  GasFields fields_;
+  InterphaseExchange exchange_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vb::gas

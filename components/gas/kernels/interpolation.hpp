@@ -1,0 +1,82 @@
+#pragma once
+// Weights for moving data between particles and a uniform lattice. Lattice coordinates are in
+// units of the spacing, with node n at s = n (for cell centres: s = (x - origin)/h - 0.5).
+//
+// The same weights serve interpolation (lattice -> particle) and deposition (particle ->
+// lattice); using one set for both is what makes the particle-gas momentum exchange balance to
+// round-off (coupling/drag_coupling.hpp).
+#include <array>
+#include <cmath>
+
+namespace vb::gas {
+
+// Linear weights along one axis: value = w[0] f(first) + w[1] f(first + 1).
+struct LinearWeights {
+  int first = 0;
+  std::array<double, 2> w{1.0, 0.0};
+};
+
+inline LinearWeights linear_weights(double s) {
+  const double f = std::floor(s);
+  const double t = s - f;
+  return {int(f), {1.0 - t, t}};
+}
+
+// Trilinear weights on a 2x2x2 stencil; weight(a,b,c) multiplies node (first+a, first+b, first+c).
+struct TrilinearWeights {
+  std::array<int, 3> first{0, 0, 0};
+  std::array<std::array<double, 2>, 3> w{};
+  double weight(int a, int b, int c) const { return w[0][a] * w[1][b] * w[2][c]; }
+};
+
+inline TrilinearWeights trilinear_weights(double sx, double sy, double sz) {
+  TrilinearWeights t;
+  const LinearWeights l[3] = {linear_weights(sx), linear_weights(sy), linear_weights(sz)};
+  for (int a = 0; a < 3; ++a) {
+    t.first[a] = l[a].first;
+    t.w[a] = l[a].w;
+  }
+  return t;
+}
+
+// Divided particle volume, square filter: the fraction of the interval
+// [x - width/2, x + width/2] that lies in each cell [n h, (n+1) h] (x measured from the grid
+// origin). Writes up to max_cells fractions (cells first .. first+count-1), returns count. The
+// fractions sum to one to round-off. width <= 0 puts everything in the cell containing x
+// (centroid deposition).
+inline int box_filter_fractions(double x, double width, double h, int& first, double* fraction,
+                                int max_cells) {
+  if (width <= 0.0) {
+    first = int(std::floor(x / h));
+    fraction[0] = 1.0;
+    return 1;
+  }
+  const double lo = (x - 0.5 * width) / h;
+  const double hi = (x + 0.5 * width) / h;
+  first = int(std::floor(lo));
+  int last = int(std::floor(hi));
+  if (last > first && double(last) == hi) --last;  // the right end on a face adds nothing
+  int count = last - first + 1;
+  if (count > max_cells) count = max_cells;  // caller sized max_cells from width/h; guard only
+  const double inv = h / width;
+  if (count == 1) {
+    fraction[0] = 1.0;
+    return 1;
+  }
+  double sum = 0.0;
+  for (int n = 0; n < count - 1; ++n) {
+    const double a = n == 0 ? lo : double(first + n);
+    const double b = double(first + n + 1);
+    fraction[n] = (b - a) * inv;
+    sum += fraction[n];
+  }
+  fraction[count - 1] = 1.0 - sum;  // the remainder, so the sum is one to round-off
+  return count;
+}
+
+// How many cells a filter of this width can touch along one axis.
+inline int box_filter_max_cells(double width, double h) {
+  return width <= 0.0 ? 1 : int(std::ceil(width / h)) + 1;
+}
+
+}  // namespace vb::gas

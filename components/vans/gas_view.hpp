@@ -1,0 +1,21 @@
+#pragma once
+// What the gas component publishes for its readers (coupling, probes): read-only access to its
+// fields, the boundary layout and the gas properties. Readers see the fields of the gas's last
+// completed step, which is what a lagged read means.
+#include "components/gas/gas_solver.hpp"
+#include "framework/core/data_store.hpp"
+
+namespace vb {
+
+struct GasView {
+  const gas::GasFields* fields = nullptr;
+  const gas::BoundaryLayout* layout = nullptr;
+  gas::GasProperties properties;
+  std::function<double(double)> wall_velocity_z;  // tangential side-wall velocity at t
+  double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
+};
+
+template <> struct DataTypeName<GasView> { static constexpr const char* value = "gas"; };
+template <> struct DataTypeName<gas::InterphaseExchange> { static constexpr const char* value = "interphase_exchange"; };
+
+}  // namespace vb
