@@ -88,6 +88,7 @@ class VansComponent final : public Component {
     if (!void_fraction_.empty()) eps_in_ = &ctx.data.get<GridField>(void_fraction_);
     if (!exchange_.empty()) exchange_in_ = &ctx.data.get<gas::InterphaseExchange>(exchange_);
     if (eps_in_ && !eps_in_->values.empty()) copy_void_fraction();
+    restarting_ = ctx.restarting;
     solver_->initialise(ctx.restarting ? ctx.restart_time : 0.0);
     solver_->commit_void_fraction_history();
     GasView& view = ctx.data.get<GasView>(name_);
@@ -103,8 +104,13 @@ class VansComponent final : public Component {
   void advance(const StepInfo& step) override {
     if (eps_in_ && !eps_in_->values.empty()) {
       copy_void_fraction();
-      // The first deposited packing is the history too: no spurious d(eps)/dt from eps = 1.
-      if (!history_set_) solver_->commit_void_fraction_history();
+      // The coupling deposits the packing only once the gas has published its grid, so at the
+      // first step the gas starts again from the real packing: hydrostatic pressure and plug
+      // flow through it, and no spurious d(eps)/dt from eps = 1.
+      if (!history_set_) {
+        if (!restarting_) solver_->initialise(step.t_begin);
+        solver_->commit_void_fraction_history();
+      }
       history_set_ = true;
     }
     if (exchange_in_ && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
@@ -162,7 +168,7 @@ class VansComponent final : public Component {
   DataStore* data_ = nullptr;
   std::int64_t publish_ticks_ = 0, iterations_ = 0;
   double assemble_s_ = 0, solve_s_ = 0;
-  bool history_set_ = false;
+  bool history_set_ = false, restarting_ = false;
 };
 
 }  // namespace
