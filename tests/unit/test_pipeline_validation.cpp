@@ -131,6 +131,9 @@ TEST(PipelineValidation, EveryShippedPipelinePassesCheck) {
     // pipelines/methods/ are the fragments those method files add to a scene.
     if (e.path().filename().string().rfind("scene", 0) == 0) continue;
     if (e.path().parent_path().filename() == "methods") continue;
+    // The full case's methods read packings that its pour pipelines make (a cluster run); they
+    // are checked with stand-in packings below.
+    if (e.path().parent_path().filename() == "paper" && e.path().filename().string().rfind("method", 0) == 0) continue;
     SCOPED_TRACE(e.path().string());
     EXPECT_NO_THROW({
       Simulation sim(resolve_pipeline(e.path().string()));
@@ -139,6 +142,30 @@ TEST(PipelineValidation, EveryShippedPipelinePassesCheck) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+// The full reference case is complete and consistent: every method pipeline validates and builds
+// (grid, coupling, walls, plate separation, time-step checks) with small stand-in packings in
+// place of the poured ones, placed where the pours put them.
+TEST(PipelineValidation, PaperMethodsCheckWithStandInPackings) {
+  const std::vector<std::string> stand_ins = {
+      "components.bed.file=~",
+      "components.bed.generate={lo: [0.0, 0.0, 0.048], hi: [0.2, 0.01, 0.108], diameter: {mean: 5.0e-4, sd: 3.0e-5, "
+      "min: 4.0e-4, max: 6.0e-4}, count: 2000}",
+      "components.distributor.file=~",
+      "components.distributor.generate={lo: [0.0, 0.0, 0.0172], hi: [0.2, 0.01, 0.0465], diameter: {mean: 4.9e-4}, "
+      "count: 2000}"};
+  for (const char* m : {"method1", "method1o", "method2", "method3", "method4", "method4o"}) {
+    SCOPED_TRACE(m);
+    const auto file = std::string(VIBROBED_SOURCE_DIR) + "/pipelines/paper/" + m + ".yaml";
+    EXPECT_NO_THROW({
+      Simulation sim(resolve_pipeline(file, stand_ins));
+      sim.setup(nullptr);
+      // 8 s of 1e-6 s DEM steps inside 1e-4 s gas steps.
+      EXPECT_EQ(sim.end_tick(), 8000000);
+      EXPECT_EQ(sim.schedule().macro_ticks, 100);
+    });
+  }
 }
 
 }  // namespace
