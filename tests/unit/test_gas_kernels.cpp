@@ -1,0 +1,171 @@
+// Gas-phase physics kernels: equation of state, drag laws, Ergun, interpolation and filter
+// weights, TVD limiters. Each expected value comes from an independent source named beside it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "components/gas/kernels/drag.hpp"
+#include "components/gas/kernels/ergun.hpp"
+#include "components/gas/kernels/ideal_gas.hpp"
+#include "components/gas/kernels/interpolation.hpp"
+#include "components/gas/kernels/tvd.hpp"
+
+using namespace vb::gas;
+
+namespace {
+constexpr double mu = 1.8e-5;
+constexpr double d = 5e-4;
+}  // namespace
+
+TEST(GasKernels, IdealGasDensityOfAir) {
+  // 101325 * 0.029 / (8.314462618 * 293.15) = 1.205565 kg/m^3 (hand calculation); handbook
+  // air at 20 C and 1 atm: 1.204 kg/m^3 with M = 28.96 g/mol.
+  EXPECT_NEAR(ideal_gas_density(101325.0, 0.029, 293.15), 1.205565, 1e-6);
+  GasProperties g;
+  EXPECT_NEAR(ideal_gas_density(2e5, g), 2e5 * g.compressibility(), 1e-12);
+  EXPECT_NEAR(1.0 / std::sqrt(g.compressibility()), 289.9, 0.1);  // isothermal speed of sound
+}
+
+TEST(GasKernels, WenYuStokesLimitIsStokesDrag) {
+  // Stokes: F = 3 pi mu d u, so beta = F / (V_p u) = 18 mu / d^2 for a lone sphere (eps = 1).
+  EXPECT_NEAR(beta_wen_yu(1.0, 1.2, d, 0.0, mu), 18.0 * mu / (d * d), 1e-9);
+  EXPECT_NEAR(beta_gidaspow(1.0, 1.2, d, 1e-12, mu), 18.0 * mu / (d * d), 1e-4);
+  EXPECT_TRUE(std::isfinite(beta_di_felice(1.0, 1.2, d, 0.0, mu)));
+}
+
+TEST(GasKernels, SchillerNaumannDragCoefficient) {
+  // Schiller & Naumann (1933): C_D(Re = 100) = 0.24 (1 + 0.15 * 100^0.687) = 1.0917 (hand).
+  EXPECT_NEAR(schiller_naumann_cd_re(100.0) / 100.0, 1.0917, 1e-4);
+  EXPECT_NEAR(schiller_naumann_cd_re(2000.0) / 2000.0, 0.44, 1e-12);  // Newton regime
+  // The two branches nearly meet at Re = 1000 (0.4385 vs 0.44).
+  EXPECT_NEAR(schiller_naumann_cd_re(1000.0) / 1000.0, 0.44, 2e-3);
+}
+
+TEST(GasKernels, GidaspowBranchesFollowPaperEquation9) {
+  const double rho = 1.2, slip = 0.5;
+  // eps > 0.8: the dilute branch, 3/4 C_D rho |slip| eps^-1.65 / d with C_D at Re = rho eps d slip
+  // / mu.
+  const double eps = 0.9;
+  const double re = rho * eps * d * slip / mu;
+  const double cd = 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687));
+  EXPECT_NEAR(beta_gidaspow(eps, rho, d, slip, mu),
+              0.75 * cd * rho * slip * std::pow(eps, -1.65) / d, 1e-8);
+  EXPECT_DOUBLE_EQ(beta_gidaspow(eps, rho, d, slip, mu), beta_wen_yu(eps, rho, d, slip, mu));
+  // eps <= 0.8: Ergun branch.
+  const double e2 = 0.5;
+  EXPECT_NEAR(beta_gidaspow(e2, rho, d, slip, mu),
+              150.0 * (1 - e2) * mu / (e2 * d * d) + 1.75 * rho * slip / d, 1e-8);
+  EXPECT_EQ(drag_beta(DragLaw::gidaspow, e2, rho, d, slip, mu),
+            beta_gidaspow(e2, rho, d, slip, mu));
+}
+
+TEST(GasKernels, ErgunHandValue) {
+  // U = 0.1 m/s, eps = 0.4, d = 0.5 mm, mu = 1.8e-5, rho = 1.2:
+  // 150 * 0.36 * 1.8e-5 * 0.1 / (0.064 * 2.5e-7) = 6075 and 1.75 * 0.6 * 1.2 * 0.01 / (0.064 *
+  // 5e-4) = 393.75 Pa/m (hand).
+  EXPECT_NEAR(ergun_pressure_gradient(0.1, 0.4, 1.2, d, mu), 6468.75, 1e-8);
+  EXPECT_NEAR(ergun_pressure_gradient(-0.1, 0.4, 1.2, d, mu), -6468.75, 1e-8);
+}
+
+TEST(GasKernels, GidaspowDenseBranchGivesErgunForAFixedBed) {
+  // Gas momentum in a fixed bed: eps dp/dz = -(1 - eps) beta u_g with u_g = U / eps, so
+  // -dp/dz = (1 - eps) beta U / eps^2 must equal Ergun (1952).
+  for (double eps : {0.37, 0.4, 0.5, 0.7}) {
+    for (double U : {0.05, 0.1, 0.2, 0.3}) {
+      const double beta = beta_gidaspow(eps, 1.2, d, U / eps, mu);
+      EXPECT_NEAR((1 - eps) * beta * U / (eps * eps), ergun_pressure_gradient(U, eps, 1.2, d, mu),
+                  1e-9 * ergun_pressure_gradient(U, eps, 1.2, d, mu));
+    }
+  }
+}
+
+TEST(GasKernels, DiFeliceSingleSphereAndExponent) {
+  // Dallavalle's C_D0 = (0.63 + 4.8/sqrt(Re))^2 at Re = 100: 1.2321; at eps = 1 beta is
+  // 3/4 C_D0 rho slip / d.
+  const double rho = 1.2;
+  const double slip = 100.0 * mu / (rho * d);  // Re = 100 at eps = 1
+  EXPECT_NEAR(beta_di_felice(1.0, rho, d, slip, mu), 0.75 * 1.2321 * rho * slip / d, 1e-6);
+  // chi = 3.7 - 0.65 = 3.05 at log10 Re = 1.5: beta = 3/4 C_D0 rho eps^(2 - chi) slip / d.
+  const double eps = 0.6;
+  const double re = std::pow(10.0, 1.5);
+  const double s2 = re * mu / (rho * eps * d);
+  const double cd0 = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+  EXPECT_NEAR(beta_di_felice(eps, rho, d, s2, mu),
+              0.75 * cd0 * rho * std::pow(eps, 2 - 3.05) * s2 / d,
+              1e-8 * beta_di_felice(eps, rho, d, s2, mu));
+}
+
+TEST(GasKernels, LinearAndTrilinearWeightsReproduceLinearFunctions) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 7.0);
+  for (int n = 0; n < 100; ++n) {
+    const double sx = u(rng), sy = u(rng), sz = u(rng);
+    const TrilinearWeights t = trilinear_weights(sx, sy, sz);
+    auto f = [](double x, double y, double z) { return 1.5 + 2.0 * x - 0.5 * y + 3.0 * z; };
+    double v = 0.0, wsum = 0.0;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 2; ++c) {
+          v += t.weight(a, b, c) * f(t.first[0] + a, t.first[1] + b, t.first[2] + c);
+          wsum += t.weight(a, b, c);
+        }
+    EXPECT_NEAR(wsum, 1.0, 1e-14);
+    EXPECT_NEAR(v, f(sx, sy, sz), 1e-12);
+  }
+}
+
+TEST(GasKernels, BoxFilterFractionsAreExactOverlaps) {
+  double fr[8];
+  int first = 0;
+  // Filter [0.9, 1.4] mm on 1 mm cells: 0.1/0.5 in cell 0, 0.4/0.5 in cell 1.
+  int n = box_filter_fractions(1.15e-3, 0.5e-3, 1e-3, first, fr, 8);
+  ASSERT_EQ(n, 2);
+  EXPECT_EQ(first, 0);
+  EXPECT_NEAR(fr[0], 0.2, 1e-12);
+  EXPECT_NEAR(fr[1], 0.8, 1e-12);
+  // Wholly inside one cell.
+  n = box_filter_fractions(1.5e-3, 0.5e-3, 1e-3, first, fr, 8);
+  ASSERT_EQ(n, 1);
+  EXPECT_EQ(first, 1);
+  // Centroid deposition.
+  n = box_filter_fractions(2.7e-3, 0.0, 1e-3, first, fr, 8);
+  ASSERT_EQ(n, 1);
+  EXPECT_EQ(first, 2);
+  // A filter wider than the cells; fractions sum to one to round-off.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-5e-3, 5e-3), w(1e-5, 4e-3);
+  for (int k = 0; k < 1000; ++k) {
+    const double width = w(rng);
+    const int m = box_filter_max_cells(width, 1e-3);
+    n = box_filter_fractions(u(rng), width, 1e-3, first, fr, 8);
+    ASSERT_LE(n, m);
+    double s = 0.0;
+    for (int q = 0; q < n; ++q) {
+      EXPECT_GE(fr[q], -1e-15);
+      s += fr[q];
+    }
+    EXPECT_NEAR(s, 1.0, 1e-14);
+  }
+}
+
+TEST(GasKernels, LimitersAreSecondOrderAndBounded) {
+  for (auto s : {ConvectionScheme::van_leer, ConvectionScheme::smart, ConvectionScheme::minmod}) {
+    EXPECT_DOUBLE_EQ(limiter(s, 1.0), 1.0);
+    // Linear data on a uniform grid: the face value is the midpoint.
+    EXPECT_NEAR(limited_face_value(s, 1.0, 2.0, 3.0), 2.5, 1e-15);
+    // A local extremum falls back to upwind.
+    EXPECT_DOUBLE_EQ(limited_face_value(s, 3.0, 2.0, 3.0), 2.0);
+    // Normalised-variable boundedness (Leonard 1988; Gaskell & Lau 1988): for
+    // 0 <= phi~_C <= 1 the face value lies in [phi~_C, 1].
+    for (double pc = 0.0; pc <= 1.0; pc += 0.01) {
+      const double f = limited_face_value(s, 0.0, pc, 1.0);
+      EXPECT_GE(f, pc - 1e-15);
+      EXPECT_LE(f, 1.0 + 1e-15);
+    }
+  }
+  // SMART's middle branch is QUICK: 3/8 phi_D + 6/8 phi_C - 1/8 phi_U (Leonard 1979).
+  EXPECT_NEAR(limited_face_value(ConvectionScheme::smart, 0.0, 0.5, 0.8),
+              3.0 / 8 * 0.8 + 6.0 / 8 * 0.5, 1e-15);
+  EXPECT_EQ(limited_face_value(ConvectionScheme::upwind, 0.0, 0.5, 0.8), 0.5);
+}
