@@ -1,12 +1,16 @@
 // coupling/cfd_dem: the two-way coupling of the gas and the particles (paper eqs. 2, 8-11).
 //
-// Scheme (explicit coupling with sub-cycling, as in the reference case):
-//  - At every DEM step, before the DEM, it interpolates the gas of the last completed gas step
-//    (a lagged read) to the particles as they were after the previous DEM step and writes the
-//    fluid force F = -V_p grad p + V_p beta (u_g - u_p); the DEM adds it over its step.
-//  - It accumulates the drag reaction of every sub-step, weighted by the sub-step's length
-//    (gas::DragAccumulator), and at the end of each gas interval hands the gas the time average,
-//    implicit in u_g, with the void fraction deposited from the particles.
+// Scheme (explicit coupling with sub-cycling). Every `dt` (before the DEM in that tick) it
+// interpolates the gas of the last completed gas step (a lagged read) to the particles as they
+// were after the previous DEM step and writes the fluid force F = -V_p grad p + V_p beta (u_g -
+// u_p); the DEM adds it at each of its steps until the next update.
+//  - dt = the gas step: the force is computed once per gas step and held over its DEM sub-steps,
+//    as in the reference case (MFiX explicit coupling); the gas gets that step's reaction.
+//  - dt = the DEM step: the force is recomputed at every sub-step with the current particle
+//    velocity, and the reaction of every sub-step is accumulated, weighted by its length
+//    (gas::DragAccumulator); the gas gets the time average.
+// Either way the reaction is implicit in u_g, and at the end of each gas interval the void
+// fraction is deposited from the particles for the gas.
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
 #include "components/gas/coupling/drag_coupling.hpp"

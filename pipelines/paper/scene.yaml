@@ -32,8 +32,10 @@ components:
       glass: {density: 2500.0, youngs_modulus: 1.0e6, poisson_ratio: 0.22, restitution_normal: 0.9,
               restitution_tangential: 0.9, friction: 0.35, rolling_friction: 0.0}
   coupling:
+    # Explicit coupling [case files]: the fluid force is computed once per gas step and held over
+    # its 100 DEM sub-steps.
     type: coupling/cfd_dem
-    dt: 1.0e-6
+    dt: 1.0e-4
     drag_law: gidaspow
     void_fraction_method: {method: divided_particle_volume, filter_width: 0.0005, minimum: 0.37}
   gas:

@@ -27,7 +27,10 @@ components:
     materials:
       glass: {density: 2500.0, youngs_modulus: 1.0e6, poisson_ratio: 0.22, restitution_normal: 0.9,
               restitution_tangential: 0.9, friction: 0.35, rolling_friction: 0.0}
-  coupling: {type: coupling/cfd_dem, dt: 1.0e-5, drag_law: gidaspow}
+  # Explicit coupling, as in the reference case files (MFiX des_explicitly_coupled): the fluid force
+  # is computed once per gas step and held over its DEM sub-steps. dt: 1.0e-5 recomputes it at
+  # every sub-step instead, averaging the reaction over them.
+  coupling: {type: coupling/cfd_dem, dt: 1.0e-4, drag_law: gidaspow}
   gas:
     type: gas/vans
     dt: 1.0e-4
