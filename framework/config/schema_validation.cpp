@@ -213,7 +213,7 @@ std::string describe_value(const nlohmann::json& v) {
     case nlohmann::json::value_t::object: return "a mapping";
     default: kind = "value";
   }
-  std::string text = v.dump();
+  std::string text = v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   return kind + " " + text;
 }

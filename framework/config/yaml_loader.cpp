@@ -13,6 +13,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <cstdio>
 #include <sstream>
 
 #include "framework/core/errors.hpp"
@@ -194,7 +195,36 @@ nlohmann::json plain_scalar_value(const std::string& s) {
   return s;
 }
 
+namespace {
+// Pipelines are UTF-8 text (JSON Schema and the stored copy need it). The first invalid byte is
+// reported where it is, instead of failing later, far from it.
+void check_utf8(const std::string& text, const std::string& file) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len > 0 && i + len <= text.size();
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && len == 2) ok = c >= 0xC2;  // no overlong encodings
+    if (!ok || c == 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", unsigned(c));
+      throw ConfigError(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": not UTF-8 text (byte " + hex +
+                        "); save the pipeline as UTF-8");
+    }
+    if (c == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+    i += len;
+  }
+}
+}  // namespace
+
 LoadedYaml parse_yaml(const std::string& text, const std::string& file, const std::string& prefix) {
+  check_utf8(text, file);
   std::istringstream in(text);
   JsonBuilder builder(file, prefix);
   try {
