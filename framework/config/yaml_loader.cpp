@@ -54,6 +54,7 @@ class JsonBuilder final : public YAML::EventHandler {
       errors_.push_back(to_location(file_, mark).str() + ": a pipeline file holds one YAML document, found a second");
   }
   void OnDocumentEnd() override {}
+  int documents() const { return documents_; }
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     add_value(nullptr, mark, anchor, true);
   }
@@ -229,7 +230,10 @@ LoadedYaml parse_yaml(const std::string& text, const std::string& file, const st
   JsonBuilder builder(file, prefix);
   try {
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(builder)) {
+    // One document is all a pipeline may hold; stopping at the second also avoids yaml-cpp 0.7
+    // looping forever on some malformed input (an endless stream of empty documents, found by
+    // fuzzing).
+    while (parser.HandleNextDocument(builder) && builder.documents() < 2) {
     }
   } catch (const YAML::Exception& e) {
     throw ConfigError(to_location(file, e.mark).str() + ": invalid YAML: " + e.msg);
