@@ -15,19 +15,34 @@
 
 namespace vb::dem {
 
+struct Batch;
+struct PairLoop;
+
 struct ContactContext {
   const PairCoefficients* table = nullptr;  // n_materials x n_materials
   int n_materials = 0;
   double dt = 0.0;  // history increment; 0 evaluates without advancing the history
   bool rolling = false;
+  // The SIMD pair-batch kernel (pair_batch.hpp).
+  void (*kernel)(Batch&, const PairLoop&, bool rolling, bool uniform) = nullptr;
 };
 
-// Adds the particle-particle forces and torques to s.ft; returns the number of contacts.
-std::size_t add_pair_forces(ParticleStore& s, NeighbourList& nl, const ContactContext& c,
-                            std::vector<std::vector<ForceTorque>>& spill);
+struct ContactCounts {
+  std::size_t pairs = 0, walls = 0;     // contacts
+  double pair_seconds = 0.0, wall_seconds = 0.0;
+};
 
-// Adds the particle-wall forces and torques to s.ft; returns the number of contacts.
-std::size_t add_wall_forces(ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
-                            const std::vector<WallState>& states, const ContactContext& c);
+// Adds the particle-particle and particle-wall forces and torques to s.ft.
+ContactCounts add_contact_forces(ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
+                                 const std::vector<WallState>& states, const ContactContext& c,
+                                 std::vector<std::vector<ForceTorque>>& spill);
+
+// The same from inside an OpenMP region of nl.threads threads, each calling it with its number t
+// (spill must hold nl.threads buffers): block t's pairs, a barrier, the spills landing in block
+// t, a barrier, block t's wall entries. Returns thread t's counts; thread 0's times are the
+// phases' ends, measured after the barriers.
+ContactCounts contact_forces_in_region(int t, ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
+                                       const std::vector<WallState>& states, const ContactContext& c,
+                                       std::vector<std::vector<ForceTorque>>& spill);
 
 }  // namespace vb::dem

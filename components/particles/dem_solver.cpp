@@ -10,6 +10,7 @@
 
 #include "components/particles/diagnostics.hpp"
 #include "components/particles/integrator.hpp"
+#include "components/particles/pair_batch.hpp"
 #include "components/particles/spatial_sort.hpp"
 #include "framework/core/errors.hpp"
 
@@ -40,6 +41,9 @@ DemSolver::DemSolver(DemSettings settings, MaterialTable materials)
   if (materials_.size() == 0) throw ConfigError("DEM: no materials");
   materials_.finalise();
   rolling_ = materials_.any_rolling_friction();
+  const BatchKernel k = batch_kernel(settings_.simd);
+  kernel_ = k.evaluate;
+  kernel_isa_ = k.isa;
 }
 
 std::size_t DemSolver::add_wall(Wall wall) {
@@ -105,8 +109,8 @@ void DemSolver::initialise(const ParticleSet& ps, double t0) {
     store_.pos[k] = {x.x(), x.y(), x.z(), ps.radius[i]};
     store_.vel[k] = {ps.velocity[i].x(), ps.velocity[i].y(), ps.velocity[i].z(),
                      ps.angular_velocity[i].x(), ps.angular_velocity[i].y(), ps.angular_velocity[i].z(),
-                     ps.mass[i], ps.material[i], 0};
-    store_.inv_mass[k] = 1.0 / ps.mass[i];
+                     k < n_free ? 1.0 / ps.mass[i] : 0.0, ps.material[i], 0};
+    store_.mass[k] = ps.mass[i];
     store_.inv_inertia[k] = 1.0 / (0.4 * ps.mass[i] * ps.radius[i] * ps.radius[i]);
     store_.id[k] = ps.id[i];
     store_.source[k] = std::uint32_t(i);
@@ -130,6 +134,7 @@ void DemSolver::initialise(const ParticleSet& ps, double t0) {
   t0_ = t0;
   steps_ = 0;
   rebuilds_ = sorts_ = rebuilds_since_sort_ = 0;
+  half_step_ = false;
   finish_setup();
   rebuild(true);
   compute_forces(t0, 0.0);
@@ -176,7 +181,8 @@ void DemSolver::check_separation() const {
     const PosRad& p = store_.pos[k];
     const double d = plate.distance({p.x, p.y, p.z}, s);
     const bool prescribed = k >= store_.n_free;
-    if (prescribed ? d + p.r > 0.0 : d < 0.0) {
+    // Touching the plate is fine (1e-9 R of slack for the rounding of two moving positions).
+    if (prescribed ? d + p.r > 1e-9 * p.r : d < 0.0) {
       std::ostringstream os;
       os << "DEM: " << (prescribed ? "prescribed" : "free") << " particle " << store_.source[k] << " (id "
          << store_.id[k] << ") is on the wrong side of the separating wall '" << plate.name()
@@ -188,16 +194,22 @@ void DemSolver::check_separation() const {
   }
 }
 
-bool DemSolver::rebuild_needed(double max_free_d2) const {
-  // A pair left out of the list was at least `skin` apart at the build; its gap can close by at
-  // most the sum of both sides' displacements since.
-  const double d = std::sqrt(max_free_d2);
+bool DemSolver::rebuild_needed(const DisplacementBox& moved) const {
+  // Every free particle's displacement since the build lies in the box `moved`, centre c and
+  // half-diagonal D, so |dx_i - c| <= D for all i. A pair left out of the list had a gap of at
+  // least `skin`, which can have closed by |dx_i - dx_j| <= 2 D since; a wall's non-candidates
+  // had a gap >= its clearance, closing by at most D + the wall's approach relative to c; and a
+  // prescribed particle (all move by one law) by at most D + |dx_p - c|. A bed that moves as a
+  // whole with its shaker therefore keeps its lists.
+  const Eigen::Vector3d lo(moved.lo[0], moved.lo[1], moved.lo[2]), hi(moved.hi[0], moved.hi[1], moved.hi[2]);
+  const Eigen::Vector3d c = 0.5 * (lo + hi);
+  const double d = 0.5 * (hi - lo).norm();
   if (2.0 * d > skin_) return true;
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    if (walls_[w].is_moving() && d + walls_[w].approach_bound(wall_built_[w], wall_now_[w]) > skin_) return true;
+    if (d + walls_[w].approach_bound(wall_built_[w], wall_now_[w], c) > list_.wall_clearance[w]) return true;
   if (!settings_.exclude_prescribed_from_search && store_.size() > store_.n_free) {
-    const double p = std::abs(prescribed_.law->at(time()).displacement - prescribed_built_.displacement);
-    if (d + p > skin_) return true;
+    const double p = prescribed_.law->at(time()).displacement - prescribed_built_.displacement;
+    if (d + (p * prescribed_.axis - c).norm() > skin_) return true;
   }
   return false;
 }
@@ -207,11 +219,19 @@ void DemSolver::compute_forces(double t, double history_dt) {
   if (nt != list_.threads) list_.partition(nt);
   reset_forces(store_, gravity_(t), nt);
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t);
-  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), history_dt, rolling_};
-  pair_contacts_ = add_pair_forces(store_, list_, ctx, spill_);
-  wall_contacts_ = add_wall_forces(store_, list_, walls_, wall_now_, ctx);
+  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), history_dt, rolling_, kernel_};
+  const ContactCounts n = add_contact_forces(store_, list_, walls_, wall_now_, ctx, spill_);
+  pair_contacts_ = n.pairs;
+  wall_contacts_ = n.walls;
   if (settings_.check_finite)
     if (auto bad = find_non_finite(store_)) throw_non_finite(store_, *bad, t);
+}
+
+void DemSolver::recompute_forces() {
+  if (!initialised_) throw RunError("DEM: recompute_forces() before initialise() or load_state()");
+  if (half_step_) finish_half_kick(store_, settings_.dt, thread_count());  // with the old forces
+  half_step_ = false;
+  compute_forces(time(), 0.0);
 }
 
 void DemSolver::step() {
@@ -220,39 +240,82 @@ void DemSolver::step() {
   if (nt != list_.threads) list_.partition(nt);
   const double dt = settings_.dt;
   const double t = t0_ + double(steps_ + 1) * dt;
-
   const double t_half = t - 0.5 * dt;  // the contacts' velocity time level (integrator.hpp)
-
-  const Clock::time_point c0 = Clock::now();
-  const double d2 = verlet_first_half(store_, list_.built_at, dt, gravity_(t), nt);
+  PrescribedState presc;
   if (store_.size() > store_.n_free)
-    set_prescribed(store_, prescribed_.law->at(t).displacement, prescribed_.law->at(t_half).velocity,
-                   prescribed_.axis, nt);
-  ++steps_;  // time() is now t
-  const Clock::time_point c1 = Clock::now();
+    presc = {prescribed_.law->at(t).displacement, prescribed_.law->at(t_half).velocity, prescribed_.axis};
+  const Eigen::Vector3d g = gravity_(t);
+  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), dt, rolling_, kernel_};
+  const bool whole = !half_step_;
+  spill_.resize(nt);
 
-  for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t, t_half);
-  if (rebuild_needed(d2)) {
+  // After the sweep (kick, drift, prescribed particles): check, advance the clock, place the
+  // walls and decide on a rebuild. Returns whether the contacts can follow at once.
+  DisplacementBox moved;
+  Clock::time_point c1, c2;
+  auto between = [&]() {
+    c1 = Clock::now();
+    if (settings_.check_finite && !moved.finite) return false;
+    half_step_ = true;
+    ++steps_;  // time() is now t
+    for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t, t_half);
+    const bool rebuild_now = rebuild_needed(moved);
+    c2 = Clock::now();
+    return !rebuild_now;
+  };
+  auto fail_if_not_finite = [&] {
+    // The forces of the last evaluation (at time()) made the state non-finite.
+    if (settings_.check_finite && !moved.finite)
+      if (auto bad = find_non_finite(store_)) throw_non_finite(store_, *bad, time());
+  };
+  auto rebuild_now = [&] {
     const bool sort = settings_.sort_interval > 0 && rebuilds_since_sort_ + 1 >= settings_.sort_interval;
     rebuild(sort);
-  }
-  const Clock::time_point c2 = Clock::now();
+    c2 = Clock::now();
+  };
 
-  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), dt, rolling_};
-  pair_contacts_ = add_pair_forces(store_, list_, ctx, spill_);
-  const Clock::time_point c3 = Clock::now();
-  wall_contacts_ = add_wall_forces(store_, list_, walls_, wall_now_, ctx);
-  const Clock::time_point c4 = Clock::now();
-
-  const bool finite = verlet_second_half(store_, dt, nt);
-  if (settings_.check_finite && !finite) {
-    if (auto bad = find_non_finite(store_)) throw_non_finite(store_, *bad, t);
+  const Clock::time_point c0 = Clock::now();
+  ContactCounts n;
+  if (nt == 1) {
+    moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, 1);
+    if (!between()) {
+      fail_if_not_finite();
+      rebuild_now();
+    }
+    n = contact_forces_in_region(0, store_, list_, walls_, wall_now_, ctx, spill_);
+  } else {
+    // One OpenMP region per step in the common case (the sweep, then the contacts), so the team
+    // is woken once; a step that rebuilds its lists leaves the region to do so.
+    std::vector<DisplacementBox> parts(nt);
+    std::vector<ContactCounts> counts(nt);
+    bool go_on = false;
+#pragma omp parallel num_threads(nt)
+    {
+      const int th = omp_get_thread_num();
+      parts[th] = verlet_step_block(store_, list_.built_at, dt, g, whole, presc, th, nt);
+#pragma omp barrier
+#pragma omp single
+      {
+        moved = merge_boxes(parts);
+        go_on = between();
+      }
+      if (go_on) counts[th] = contact_forces_in_region(th, store_, list_, walls_, wall_now_, ctx, spill_);
+    }
+    if (go_on) {
+      n = counts[0];
+      for (int th = 1; th < nt; ++th) n.pairs += counts[th].pairs, n.walls += counts[th].walls;
+    } else {
+      fail_if_not_finite();
+      rebuild_now();
+      n = add_contact_forces(store_, list_, walls_, wall_now_, ctx, spill_);
+    }
   }
-  const Clock::time_point c5 = Clock::now();
-  timings_.integrate += seconds(c0, c1) + seconds(c4, c5);
+  pair_contacts_ = n.pairs;
+  wall_contacts_ = n.walls;
+  timings_.integrate += seconds(c0, c1);
   timings_.neighbour += seconds(c1, c2);
-  timings_.contacts += seconds(c2, c3);
-  timings_.walls += seconds(c3, c4);
+  timings_.contacts += n.pair_seconds;
+  timings_.walls += n.wall_seconds;
 }
 
 void DemSolver::run(std::int64_t steps) {
@@ -267,7 +330,11 @@ void DemSolver::force_rebuild(bool sort) {
 void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
   if (f.size() != store_.size())
     throw RunError("DEM: " + std::to_string(f.size()) + " external forces for " + std::to_string(store_.size()) + " particles");
-  for (std::size_t k = 0; k < store_.n_free; ++k) store_.external[k] = f[store_.source[k]];
+  store_.has_external = false;
+  for (std::size_t k = 0; k < store_.n_free; ++k) {
+    store_.external[k] = f[store_.source[k]];
+    store_.has_external = store_.has_external || !store_.external[k].isZero(0.0);
+  }
 }
 
 void DemSolver::copy_to(ParticleSet& ps) const {
@@ -283,8 +350,12 @@ void DemSolver::copy_to(ParticleSet& ps) const {
     ps.position[i] = {p.x, p.y, p.z};
     if (k < store_.n_free) {
       const VelSpin& v = store_.vel[k];
-      ps.velocity[i] = {v.vx, v.vy, v.vz};
-      ps.angular_velocity[i] = {v.wx, v.wy, v.wz};
+      if (half_step_) {
+        whole_step_velocity(store_, k, settings_.dt, ps.velocity[i], ps.angular_velocity[i]);
+      } else {
+        ps.velocity[i] = {v.vx, v.vy, v.vz};
+        ps.angular_velocity[i] = {v.wx, v.wy, v.wz};
+      }
       const ForceTorque& f = store_.ft[k];
       ps.force[i] = {f.fx, f.fy, f.fz};
       ps.torque[i] = {f.tx, f.ty, f.tz};

@@ -4,7 +4,7 @@
 // framework; copy-in/copy-out with vb::ParticleSet (whose order it never changes).
 //
 // Typical use:
-//   MaterialTable mats; mats.add(Material{...}); mats.finalise();
+//   MaterialTable mats; mats.add(Material{...});       // pair coefficients derived in the ctor
 //   DemSolver dem(settings, mats);
 //   dem.add_wall(Wall({0,0,0}, {0,0,1}).moving(shaker, {0,0,1}));
 //   dem.set_gravity(constant_gravity({0,0,-9.81}));
@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "components/particles/contact_forces.hpp"
@@ -53,8 +54,13 @@ struct DemSettings {
   int separating_wall = -1;
   bool allow_large_dt = false;      // accept dt > T_R
   double characteristic_speed = 1.0;  // m/s, for the reported Hertz contact duration
-  bool check_finite = true;         // NaN/Inf check after every step
+  // NaN/Inf check of positions, velocities, forces and torques in every step (the state left by
+  // the last force evaluation), throwing vb::RunError with the particle's index, id and time.
+  bool check_finite = true;
   int threads = 0;                  // 0: omp_get_max_threads() at each step
+  // The contact kernel's SIMD width: "auto" (the widest this CPU has) or "sse2", "avx2",
+  // "avx512". All give bitwise the same results; the choice only changes the speed.
+  std::string simd = "auto";
 };
 
 // Wall-clock seconds per phase, summed over steps.
@@ -85,20 +91,26 @@ class DemSolver {
 
   // External force per particle (e.g. gas drag), in ParticleSet order; kept until replaced.
   void set_external_forces(const std::vector<Eigen::Vector3d>& f);
-  // Copies position, velocity, angular velocity, force and torque out, in ParticleSet order.
-  // Prescribed particles get their law's state and zero force (their contact forces are not
-  // accumulated).
+  // Copies position, velocity, angular velocity (all at time()), force and torque out, in
+  // ParticleSet order. Prescribed particles get their law's state and zero force (their contact
+  // forces are not accumulated).
   void copy_to(ParticleSet& particles) const;
 
   // Rebuilds the neighbour lists now (optionally with a spatial sort); the physics is unchanged.
   void force_rebuild(bool sort);
+  // Re-evaluates forces and torques at the current state and time, without advancing the contact
+  // histories. Velocity Verlet's next half-kick uses these forces, so call it after changing
+  // gravity, external forces or walls between steps (e.g. after loading a state into a solver
+  // with other walls or gravity). A continued restart must not call it (it would not be bitwise).
+  void recompute_forces();
   // Forgets every contact's tangential history (diagnostics: shows what the history carries).
   void clear_contact_history() { list_.restore({}, {}); }
 
-  // Complete state (particles in the solver's order, contact histories keyed by global id, the
-  // lists' reference positions and counters): a run continued from load_state() is bitwise the
-  // run that was saved. Load into a solver constructed with the same settings, materials, walls,
-  // gravity and prescribed motion (initialise() is not needed).
+  // Complete state under keys "dem.*" (particles in the solver's order, contact histories keyed
+  // by global ids, the lists' reference positions and counters): a run continued from
+  // load_state() with the same thread count is bitwise the run that was saved. Load into a solver
+  // constructed with the same settings, materials, walls, gravity and prescribed motion
+  // (initialise() is not needed).
   void save_state(StateArchive& archive) const;
   void load_state(const StateArchive& archive);
 
@@ -112,13 +124,15 @@ class DemSolver {
   DemStats stats() const;
   const std::vector<Wall>& walls() const { return walls_; }
   double skin() const { return skin_; }
+  // The contact kernel in use: "sse2", "avx2" or "avx512".
+  const std::string& simd_isa() const { return kernel_isa_; }
 
  private:
   int thread_count() const;
   void rebuild(bool sort);
   void check_separation() const;
   void compute_forces(double t, double history_dt);
-  bool rebuild_needed(double max_free_d2) const;
+  bool rebuild_needed(const struct DisplacementBox& moved) const;
   void finish_setup();
 
   DemSettings settings_;
@@ -140,6 +154,9 @@ class DemSolver {
   std::int64_t rebuilds_ = 0, sorts_ = 0, rebuilds_since_sort_ = 0;
   std::size_t pair_contacts_ = 0, wall_contacts_ = 0;
   bool rolling_ = false;
+  bool half_step_ = false;  // stored velocities are v(t - dt/2) (after a step), see integrator.hpp
+  void (*kernel_)(Batch&, const PairLoop&, bool, bool) = nullptr;
+  std::string kernel_isa_;
   TimeStepReport dt_report_;
   DemTimings timings_;
 };

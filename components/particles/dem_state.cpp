@@ -38,6 +38,7 @@ void DemSolver::save_state(StateArchive& a) const {
   a.put_real("dem.t_built", t_built_);
   a.put_real("dem.skin", skin_);
   a.put_real("dem.dt", settings_.dt);
+  a.put_int("dem.half_step_velocities", half_step_ ? 1 : 0);
 
   std::vector<std::int64_t> id(n), source(n), material(n);
   std::vector<double> pos(4 * n), vel(7 * n), ft(6 * n);
@@ -49,7 +50,7 @@ void DemSolver::save_state(StateArchive& a) const {
     const ForceTorque& f = store_.ft[k];
     material[k] = v.material;
     std::copy_n(&p.x, 4, &pos[4 * k]);
-    const double vv[7] = {v.vx, v.vy, v.vz, v.wx, v.wy, v.wz, v.mass};
+    const double vv[7] = {v.vx, v.vy, v.vz, v.wx, v.wy, v.wz, store_.mass[k]};
     std::copy_n(vv, 7, &vel[7 * k]);
     std::copy_n(&f.fx, 6, &ft[6 * k]);
   }
@@ -111,11 +112,12 @@ void DemSolver::load_state(const StateArchive& a) {
     store_.source[k] = std::uint32_t(source[k]);
     store_.pos[k] = {pos[4 * k], pos[4 * k + 1], pos[4 * k + 2], pos[4 * k + 3]};
     const double* v = &vel[7 * k];
-    store_.vel[k] = {v[0], v[1], v[2], v[3], v[4], v[5], v[6], std::int32_t(material[k]), 0};
+    store_.vel[k] = {v[0], v[1], v[2], v[3], v[4], v[5], k < n_free ? 1.0 / v[6] : 0.0, std::int32_t(material[k]), 0};
+    store_.mass[k] = v[6];
     store_.ft[k] = {ft[6 * k], ft[6 * k + 1], ft[6 * k + 2], ft[6 * k + 3], ft[6 * k + 4], ft[6 * k + 5]};
-    store_.inv_mass[k] = 1.0 / v[6];
     store_.inv_inertia[k] = 1.0 / (0.4 * v[6] * pos[4 * k + 3] * pos[4 * k + 3]);
     store_.external[k] = {ext[3 * k], ext[3 * k + 1], ext[3 * k + 2]};
+    store_.has_external = store_.has_external || !store_.external[k].isZero(0.0);
     store_.reference[k] = {ref[3 * k], ref[3 * k + 1], ref[3 * k + 2]};
   }
   skin_ = a.real("dem.skin");
@@ -168,6 +170,7 @@ void DemSolver::load_state(const StateArchive& a) {
     walls.push_back({lookup(wkey[2 * r]), std::uint16_t(wkey[2 * r + 1]), Vec3{wxi[3 * r], wxi[3 * r + 1], wxi[3 * r + 2]}});
   list_.restore(std::move(pairs), std::move(walls));
 
+  half_step_ = a.integer("dem.half_step_velocities") != 0;
   rebuilds_ = a.integer("dem.rebuilds");
   sorts_ = a.integer("dem.sorts");
   rebuilds_since_sort_ = a.integer("dem.rebuilds_since_sort");

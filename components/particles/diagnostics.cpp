@@ -25,10 +25,10 @@ std::optional<NonFinite> find_non_finite(const ParticleStore& s) {
 void throw_non_finite(const ParticleStore& s, const NonFinite& bad, double time) {
   const PosRad& p = s.pos[bad.index];
   std::ostringstream os;
-  os.precision(17);
   os << "DEM: non-finite " << bad.quantity << " of particle " << s.source[bad.index] << " (id "
-     << s.id[bad.index] << ") at t = " << time << " s; position (" << p.x << ", " << p.y << ", "
-     << p.z << ")";
+     << s.id[bad.index] << ") at t = " << time << " s";
+  os.precision(17);
+  os << "; position (" << p.x << ", " << p.y << ", " << p.z << ")";
   throw RunError(os.str());
 }
 

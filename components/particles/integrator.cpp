@@ -1,5 +1,7 @@
 #include "components/particles/integrator.hpp"
 
+#include "components/particles/kernels/vec3.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
@@ -11,77 +13,159 @@ namespace {
 // Runs body(i) for i in [lo, hi) on `threads` threads (static schedule), folding the results
 // with `fold`; with one thread no OpenMP region is opened (a team costs microseconds per call,
 // which dominates small scenes).
-template <class Body, class Fold>
-double for_each_particle(std::ptrdiff_t lo, std::ptrdiff_t hi, int threads, double init, Body body, Fold fold) {
+template <class Acc, class Body, class Fold>
+Acc for_each_particle(std::ptrdiff_t lo, std::ptrdiff_t hi, int threads, Acc init, Body body, Fold fold) {
   if (threads <= 1) {
-    double acc = init;
+    Acc acc = init;
     for (std::ptrdiff_t i = lo; i < hi; ++i) acc = fold(acc, body(i));
     return acc;
   }
-  std::vector<double> part(threads, init);
+  std::vector<Acc> part(threads, init);
 #pragma omp parallel num_threads(threads)
   {
-    double acc = init;
+    Acc acc = init;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = lo; i < hi; ++i) acc = fold(acc, body(i));
     part[omp_get_thread_num()] = acc;
   }
-  double acc = init;
-  for (double p : part) acc = fold(acc, p);  // in thread order: deterministic
+  Acc acc = init;
+  for (const Acc& p : part) acc = fold(acc, p);  // in thread order: deterministic
   return acc;
 }
 }  // namespace
 
-double verlet_first_half(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
-                         const Eigen::Vector3d& g, int threads) {
+namespace {
+struct Box {
+  double lo[3], hi[3], bad;  // bad: 0, or NaN once anything was not finite
+};
+VB_DEM_INLINE Box merge(const Box& a, const Box& b) {
+  Box r;
+  for (int c = 0; c < 3; ++c) r.lo[c] = a.lo[c] < b.lo[c] ? a.lo[c] : b.lo[c], r.hi[c] = a.hi[c] > b.hi[c] ? a.hi[c] : b.hi[c];
+  r.bad = a.bad + b.bad;
+  return r;
+}
+
+template <bool WholeStep, bool External>
+Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt, const Eigen::Vector3d& g,
+               const PrescribedState& ps, std::ptrdiff_t lo, std::ptrdiff_t hi, int threads) {
   const double h = 0.5 * dt;
   PosRad* pos = s.pos.data();
   VelSpin* vel = s.vel.data();
   ForceTorque* ft = s.ft.data();
-  const double* im = s.inv_mass.data();
+  const double* mass = s.mass.data();
   const double* ii = s.inv_inertia.data();
   const Eigen::Vector3d* ext = s.external.data();
   const Eigen::Vector3d* ref = built_at.data();
   const double gx = g.x(), gy = g.y(), gz = g.z();
+  const Box empty{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0.0};
+  const std::ptrdiff_t n_free = std::ptrdiff_t(s.n_free);
+  const Eigen::Vector3d pd = ps.displacement * ps.axis, pu = ps.velocity * ps.axis;
+  const Eigen::Vector3d* pref = s.reference.data();
   return for_each_particle(
-      0, std::ptrdiff_t(s.n_free), threads, 0.0,
+      lo, hi, threads, empty,
       [=](std::ptrdiff_t i) {
         PosRad& p = pos[i];
         VelSpin& v = vel[i];
+        if (i >= n_free) {  // prescribed (they follow the free ones): exactly their law
+          p.x = pref[i].x() + pd.x(), p.y = pref[i].y() + pd.y(), p.z = pref[i].z() + pd.z();
+          v.vx = pu.x(), v.vy = pu.y(), v.vz = pu.z();
+          v.wx = 0.0, v.wy = 0.0, v.wz = 0.0;
+          return empty;
+        }
         ForceTorque& f = ft[i];
-        const double a = h * im[i], b = h * ii[i];
-        v.vx += a * f.fx, v.vy += a * f.fy, v.vz += a * f.fz;
-        v.wx += b * f.tx, v.wy += b * f.ty, v.wz += b * f.tz;
+        const double a = h * v.inv_mass, b = h * ii[i];
+        const double kx = a * f.fx, ky = a * f.fy, kz = a * f.fz;
+        const double lx = b * f.tx, ly = b * f.ty, lz = b * f.tz;
+        if constexpr (WholeStep) {
+          v.vx += kx, v.vy += ky, v.vz += kz;
+          v.wx += lx, v.wy += ly, v.wz += lz;
+        } else {
+          v.vx = (v.vx + kx) + kx, v.vy = (v.vy + ky) + ky, v.vz = (v.vz + kz) + kz;
+          v.wx = (v.wx + lx) + lx, v.wy = (v.wy + ly) + ly, v.wz = (v.wz + lz) + lz;
+        }
         p.x += dt * v.vx, p.y += dt * v.vy, p.z += dt * v.vz;
         const double dx = p.x - ref[i].x(), dy = p.y - ref[i].y(), dz = p.z - ref[i].z();
-        f.fx = v.mass * gx + ext[i].x(), f.fy = v.mass * gy + ext[i].y(), f.fz = v.mass * gz + ext[i].z();
+        const double m = mass[i];
+        if constexpr (External) {
+          f.fx = m * gx + ext[i].x(), f.fy = m * gy + ext[i].y(), f.fz = m * gz + ext[i].z();
+        } else {
+          f.fx = m * gx, f.fy = m * gy, f.fz = m * gz;
+        }
         f.tx = 0.0, f.ty = 0.0, f.tz = 0.0;
-        return dx * dx + dy * dy + dz * dz;
+        // 0 * x is 0 for finite x and NaN for NaN/Inf (the kicks carry the old forces).
+        return Box{{dx, dy, dz}, {dx, dy, dz}, 0.0 * (p.x + p.y + p.z + v.vx + v.vy + v.vz + v.wx + v.wy + v.wz)};
       },
-      [](double a, double b) { return std::max(a, b); });
+      merge);
+}
+}  // namespace
+
+namespace {
+Box sweep(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt, const Eigen::Vector3d& g,
+          bool whole_step, const PrescribedState& p, std::ptrdiff_t lo, std::ptrdiff_t hi, int threads) {
+  if (s.has_external)
+    return whole_step ? kick_drift<true, true>(s, built_at, dt, g, p, lo, hi, threads)
+                      : kick_drift<false, true>(s, built_at, dt, g, p, lo, hi, threads);
+  return whole_step ? kick_drift<true, false>(s, built_at, dt, g, p, lo, hi, threads)
+                    : kick_drift<false, false>(s, built_at, dt, g, p, lo, hi, threads);
 }
 
-bool verlet_second_half(ParticleStore& s, double dt, int threads) {
+DisplacementBox to_box(const Box& b, const ParticleStore& s) {
+  DisplacementBox r;
+  for (int c = 0; c < 3; ++c) r.lo[c] = b.lo[c], r.hi[c] = b.hi[c];
+  r.finite = b.bad == 0.0;
+  if (s.n_free == 0)
+    for (int c = 0; c < 3; ++c) r.lo[c] = r.hi[c] = 0.0;
+  return r;
+}
+}  // namespace
+
+DisplacementBox verlet_step(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
+                            const Eigen::Vector3d& g, bool whole_step, const PrescribedState& prescribed,
+                            int threads) {
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
+  return to_box(sweep(s, built_at, dt, g, whole_step, prescribed, 0, n, threads), s);
+}
+
+DisplacementBox verlet_step_block(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
+                                  const Eigen::Vector3d& g, bool whole_step, const PrescribedState& prescribed,
+                                  int t, int threads) {
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
+  const std::ptrdiff_t lo = n * t / threads, hi = n * (t + 1) / threads;
+  const Box b = sweep(s, built_at, dt, g, whole_step, prescribed, lo, hi, 1);
+  DisplacementBox r;
+  for (int c = 0; c < 3; ++c) r.lo[c] = b.lo[c], r.hi[c] = b.hi[c];
+  r.finite = b.bad == 0.0;
+  return r;
+}
+
+DisplacementBox merge_boxes(const std::vector<DisplacementBox>& parts) {
+  DisplacementBox r;
+  for (int c = 0; c < 3; ++c) r.lo[c] = INFINITY, r.hi[c] = -INFINITY;
+  for (const DisplacementBox& p : parts) {
+    for (int c = 0; c < 3; ++c) r.lo[c] = std::min(r.lo[c], p.lo[c]), r.hi[c] = std::max(r.hi[c], p.hi[c]);
+    r.finite = r.finite && p.finite;
+  }
+  for (int c = 0; c < 3; ++c)
+    if (!(r.lo[c] <= r.hi[c])) r.lo[c] = r.hi[c] = 0.0;  // no free particle
+  return r;
+}
+
+void finish_half_kick(ParticleStore& s, double dt, int threads) {
   const double h = 0.5 * dt;
-  const PosRad* pos = s.pos.data();
   VelSpin* vel = s.vel.data();
   const ForceTorque* ft = s.ft.data();
-  const double* im = s.inv_mass.data();
   const double* ii = s.inv_inertia.data();
-  // 0 * x is 0 for finite x and NaN for NaN/Inf: the sum stays 0 unless something is bad.
-  const double sum = for_each_particle(
+  for_each_particle(
       0, std::ptrdiff_t(s.n_free), threads, 0.0,
       [=](std::ptrdiff_t i) {
         VelSpin& v = vel[i];
         const ForceTorque& f = ft[i];
-        const double a = h * im[i], b = h * ii[i];
+        const double a = h * v.inv_mass, b = h * ii[i];
         v.vx += a * f.fx, v.vy += a * f.fy, v.vz += a * f.fz;
         v.wx += b * f.tx, v.wy += b * f.ty, v.wz += b * f.tz;
-        return 0.0 * (f.fx + f.fy + f.fz + f.tx + f.ty + f.tz + pos[i].x + pos[i].y + pos[i].z + v.vx + v.vy + v.vz +
-                      v.wx + v.wy + v.wz);
+        return 0.0;
       },
-      [](double a, double b) { return a + b; });
-  return sum == 0.0;
+      [](double a, double) { return a; });
 }
 
 void set_prescribed(ParticleStore& s, double displacement, double velocity, const Eigen::Vector3d& axis,
@@ -107,7 +191,7 @@ void reset_forces(ParticleStore& s, const Eigen::Vector3d& g, int threads) {
   for_each_particle(
       0, std::ptrdiff_t(s.n_free), threads, 0.0,
       [&](std::ptrdiff_t i) {
-        const double m = s.vel[i].mass;
+        const double m = s.mass[i];
         s.ft[i] = {m * g.x() + s.external[i].x(), m * g.y() + s.external[i].y(), m * g.z() + s.external[i].z(), 0, 0, 0};
         return 0.0;
       },

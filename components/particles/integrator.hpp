@@ -1,7 +1,7 @@
 #pragma once
 // Velocity Verlet for translation and rotation (spheres: the inertia tensor is isotropic, so
 // the angular velocity obeys I dw/dt = T exactly as the velocity obeys m dv/dt = F):
-//   first half:  v += dt/2 F(t)/m;  x += dt v;  w += dt/2 T(t)/I       (then F(t+dt) is computed)
+//   first half:  v += dt/2 F(t)/m;  x += dt v;  w += dt/2 T(t)/I     (then F(t+dt) is computed)
 //   second half: v += dt/2 F(t+dt)/m;  w += dt/2 T(t+dt)/I
 // As in LAMMPS/LIGGGHTS the contacts see positions at t + dt and the half-step velocities
 // v(t + dt/2): the tangential history then integrates the sliding velocity by the midpoint rule
@@ -9,7 +9,7 @@
 // restitution at dt = 1e-6 differs from the target by 1e-4, see test_dem_impacts.cpp).
 // Walls and prescribed particles enter the contacts at the same time levels: position at t + dt,
 // velocity at t + dt/2 (both from their law at those exact times). Mixing levels (wall velocity
-// at t + dt against particle velocity at t + dt/2) would give a wall accelerating at a a false
+// at t + dt against particle velocity at t + dt/2) would give a wall accelerating at a the false
 // relative velocity a dt/2 in the lab frame that the shaker's frame does not have; with matched
 // levels the two frames agree to O(dt^2). Prescribed particles are never integrated.
 #include <Eigen/Core>
@@ -20,20 +20,51 @@
 
 namespace vb::dem {
 
-// First half for the free particles, then F = m g + F_ext and T = 0 ready for the contacts.
-// Returns the largest squared displacement since `built_at` (the neighbour list's build).
-double verlet_first_half(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
-                         const Eigen::Vector3d& gravity, int threads);
+// One sweep per step over the free particles: the second half-kick of the previous step and the
+// first of this one, then the drift, then F = m g + F_ext and T = 0 ready for the contacts:
+//   k = (dt/2) F/m;  v = (v + k) + k  (v + k for `whole_step` velocities, i.e. right after
+//   set-up);  x += dt v;  the same for w with T/I.
+// Bitwise the two separate half-kicks of velocity Verlet, in half the memory traffic. Between
+// steps the stored velocities are therefore the half-step ones; whole_step_velocity() gives the
+// whole-step value with the same arithmetic. Returns the bounding box of the displacements since
+// `built_at` (for the neighbour lists' rebuild test), with `finite` false if a position,
+// velocity, force or torque was not finite.
+struct DisplacementBox {
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  bool finite = true;
+};
+// The same sweep also places the prescribed particles (set_prescribed below) at `prescribed`.
+struct PrescribedState {
+  double displacement = 0.0, velocity = 0.0;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+};
+DisplacementBox verlet_step(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
+                            const Eigen::Vector3d& gravity, bool whole_step, const PrescribedState& prescribed,
+                            int threads);
+// The same sweep for block t of `threads` (static split of all particles), from inside an
+// OpenMP region; merge the blocks' boxes in thread order with merge_boxes.
+DisplacementBox verlet_step_block(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
+                                  const Eigen::Vector3d& gravity, bool whole_step, const PrescribedState& prescribed,
+                                  int t, int threads);
+DisplacementBox merge_boxes(const std::vector<DisplacementBox>& parts);
 
-// Second half for the free particles. Returns false if a position, velocity, force or torque is
-// not finite (the caller names the particle).
-bool verlet_second_half(ParticleStore& s, double dt, int threads);
+// v + (dt/2) F/m and w + (dt/2) T/I for free particle i: the whole-step velocities.
+inline void whole_step_velocity(const ParticleStore& s, std::size_t i, double dt, Eigen::Vector3d& v, Eigen::Vector3d& w) {
+  const VelSpin& u = s.vel[i];
+  const ForceTorque& f = s.ft[i];
+  const double a = 0.5 * dt * u.inv_mass, b = 0.5 * dt * s.inv_inertia[i];
+  v = {u.vx + a * f.fx, u.vy + a * f.fy, u.vz + a * f.fz};
+  w = {u.wx + b * f.tx, u.wy + b * f.ty, u.wz + b * f.tz};
+}
+
+// Completes the pending half-kick: the stored velocities become whole-step ones.
+void finish_half_kick(ParticleStore& s, double dt, int threads);
 
 // Prescribed particles: x = reference + delta(t) axis exactly, with the contact velocity
 // `velocity` (the law's at the contacts' velocity time level) and w = 0.
 void set_prescribed(ParticleStore& s, double displacement, double velocity, const Eigen::Vector3d& axis, int threads);
 
-// Body force only (F = m g + F_ext, T = 0), for the initial force evaluation.
+// Body force only (F = m g + F_ext, T = 0), for a force evaluation outside a step.
 void reset_forces(ParticleStore& s, const Eigen::Vector3d& gravity, int threads);
 
 }  // namespace vb::dem

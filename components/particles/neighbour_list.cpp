@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace vb::dem {
 
@@ -22,29 +23,47 @@ std::vector<WallHistory> NeighbourList::wall_histories() const {
 }
 
 void NeighbourList::restore(std::vector<PairHistory> pairs, std::vector<WallHistory> walls) {
-  // Orient each pair from its lower index, then merge with the (sorted) rows.
+  // Orient each pair from its lower index and order by (i, j): already so after a rebuild
+  // without renumbering; otherwise a counting sort by i and a small sort within each i (O(P)).
+  auto less = [](const PairHistory& a, const PairHistory& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; };
   for (auto& p : pairs)
     if (p.i > p.j) std::swap(p.i, p.j), p.xi = -p.xi;
-  std::sort(pairs.begin(), pairs.end(),
-            [](const PairHistory& a, const PairHistory& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  if (!std::is_sorted(pairs.begin(), pairs.end(), less)) {
+    std::vector<std::uint32_t> start(n_free + 1, 0);
+    std::size_t kept = 0;
+    for (const auto& p : pairs)
+      if (p.i < n_free) ++start[p.i + 1], ++kept;
+    for (std::size_t r = 0; r < n_free; ++r) start[r + 1] += start[r];
+    std::vector<PairHistory> sorted(kept);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& p : pairs)
+      if (p.i < n_free) sorted[fill[p.i]++] = p;
+    for (std::size_t r = 0; r < n_free; ++r)
+      if (start[r + 1] - start[r] > 1) std::sort(sorted.begin() + start[r], sorted.begin() + start[r + 1], less);
+    pairs.swap(sorted);
+  }
   std::fill(history.begin(), history.end(), Vec3{});
+  // Linear merge of the ordered histories with the rows (each sorted by j).
+  std::size_t k = 0;
+  std::uint32_t row = 0;
   for (const auto& p : pairs) {
     if (p.i >= n_free) continue;
-    const auto b = nbr.begin() + row_start[p.i], e = nbr.begin() + row_start[p.i + 1];
-    const auto it = std::lower_bound(b, e, p.j);
-    if (it != e && *it == p.j) history[it - nbr.begin()] = p.xi;
+    if (p.i != row || k < row_start[row]) row = p.i, k = row_start[row];
+    const std::size_t end = row_start[row + 1];
+    while (k < end && nbr[k] < p.j) ++k;
+    if (k < end && nbr[k] == p.j) history[k] = p.xi;
   }
-  std::sort(walls.begin(), walls.end(), [](const WallHistory& a, const WallHistory& b) {
+  auto wless = [](const WallHistory& a, const WallHistory& b) {
     return a.particle != b.particle ? a.particle < b.particle : a.wall < b.wall;
-  });
+  };
+  if (!std::is_sorted(walls.begin(), walls.end(), wless)) std::sort(walls.begin(), walls.end(), wless);
   std::fill(wall_history.begin(), wall_history.end(), Vec3{});
-  std::size_t k = 0;
-  for (const auto& w : walls) {
-    while (k < wall_particle.size() &&
-           (wall_particle[k] < w.particle || (wall_particle[k] == w.particle && wall_index[k] < w.wall)))
-      ++k;
-    if (k < wall_particle.size() && wall_particle[k] == w.particle && wall_index[k] == w.wall)
-      wall_history[k] = w.xi;
+  std::size_t w = 0;
+  for (const auto& h : walls) {
+    while (w < wall_particle.size() &&
+           (wall_particle[w] < h.particle || (wall_particle[w] == h.particle && wall_index[w] < h.wall)))
+      ++w;
+    if (w < wall_particle.size() && wall_particle[w] == h.particle && wall_index[w] == h.wall) wall_history[w] = h.xi;
   }
 }
 
@@ -122,10 +141,21 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     }
   }
   history.assign(nbr.size(), Vec3{});
+  row_work.assign(n_free, 0);
+  for (std::uint32_t i = 0; i < n_free; ++i) {
+    std::uint32_t w = 1 + (row_start[i + 1] - row_start[i]);
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const PosRad &a = s.pos[i], &b = s.pos[nbr[k]];
+      const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z, rs = a.r + b.r;
+      w += 6 * (dx * dx + dy * dy + dz * dz < rs * rs);
+    }
+    row_work[i] = w;
+  }
 
   // Wall candidates.
   wall_particle.clear();
   wall_index.clear();
+  wall_clearance.assign(walls.size(), INFINITY);
   for (std::uint32_t i = 0; i < n_free; ++i) {
     const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
     const double reach = s.pos[i].r + skin;
@@ -134,6 +164,8 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       if (d < reach && d > -reach && walls[w].covers(x, wall_states[w], reach)) {
         wall_particle.push_back(i);
         wall_index.push_back(std::uint16_t(w));
+      } else {
+        wall_clearance[w] = std::min(wall_clearance[w], std::max(skin, walls[w].gap(x, s.pos[i].r, wall_states[w])));
       }
     }
   }
@@ -151,12 +183,13 @@ void NeighbourList::partition(int nt) {
   row_block.assign(threads + 1, std::uint32_t(n_free));
   spill_extent.assign(threads, 0);
   row_block[0] = 0;
-  // Balance rows + pairs.
-  const double total = double(nbr.size() + n_free);
+  double total = 0.0;
+  for (std::uint32_t w : row_work) total += w;
   std::uint32_t i = 0;
+  double acc = 0.0;
   for (int t = 1; t < threads; ++t) {
     const double target = total * t / threads;
-    while (i < n_free && double(row_start[i] + i) < target) ++i;
+    while (i < n_free && acc < target) acc += row_work[i++];
     row_block[t] = i;
   }
   for (int t = 0; t < threads; ++t) {

@@ -47,8 +47,9 @@ class NeighbourList {
   // cannot be in contact: the lists hold every pair within the skin).
   void restore(std::vector<PairHistory> pairs, std::vector<WallHistory> walls);
 
-  // Splits the rows into `threads` blocks of about equal pair counts, and the wall entries into
-  // blocks that never split one particle's entries.
+  // Splits the rows into `threads` blocks of about equal work, and the wall entries into blocks
+  // that never split one particle's entries. The work of a row is estimated from its candidates
+  // and its contacts at the build (row_work), so the split depends on the lists alone.
   void partition(int threads);
 
   // Pair rows, CSR over free particles.
@@ -62,7 +63,13 @@ class NeighbourList {
   // Positions of the free particles at the build; the prescribed and wall displacements at the
   // build are kept by the solver.
   std::vector<Eigen::Vector3d> built_at;
+  // Per wall, the smallest gap (Wall::gap) of a free particle left out of its candidates (>= skin;
+  // infinite if none): the wall part of the rebuild test.
+  std::vector<double> wall_clearance;
 
+  // Per row: 1 + its candidates + 6 x its contacts at the build (a contact costs about six times
+  // a rejected candidate in the pair loop).
+  std::vector<std::uint32_t> row_work;
   // Thread blocks: rows [row_block[t], row_block[t+1]); scatters to free j >= row_block[t+1]
   // land in a private buffer of spill_extent[t] entries starting at row_block[t+1].
   int threads = 1;

@@ -6,7 +6,7 @@ void ParticleStore::resize(std::size_t n) {
   pos.resize(n);
   vel.resize(n);
   ft.resize(n);
-  inv_mass.resize(n);
+  mass.resize(n);
   inv_inertia.resize(n);
   external.resize(n, Eigen::Vector3d::Zero());
   reference.resize(n, Eigen::Vector3d::Zero());
@@ -26,7 +26,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply(pos, order);
   apply(vel, order);
   apply(ft, order);
-  apply(inv_mass, order);
+  apply(mass, order);
   apply(inv_inertia, order);
   apply(external, order);
   apply(reference, order);

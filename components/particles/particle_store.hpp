@@ -21,7 +21,7 @@ struct alignas(32) PosRad {
 // for prescribed ones the law's velocity at the contacts' time level.
 struct alignas(64) VelSpin {
   double vx, vy, vz, wx, wy, wz;
-  double mass;
+  double inv_mass;  // 0 for prescribed particles: driven, they act as infinitely heavy
   std::int32_t material;
   std::int32_t unused;
 };
@@ -36,8 +36,9 @@ struct ParticleStore {
   std::vector<PosRad> pos;
   std::vector<VelSpin> vel;
   std::vector<ForceTorque> ft;           // total force and torque (free particles only)
-  std::vector<double> inv_mass, inv_inertia;
+  std::vector<double> mass, inv_inertia;
   std::vector<Eigen::Vector3d> external;  // external force (gas drag), free particles
+  bool has_external = false;             // any non-zero: only then does the step read them
   std::vector<Eigen::Vector3d> reference; // prescribed: position at zero displacement
   std::vector<std::uint64_t> id;
   std::vector<std::uint32_t> source;     // index in the ParticleSet

@@ -1,6 +1,7 @@
 #include "components/particles/wall.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "framework/core/errors.hpp"
@@ -38,9 +39,20 @@ WallState Wall::state(double t, double t_velocity) const {
   return {point0_ + k.displacement * axis_, normal_, v * axis_, k.displacement};
 }
 
-double Wall::approach_bound(const WallState& from, const WallState& to) const {
-  const Eigen::Vector3d d = to.point - from.point;
+double Wall::approach_bound(const WallState& from, const WallState& to, const Eigen::Vector3d& shift) const {
+  const Eigen::Vector3d d = to.point - from.point - shift;
   return bounded_ ? d.norm() : std::abs(d.dot(normal_));
+}
+
+double Wall::gap(const Eigen::Vector3d& x, double r, const WallState& s) const {
+  const Eigen::Vector3d d = x - s.point;
+  double g = std::abs(d.dot(normal_));
+  if (bounded_) {
+    const double u = d.dot(u_axis_), v = d.dot(v_axis_);
+    const double du = std::max({u_min_ - u, u - u_max_, 0.0}), dv = std::max({v_min_ - v, v - v_max_, 0.0});
+    g = std::max(g, std::sqrt(du * du + dv * dv));
+  }
+  return g - r;
 }
 
 }  // namespace vb::dem

@@ -45,9 +45,13 @@ class Wall {
     const double u = d.dot(u_axis_), v = d.dot(v_axis_);
     return u >= u_min_ - margin && u <= u_max_ + margin && v >= v_min_ - margin && v <= v_max_ + margin;
   }
-  // How far the plane can have come towards a particle between two states: the normal part of
-  // the translation for an infinite wall, the whole translation for a bounded one.
-  double approach_bound(const WallState& from, const WallState& to) const;
+  // How far the plane can have come towards a point that moved by `shift` between two states:
+  // the normal part of the relative translation for an infinite wall, all of it for a bounded one.
+  double approach_bound(const WallState& from, const WallState& to,
+                        const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) const;
+  // A lower bound of the gap between the sphere (x, r) and the wall: |distance| - r, or for a
+  // bounded wall the larger of that and the sphere's distance outside the rectangle minus r.
+  double gap(const Eigen::Vector3d& x, double r, const WallState& s) const;
 
   bool is_bounded() const { return bounded_; }
   bool is_moving() const { return law_ != nullptr; }

@@ -11,10 +11,11 @@ namespace {
 
 constexpr const char* kTime = "time";
 
-// Chunks along time of `chunk_rows` rows, but no bigger than ~1 MiB so a wide column still
-// fits HDF5's default per-dataset chunk cache.
+// Chunks along time of `chunk_rows` rows, but no bigger than 64 KiB, so a wide column (a void
+// fraction frame per row) stays far inside HDF5's chunk cache and a short run's file stays small
+// (the first chunk is allocated whole).
 hsize_t chunk_length(std::size_t chunk_rows, std::size_t width) {
-  const std::size_t cap = std::max<std::size_t>(1, (std::size_t(1) << 20) / (8 * width));
+  const std::size_t cap = std::max<std::size_t>(1, (std::size_t(1) << 16) / (8 * width));
   return hsize_t(std::clamp<std::size_t>(chunk_rows, 1, cap));
 }
 

@@ -20,7 +20,7 @@ class TimeSeriesWriter {
 
   // Creates `group` (it must not exist yet; parents are created) in `file`, which must stay
   // open for the writer's lifetime. `chunk_rows` sets the HDF5 chunk length along time.
-  TimeSeriesWriter(H5File& file, const std::string& group, std::size_t chunk_rows = 1024);
+  TimeSeriesWriter(H5File& file, const std::string& group, std::size_t chunk_rows = 256);
 
   // Reopens a series written earlier to keep appending (restart). Columns, their order and
   // units come from the file. If a crash left datasets with unequal lengths, all are cut back

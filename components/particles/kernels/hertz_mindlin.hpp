@@ -15,66 +15,80 @@
 // relative to j's surface at the contact point,
 //   v_rel = v_i - v_j - (R_i omega_i + R_j omega_j) x n   (a wall: R_j omega_j = 0, v_j = v_wall),
 // and the torques are T_i = -R_i n x F_t, T_j = -R_j n x F_t for the tangential force F_t on i.
-#include <cmath>
-
+//
+// Written without branches (selects instead), so that T may be a SIMD pack (simd.hpp).
+#include "components/particles/kernels/simd.hpp"
 #include "components/particles/kernels/vec3.hpp"
 
 namespace vb::dem {
 
 // Per material pair; the geometric factors (R*, m*, delta) enter at each contact.
-struct PairCoefficients {
-  double normal_stiffness = 0.0;      // 4/3 E*:  F_n,el = normal_stiffness sqrt(R* delta) delta
-  double tangential_stiffness = 0.0;  // 8 G*:    k_t = tangential_stiffness sqrt(R* delta)
-  double normal_damping = 0.0;        // gamma_n = normal_damping sqrt(m* sqrt(R* delta))
-  double tangential_damping = 0.0;    // gamma_t = tangential_damping sqrt(m* sqrt(R* delta))
-  double friction = 0.0;              // Coulomb mu
-  double rolling_friction = 0.0;      // mu_r (rolling_friction.hpp), 0 = off
+template <class T>
+struct PairCoefficientsT {
+  T normal_stiffness{};      // 4/3 E*:  F_n,el = normal_stiffness sqrt(R* delta) delta
+  T tangential_stiffness{};  // 8 G*:    k_t = tangential_stiffness sqrt(R* delta)
+  T normal_damping{};        // gamma_n = normal_damping sqrt(m* sqrt(R* delta))
+  T tangential_damping{};    // gamma_t = tangential_damping sqrt(m* sqrt(R* delta))
+  T friction{};              // Coulomb mu
+  T rolling_friction{};      // mu_r (rolling_friction.hpp), 0 = off
 };
+using PairCoefficients = PairCoefficientsT<double>;
 
+template <class T>
+struct ContactForceT {
+  Vec3T<T> force;       // total force on i (j receives -force)
+  Vec3T<T> tangential;  // the tangential part of `force`, for the torques
+  T normal{};           // |F_n| >= 0, for rolling resistance
+};
 struct ContactForce {
-  Vec3 force;         // total force on i (j receives -force)
-  Vec3 tangential;    // the tangential part of `force`, for the torques
-  double normal = 0;  // |F_n| >= 0, for rolling resistance
+  Vec3 force, tangential;
+  double normal = 0.0;
+  ContactForce(const ContactForceT<double>& c) : force(c.force), tangential(c.tangential), normal(c.normal) {}  // NOLINT
 };
 
 // Removes the normal component of the stored tangential displacement and restores its length,
-// i.e. turns it with the contact plane (the normal moves by a tiny angle per step).
-VB_DEM_INLINE Vec3 rotate_onto_tangent_plane(Vec3 xi, Vec3 n) {
-  const double xn = dot(xi, n);
-  if (xn == 0.0) return xi;
-  const double len2 = norm2(xi);
-  const double plen2 = len2 - xn * xn;
-  if (!(plen2 > 0.0)) return {};
-  const double q = xn * xn / plen2;
-  // sqrt(len2 / plen2) = sqrt(1 + q); the series is exact to round-off for q < 1e-4 (q is of
-  // order (omega dt)^2 in practice).
-  const double scale = q < 1e-4 ? 1.0 + q * (0.5 - 0.125 * q) : std::sqrt(1.0 + q);
+// i.e. turns it with the contact plane (the normal moves by a tiny angle per step). A history
+// along n (no tangential part left) becomes zero.
+template <class T>
+VB_DEM_INLINE Vec3T<T> rotate_onto_tangent_plane(const Vec3T<T>& xi, const Vec3T<T>& n) {
+  const T xn = dot(xi, n);
+  const T len2 = norm2(xi);
+  const T plen2 = len2 - xn * xn;
+  const T scale = select(plen2 > T(0.0), sqrt_of(len2 / plen2), T(0.0));
   return scale * (xi - xn * n);
+}
+VB_DEM_INLINE Vec3 rotate_onto_tangent_plane(const Vec3& xi, const Vec3& n) {
+  return rotate_onto_tangent_plane<double>(xi, n);
 }
 
 // `history` is xi for this pair, updated in place. `dt` is the step (0 evaluates the force at the
 // stored xi without advancing it).
-VB_DEM_INLINE ContactForce hertz_mindlin(Vec3 n, double overlap, double r_eff, double m_eff,
-                                         Vec3 v_rel, Vec3& history, const PairCoefficients& c,
-                                         double dt) {
-  const double a = std::sqrt(r_eff * overlap);  // contact radius
-  const double damp = std::sqrt(m_eff * a);
-  const double vn = dot(v_rel, n);  // < 0 while approaching
-  double fn = c.normal_stiffness * a * overlap - c.normal_damping * damp * vn;
-  if (fn < 0.0) fn = 0.0;
+template <class T>
+VB_DEM_INLINE ContactForceT<T> hertz_mindlin(const Vec3T<T>& n, const T& overlap, const T& r_eff, const T& m_eff,
+                                             const Vec3T<T>& v_rel, Vec3T<T>& history,
+                                             const PairCoefficientsT<T>& c, double dt) {
+  const T a = sqrt_of(r_eff * overlap);  // contact radius
+  const T damp = sqrt_of(m_eff * a);
+  const T vn = dot(v_rel, n);  // < 0 while approaching
+  const T fn = max_of(c.normal_stiffness * a * overlap - c.normal_damping * damp * vn, T(0.0));
 
-  const Vec3 vt = v_rel - vn * n;
-  Vec3 xi = rotate_onto_tangent_plane(history, n) + dt * vt;
-  const double kt = c.tangential_stiffness * a;
-  Vec3 ft = -kt * xi - (c.tangential_damping * damp) * vt;
-  const double ft2 = norm2(ft);
-  const double limit = c.friction * fn;
-  if (ft2 > limit * limit) {
-    ft = (limit / std::sqrt(ft2)) * ft;
-    xi = (-1.0 / kt) * ft;
+  const Vec3T<T> vt = v_rel - vn * n;
+  Vec3T<T> xi = rotate_onto_tangent_plane(history, n) + T(dt) * vt;
+  const T kt = c.tangential_stiffness * a;
+  Vec3T<T> ft = (-kt) * xi - (c.tangential_damping * damp) * vt;
+  const T ft2 = norm2(ft);
+  const T limit = c.friction * fn;
+  const auto slip = ft2 > limit * limit;
+  if (any_lane(slip)) {  // most contacts stick: skip the square root and divisions then
+    ft = select(slip, limit / sqrt_of(ft2), T(1.0)) * ft;
+    xi = select(slip, (T(-1.0) / kt) * ft, xi);
   }
   history = xi;
   return {fn * n + ft, ft, fn};
+}
+VB_DEM_INLINE ContactForce hertz_mindlin(const Vec3& n, double overlap, double r_eff, double m_eff, const Vec3& v_rel,
+                                         Vec3& history, const PairCoefficients& c, double dt) {
+  return hertz_mindlin<double>(n, overlap, r_eff, m_eff, v_rel, history, c, dt);
 }
 
 }  // namespace vb::dem

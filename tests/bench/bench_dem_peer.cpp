@@ -1,0 +1,129 @@
+// DEM throughput on the peer scene (/work/shared/peer-scene/README.md): 21,193 glass beads in a
+// 20 x 10 mm box with a floor vibrating at 4.5 mm, 5 Hz; dt = 1e-6 s; 5000 timed steps after a
+// short warm-up, for 1 and 2 threads. Prints one machine-readable line per thread count.
+//
+//   bench_dem_peer [packing.csv] [steps] [thread counts, comma separated]
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "components/particles/dem_solver.hpp"
+
+using namespace vb;
+using namespace vb::dem;
+
+namespace {
+
+// CPU seconds of the whole process (all threads): robust to a shared, loaded machine where wall
+// time also counts the time this process waited for a core.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec) + double(u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_stime.tv_usec);
+}
+
+ParticleSet read_packing(const std::string& path, double density) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::string line;
+  std::getline(in, line);  // header x,y,z,d
+  ParticleSet ps;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    double x, y, z, d;
+    char c;
+    std::istringstream ls(line);
+    if (!(ls >> x >> c >> y >> c >> z >> c >> d)) throw std::runtime_error("bad line in " + path + ": " + line);
+    const double r = 0.5 * d;
+    ps.position.emplace_back(x, y, z);
+    ps.radius.push_back(r);
+    ps.mass.push_back(density * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+  }
+  const std::size_t n = ps.position.size();
+  ps.n_owned = n;
+  ps.velocity.assign(n, Eigen::Vector3d::Zero());
+  ps.angular_velocity.assign(n, Eigen::Vector3d::Zero());
+  ps.force.assign(n, Eigen::Vector3d::Zero());
+  ps.torque.assign(n, Eigen::Vector3d::Zero());
+  ps.kind.assign(n, std::uint8_t(ParticleKind::free));
+  ps.material.assign(n, 0);
+  ps.id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) ps.id[i] = i;
+  return ps;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : VIBROBED_SOURCE_DIR "/../shared/peer-scene/packing.csv";
+  const long steps = argc > 2 ? std::stol(argv[2]) : 5000;
+  std::string thread_list = argc > 3 ? argv[3] : "1,2";
+  const long warmup = std::getenv("DEM_WARMUP") ? std::stol(std::getenv("DEM_WARMUP")) : 200;
+  spdlog::set_level(spdlog::level::warn);
+
+  Material glass;  // the reference case's values
+  glass.density = 2500.0;
+  glass.young = 1e6;
+  glass.poisson = 0.22;
+  glass.restitution_normal = 0.9;
+  glass.restitution_tangential = 0.9;
+  glass.friction = 0.35;
+  const ParticleSet packing = read_packing(path, glass.density);
+
+  std::stringstream tl(thread_list);
+  std::string item;
+  while (std::getline(tl, item, ',')) {
+    const int threads = std::stoi(item);
+    omp_set_num_threads(threads);
+    MaterialTable mats;
+    mats.add(glass);
+    DemSettings set;
+    set.dt = 1e-6;
+    set.domain_lo = {0.0, 0.0, -0.005};
+    set.domain_hi = {0.02, 0.01, 0.04};
+    if (const char* s = std::getenv("DEM_SKIN")) set.skin = std::stod(s);
+    if (const char* s = std::getenv("DEM_SORT")) set.sort_interval = std::stoi(s);
+    if (const char* s = std::getenv("DEM_SIMD")) set.simd = s;
+    DemSolver dem(set, std::move(mats));
+    auto shaker = std::make_shared<SinusoidalLaw>(0.0045, 5.0, 0.0);
+    dem.add_wall(Wall({0, 0, 0}, {0, 0, 1}, 0, "floor").moving(shaker, {0, 0, 1}));
+    dem.add_wall(Wall({0, 0, 0.04}, {0, 0, -1}, 0, "top"));
+    dem.add_wall(Wall({0, 0, 0}, {1, 0, 0}, 0, "x-"));
+    dem.add_wall(Wall({0.02, 0, 0}, {-1, 0, 0}, 0, "x+"));
+    dem.add_wall(Wall({0, 0, 0}, {0, 1, 0}, 0, "y-"));
+    dem.add_wall(Wall({0, 0.01, 0}, {0, -1, 0}, 0, "y+"));
+    dem.set_gravity(constant_gravity({0, 0, -9.81}));
+    dem.initialise(packing, 0.0);
+    dem.run(warmup);
+    dem.reset_timings();
+    const DemStats s0 = dem.stats();
+    const double cpu0 = cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    dem.run(steps);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = cpu_seconds() - cpu0;
+    const DemStats s1 = dem.stats();
+    const DemTimings& tm = dem.timings();
+    std::printf(
+        "bench=dem_peer threads=%d particles=%zu steps=%ld particle_steps_per_s=%.4g contacts_s=%.3f "
+        "neighbour_s=%.3f integrate_s=%.3f walls_s=%.3f total_s=%.3f rebuilds=%lld pair_candidates=%zu "
+        "pair_contacts=%zu wall_contacts=%zu skin=%.3g outside=%zu cpu_s=%.3f particle_steps_per_cpu_s=%.4g simd=%s\n",
+        threads, packing.n_owned, steps, double(packing.n_owned) * double(steps) / wall, tm.contacts,
+        tm.neighbour, tm.integrate, tm.walls, wall, (long long)(s1.rebuilds - s0.rebuilds),
+        s1.pair_candidates, s1.pair_contacts, s1.wall_contacts, dem.skin(), dem.count_outside_domain(), cpu,
+        double(packing.n_owned) * double(steps) * threads / cpu, dem.simd_isa().c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
