@@ -34,6 +34,16 @@ class DemComponent final : public Component {
       material_names_.push_back(m);
       materials_.push_back(mat);
     }
+    if (cfg.has("pairs")) {
+      const auto pairs = cfg.child("pairs");
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const auto pc = pairs.item(i);
+        const auto names = pc.strings("materials");
+        PairSpec spec{names[0], names[1], {pc.number("restitution_normal"), pc.number("restitution_tangential"),
+                                           pc.number("friction"), pc.number("rolling_friction")}, pc.location().str() + ": " + pc.path()};
+        pairs_.push_back(spec);
+      }
+    }
     settings_.dt = dt_;
     const auto dom = cfg.child("domain");
     const auto lo = dom.numbers("lo"), hi = dom.numbers("hi");
@@ -66,6 +76,15 @@ class DemComponent final : public Component {
   void setup(SetupContext& ctx) override {
     dem::MaterialTable table;
     for (const auto& m : materials_) table.add(m);
+    // Pair values that do not follow from the two materials (particle-particle vs particle-wall).
+    for (const auto& p : pairs_) {
+      auto index = [&](const std::string& n) {
+        for (std::size_t i = 0; i < material_names_.size(); ++i)
+          if (material_names_[i] == n) return std::uint16_t(i);
+        throw ConfigError(p.where + ": material '" + n + "' is not defined; " + did_you_mean(n, material_names_));
+      };
+      table.set_pair(index(p.a), index(p.b), p.properties);
+    }
     table.finalise();
 
     data_ = &ctx.data;
@@ -199,6 +218,12 @@ class DemComponent final : public Component {
   const ParticleForces* fluid_forces_ = nullptr;
   std::vector<std::string> material_names_;
   std::vector<dem::Material> materials_;
+  struct PairSpec {
+    std::string a, b;
+    dem::PairProperties properties;
+    std::string where;
+  };
+  std::vector<PairSpec> pairs_;
   dem::DemSettings settings_;
   std::vector<dem::Wall> walls_;
   std::unique_ptr<dem::DemSolver> solver_;
