@@ -16,9 +16,7 @@ namespace {
 
 std::unique_ptr<io::TimeSeriesWriter> open_series(SetupContext& ctx, const std::string& name) {
   if (!ctx.outputs || !ctx.restarting) return nullptr;
-  auto w = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::reopen(ctx.outputs->probes(), name));
-  w->truncate_after(ctx.restart_time);
-  return w;
+  return ctx.outputs->reopen_series(name, ctx.restart_time);
 }
 
 class PointMonitor final : public Component {

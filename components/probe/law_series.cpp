@@ -29,8 +29,7 @@ class LawSeries final : public Component {
     for (const auto& n : motion_laws_) motions_.push_back(&ctx.data.get<MotionLawPtr>(n));
     if (!ctx.outputs) return;
     if (ctx.restarting) {
-      writer_ = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::reopen(ctx.outputs->probes(), name_));
-      writer_->truncate_after(ctx.restart_time);
+      writer_ = ctx.outputs->reopen_series(name_, ctx.restart_time);
       return;
     }
     writer_ = std::make_unique<io::TimeSeriesWriter>(ctx.outputs->probes(), name_);

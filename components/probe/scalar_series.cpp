@@ -30,9 +30,7 @@ class ScalarSeries final : public Component {
     for (const auto& s : sources_) values_.push_back(&ctx.data.get<double>(s));
     if (!ctx.outputs) return;
     if (ctx.restarting) {
-      // Rows written after the checkpoint (by a run that died later) are replaced.
-      writer_ = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::reopen(ctx.outputs->probes(), name_));
-      writer_->truncate_after(ctx.restart_time);
+      writer_ = ctx.outputs->reopen_series(name_, ctx.restart_time);
       return;
     }
     writer_ = std::make_unique<io::TimeSeriesWriter>(ctx.outputs->probes(), name_);

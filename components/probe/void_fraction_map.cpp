@@ -29,8 +29,7 @@ class VoidFractionMap final : public Component {
     outputs_ = ctx.outputs;
     if (!outputs_) return;
     if (ctx.restarting) {
-      writer_ = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::reopen(outputs_->probes(), name_));
-      writer_->truncate_after(ctx.restart_time);
+      writer_ = outputs_->reopen_series(name_, ctx.restart_time);
       frames_ = writer_->rows();
     }
     if (png_) std::filesystem::create_directories(outputs_->dir() / "images");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "framework/io/h5.hpp"
+#include "framework/io/time_series.hpp"
 
 namespace vb {
 
@@ -18,6 +19,13 @@ class OutputFiles {
   const std::string& resolved_pipeline() const { return pipeline_yaml_; }
   // <dir>/probes.h5, shared by every time-series probe; opened on first use.
   io::H5File& probes();
+  // A probe's time series in probes.h5 reopened for a restart: rows after `restart_time` (written
+  // by a run that died after its last checkpoint) are dropped, so the appended rows continue it.
+  std::unique_ptr<io::TimeSeriesWriter> reopen_series(const std::string& group, double restart_time) {
+    auto w = std::make_unique<io::TimeSeriesWriter>(io::TimeSeriesWriter::reopen(probes(), group));
+    w->truncate_after(restart_time);
+    return w;
+  }
   // Stamps a file a component created itself with the pipeline, version and creation time.
   void stamp(io::H5File& file) const;
 
