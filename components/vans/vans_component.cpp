@@ -120,6 +120,11 @@ class VansComponent final : public Component {
     solve_s_ += report.timings.solve_s;
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
   }
+  // The solver's complete state (including its previous-step fields) is not yet exported, so a
+  // restart would silently start the gas afresh: refuse it instead (issue 6).
+  void load_state(const StateArchive&) override {
+    throw RunError(where_ + ": gas/vans cannot continue from a checkpoint yet; rerun from t = 0");
+  }
   std::string performance_note(double seconds) const override {
     char buf[160];
     std::snprintf(buf, sizeof buf, "assembly %.0f%%, linear solve %.0f%%", seconds > 0 ? 100 * assemble_s_ / seconds : 0.0,
