@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 #include <cstdio>
 #include <iomanip>
@@ -34,6 +35,30 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
+// Input files named in a pipeline are relative to the file that names them. The resolved
+// pipeline stored with the results must run from anywhere (--resume reads it from the results
+// directory), so such keys, marked "x-vibrobed-path" in their schema, become absolute here.
+void absolutize_paths(nlohmann::json& value, const nlohmann::json& schema, const std::string& path,
+                      const SourceMap& marks) {
+  if (!value.is_object() || !schema.is_object() || !schema.contains("properties")) return;
+  for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it) {
+    if (!value.contains(it.key())) continue;
+    auto& v = value[it.key()];
+    const std::string child = SourceMap::join(path, it.key());
+    if (it.value().value("x-vibrobed-path", false) && v.is_string()) {
+      std::filesystem::path f = v.get<std::string>();
+      if (f.is_relative()) {
+        const std::string origin = marks.find(child).file;
+        const bool from_file = !origin.empty() && origin.rfind("command line", 0) != 0;
+        f = std::filesystem::absolute(from_file ? std::filesystem::path(origin).parent_path() / f : f).lexically_normal();
+        v = f.string();
+      }
+    } else {
+      absolutize_paths(v, it.value(), child, marks);
+    }
+  }
+}
+
 }  // namespace
 
 void validate_pipeline(ResolvedPipeline& p) {
@@ -56,6 +81,7 @@ void validate_pipeline(ResolvedPipeline& p) {
       const auto& schema = component_schema(*info);
       validate_against_schema(spec, schema, path, p.marks, diag);
       apply_defaults(spec, schema);
+      absolutize_paths(spec, schema, path, p.marks);
     }
   }
   diag.throw_if_any(p.main_file);

@@ -3,6 +3,10 @@
 // short warm-up, for 1 and 2 threads. Prints one machine-readable line per thread count.
 //
 //   bench_dem_peer [packing.csv] [steps] [thread counts, comma separated]
+// Environment overrides for experiments: DEM_SKIN (m), DEM_SORT (rebuilds between sorts),
+// DEM_SIMD (auto|sse2|avx2|avx512), DEM_WARMUP (steps, default 200).
+// particle_steps_per_s is the figure to report (wall clock of the stepping loop); cpu_s and
+// particle_steps_per_cpu_s are added because wall time on a shared machine also counts waiting.
 #include <omp.h>
 #include <spdlog/spdlog.h>
 

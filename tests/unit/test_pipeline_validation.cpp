@@ -64,7 +64,10 @@ TEST(PipelineValidation, DuplicateKeyRejected) {
 
 TEST(PipelineValidation, MissingFileNamesKeyAndLine) {
   const auto msg = build_error("run: {end_time: 0.01}\ncomponents:\n  a:\n    type: test/node\n    input_file: nowhere.csv\n");
-  EXPECT_NE(msg.find("bad.yaml:5:5: components.a.input_file: file 'nowhere.csv' not found"), std::string::npos) << msg;
+  // Input paths are made absolute (relative to the file that names them) so the message says
+  // exactly which file was looked for.
+  EXPECT_NE(msg.find("bad.yaml:5:5: components.a.input_file: file '/"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/nowhere.csv' not found"), std::string::npos) << msg;
 }
 
 TEST(PipelineValidation, UnknownComponentTypeSuggests) {
