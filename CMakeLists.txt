@@ -50,8 +50,8 @@ target_link_libraries(vibrobed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} yam
 # extend to the intrinsics they inline: give clang the flag per file (the kernels are still chosen
 # at run time from what the CPU has). g++ builds are unchanged.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  set_source_files_properties(components/particles/pair_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(components/particles/pair_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(components/particles/dem/pair_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(components/particles/dem/pair_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 endif()
 
 add_executable(vibrobed framework/cli/main.cpp)

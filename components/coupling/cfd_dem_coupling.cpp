@@ -13,9 +13,9 @@
 // fraction is deposited from the particles for the gas.
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
-#include "components/vans/gas_view.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/void_fraction.hpp"
+#include "components/gas/gas_view.hpp"
 #include "framework/core/component.hpp"
 
 namespace vb {

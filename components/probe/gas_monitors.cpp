@@ -5,8 +5,8 @@
 #include <cmath>
 #include <memory>
 
-#include "components/gas/coupling/interpolation.hpp"
-#include "components/vans/gas_view.hpp"
+#include "components/coupling/interpolation.hpp"
+#include "components/gas/gas_view.hpp"
 #include "framework/core/component.hpp"
 #include "framework/io/time_series.hpp"
 #include "framework/scheduler/output_files.hpp"

@@ -3,7 +3,7 @@
 // (particles/group file:, distributor/packed file:). Optional z range and kind filter.
 #include <filesystem>
 
-#include "components/packing/packing_file.hpp"
+#include "components/particles/packing/packing_file.hpp"
 #include "framework/core/component.hpp"
 #include "framework/scheduler/output_files.hpp"
 

@@ -21,7 +21,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "components/particles/dem_solver.hpp"
+#include "components/particles/dem/dem_solver.hpp"
 
 using namespace vb;
 using namespace vb::dem;

@@ -33,12 +33,12 @@
 #include <random>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/interpolation.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/interpolation.hpp"
+#include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/scene.hpp"
 
 using namespace vb::gas;
 using Clock = std::chrono::steady_clock;

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "components/packing/packing_file.hpp"
+#include "components/particles/packing/packing_file.hpp"
 #include "framework/core/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

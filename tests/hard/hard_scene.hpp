@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/scene.hpp"
 
 namespace vb::hard {
 

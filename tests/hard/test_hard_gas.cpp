@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
 #include "components/gas/kernels/ergun.hpp"
 #include "framework/core/errors.hpp"

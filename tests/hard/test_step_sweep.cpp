@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "components/particles/kernels/effective_properties.hpp"
-#include "components/particles/kernels/time_scales.hpp"
+#include "components/particles/dem/kernels/effective_properties.hpp"
+#include "components/particles/dem/kernels/time_scales.hpp"
 #include "framework/core/errors.hpp"
 #include "tests/hard/hard_scene.hpp"
 

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "components/particles/damping_calibration.hpp"
-#include "components/particles/kernels/effective_properties.hpp"
-#include "components/particles/kernels/hertz_mindlin.hpp"
-#include "components/particles/kernels/rolling_friction.hpp"
-#include "components/particles/kernels/time_scales.hpp"
-#include "components/particles/kernels/viscous_damping.hpp"
-#include "components/particles/material.hpp"
+#include "components/particles/dem/damping_calibration.hpp"
+#include "components/particles/dem/kernels/effective_properties.hpp"
+#include "components/particles/dem/kernels/hertz_mindlin.hpp"
+#include "components/particles/dem/kernels/rolling_friction.hpp"
+#include "components/particles/dem/kernels/time_scales.hpp"
+#include "components/particles/dem/kernels/viscous_damping.hpp"
+#include "components/particles/dem/material.hpp"
 
 using namespace vb::dem;
 

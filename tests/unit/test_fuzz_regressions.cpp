@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "components/packing/packing_file.hpp"
+#include "components/particles/packing/packing_file.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/scheduler/simulation.hpp"
 

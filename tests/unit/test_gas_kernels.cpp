@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "components/gas/kernels/drag.hpp"
+#include "components/coupling/kernels/drag.hpp"
 #include "components/gas/kernels/ergun.hpp"
 #include "components/gas/kernels/ideal_gas.hpp"
-#include "components/gas/kernels/interpolation.hpp"
+#include "components/coupling/kernels/interpolation.hpp"
 #include "components/gas/kernels/tvd.hpp"
 
 using namespace vb::gas;

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "components/packing/packing_file.hpp"
+#include "components/particles/packing/packing_file.hpp"
 #include "framework/core/errors.hpp"
 #include "test_support.hpp"
 

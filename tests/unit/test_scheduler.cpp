@@ -1,7 +1,7 @@
 // Scheduler: deterministic order, cycles, lagged edges, multi-rate sub-stepping with exact times.
 #include <gtest/gtest.h>
 
-#include "components/testing/test_node.hpp"
+#include "components/test/test_node.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/scheduler/simulation.hpp"
 

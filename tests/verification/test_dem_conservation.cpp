@@ -8,9 +8,9 @@
 #include <cmath>
 #include <random>
 
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/kernels/effective_properties.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/kernels/effective_properties.hpp"
+#include "components/particles/dem/scene.hpp"
 
 using namespace vb;
 using namespace vb::dem;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/scene.hpp"
 #include "framework/core/errors.hpp"
 #include "framework/core/state_archive.hpp"
 

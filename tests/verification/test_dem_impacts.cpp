@@ -10,11 +10,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/damping_calibration.hpp"
-#include "components/particles/kernels/time_scales.hpp"
-#include "components/particles/kernels/viscous_damping.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/damping_calibration.hpp"
+#include "components/particles/dem/kernels/time_scales.hpp"
+#include "components/particles/dem/kernels/viscous_damping.hpp"
+#include "components/particles/dem/scene.hpp"
 
 using namespace vb;
 using namespace vb::dem;

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "components/particles/damping_calibration.hpp"
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/kernels/viscous_damping.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/damping_calibration.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/kernels/viscous_damping.hpp"
+#include "components/particles/dem/scene.hpp"
 #include "framework/core/errors.hpp"
 
 using namespace vb;

@@ -13,10 +13,10 @@
 #include <random>
 #include <vector>
 
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/kernels/effective_properties.hpp"
-#include "components/particles/kernels/time_scales.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/kernels/effective_properties.hpp"
+#include "components/particles/dem/kernels/time_scales.hpp"
+#include "components/particles/dem/scene.hpp"
 #include "framework/core/state_archive.hpp"
 
 using namespace vb;

@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/interpolation.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/interpolation.hpp"
+#include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
 
 using namespace vb::gas;

@@ -11,9 +11,9 @@
 #include <cstdio>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
+#include "components/coupling/drag_coupling.hpp"
 #include "components/gas/gas_solver.hpp"
-#include "components/gas/kernels/drag.hpp"
+#include "components/coupling/kernels/drag.hpp"
 
 using namespace vb::gas;
 

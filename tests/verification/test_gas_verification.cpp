@@ -8,11 +8,11 @@
 #include <random>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/interpolation.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/interpolation.hpp"
+#include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
-#include "components/gas/kernels/drag.hpp"
+#include "components/coupling/kernels/drag.hpp"
 #include "components/gas/kernels/ergun.hpp"
 #include "components/gas/kernels/ideal_gas.hpp"
 

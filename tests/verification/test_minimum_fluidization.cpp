@@ -53,13 +53,13 @@
 #include <random>
 #include <vector>
 
-#include "components/gas/coupling/drag_coupling.hpp"
-#include "components/gas/coupling/void_fraction.hpp"
+#include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
 #include "components/gas/kernels/ergun.hpp"
-#include "components/packing/generate.hpp"
-#include "components/particles/dem_solver.hpp"
-#include "components/particles/scene.hpp"
+#include "components/particles/packing/generate.hpp"
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/scene.hpp"
 
 using namespace vb;
 

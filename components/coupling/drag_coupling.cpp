@@ -1,0 +1,223 @@
+#include "components/coupling/drag_coupling.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "components/coupling/interpolation.hpp"
+#include "components/coupling/threads.hpp"
+
+namespace vb::gas {
+
+DragCoupling::DragCoupling(const BoundaryLayout& layout) : layout_(layout) {
+  const StaggeredGrid& g = layout_.grid();
+  const int H = g.halo();
+  for (int c = 0; c < 3; ++c)
+    for (int d = 0; d < 3; ++d) {
+      const int nodes = g.n(d) + (c == d ? 1 : 0);
+      auto& tab = images_[c][d];
+      tab.resize(std::size_t(nodes + 2 * H));
+      for (int n = -H; n < nodes + H; ++n) {
+        Image im{n, 1.0, 0.0};
+        if (n < layout_.core_lo(c, d) || n > layout_.core_hi(c, d)) {
+          const NodeImage r = layout_.face_image(c, d, n);
+          im = {r.image, r.sign, r.wall_factor};
+        }
+        tab[std::size_t(n + H)] = im;
+      }
+    }
+}
+
+CouplingTotals DragCoupling::apply(const GasFields& gas, const GasProperties& props,
+                                   double wall_velocity_z, const DragSettings& s,
+                                   const ParticleView& particles, std::span<Eigen::Vector3d> force,
+                                   InterphaseExchange* exchange, double weight) const {
+  const std::size_t n = particles.position.size();
+  const int threads = coupling_threads(s.threads, n);
+  if (threads == 1) return apply_range(gas, props, wall_velocity_z, s, particles, force, exchange, weight, 0, n);
+  // Deterministic for a fixed thread count: thread t takes the contiguous particles
+  // [n t / T, n (t + 1) / T) into its own totals and, for the reaction, its own zeroed copy of the
+  // exchange fields; the copies are then added to `exchange` node by node in thread order, so no
+  // sum depends on scheduling. Forces need nothing: each particle writes only its own.
+  if (exchange && int(scratch_.size()) < threads) scratch_.resize(std::size_t(threads));
+  std::vector<CouplingTotals> part(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t b = n * std::size_t(t) / std::size_t(threads);
+    const std::size_t e = n * std::size_t(t + 1) / std::size_t(threads);
+    InterphaseExchange* mine = nullptr;
+    if (exchange) {
+      InterphaseExchange& buf = scratch_[std::size_t(t)];
+      if (buf.coefficient[0].values.size() != exchange->coefficient[0].values.size())
+        buf.allocate(layout_.grid());
+      else
+        buf.clear();
+      mine = &buf;
+    }
+    part[std::size_t(t)] = apply_range(gas, props, wall_velocity_z, s, particles, force, mine, weight, b, e);
+#pragma omp barrier
+    if (exchange) {
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t m = exchange->coefficient[c].values.size();
+        double* K = exchange->coefficient[c].values.data();
+        double* S = exchange->source[c].values.data();
+#pragma omp for schedule(static)
+        for (std::size_t q = 0; q < m; ++q) {
+          double k = K[q], src = S[q];
+          for (int u = 0; u < threads; ++u) {
+            k += scratch_[std::size_t(u)].coefficient[c].values[q];
+            src += scratch_[std::size_t(u)].source[c].values[q];
+          }
+          K[q] = k;
+          S[q] = src;
+        }
+      }
+    }
+  }
+  CouplingTotals tot;
+  for (const CouplingTotals& p : part) {
+    tot.drag += p.drag;
+    tot.pressure += p.pressure;
+    tot.to_boundaries += p.to_boundaries;
+  }
+  return tot;
+}
+
+CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperties& props,
+                                         double wall_velocity_z, const DragSettings& s,
+                                         const ParticleView& particles,
+                                         std::span<Eigen::Vector3d> force,
+                                         InterphaseExchange* exchange, double weight,
+                                         std::size_t begin, std::size_t end) const {
+  const StaggeredGrid& g = layout_.grid();
+  const int H = g.halo();
+  const double inv_vf = 1.0 / g.cell_volume();
+  constexpr double four_thirds_pi = 4.0 / 3.0 * std::numbers::pi;
+  // Stencils whose eight nodes are all momentum unknowns need no boundary images.
+  int lo[3][3], hi[3][3];
+  for (int c = 0; c < 3; ++c)
+    for (int d = 0; d < 3; ++d) {
+      lo[c][d] = layout_.active_lo(c, d);
+      hi[c][d] = layout_.active_hi(c, d) - 1;
+    }
+  // Tangential lattices stop at their interior nodes along no-slip axes (DragSettings::near_walls);
+  // interpolation and reaction share the weights, so the exchange still balances to round-off.
+  std::array<std::array<bool, 3>, 3> interior_only{};
+  if (s.near_walls == NearWallInterpolation::nearest_interior)
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 2; ++d) interior_only[c][d] = d != c && layout_.kind(d) == AxisKind::no_slip;
+  CouplingTotals tot;
+  for (std::size_t p = begin; p < end; ++p) {
+    const Eigen::Vector3d& x = particles.position[p];
+    const Eigen::Vector3d& up = particles.velocity[p];
+    const double r = particles.radius[p];
+    const double vp = four_thirds_pi * r * r * r;
+
+    TrilinearWeights w[3];
+    FlatStencil fst[3];
+    Eigen::Vector3d ug, gp;
+    for (int c = 0; c < 3; ++c) {
+      w[c] = lattice_weights(g, c, x, interior_only[c]);
+      fst[c] = flat_stencil(gas.velocity[c], w[c]);
+      ug[c] = apply_stencil(gas.velocity[c].values.data(), fst[c]);
+      gp[c] = apply_stencil(gas.pressure_gradient[c].values.data(), fst[c]);
+    }
+    const FlatStencil cst = flat_stencil(gas.void_fraction, lattice_weights(g, -1, x));
+    const double eps = apply_stencil(gas.void_fraction.values.data(), cst);
+    const double rho = apply_stencil(gas.density.values.data(), cst);
+    const Eigen::Vector3d slip = ug - up;
+    const double beta = drag_beta(s.law, eps, rho, 2.0 * r, slip.norm(), props.viscosity);
+    const double bv = beta * vp;
+    const Eigen::Vector3d fd = bv * slip;
+    const Eigen::Vector3d fp =
+        s.pressure_gradient_force ? Eigen::Vector3d(-vp * gp) : Eigen::Vector3d::Zero();
+    force[p] = fd + fp;
+    tot.drag += fd;
+    tot.pressure += fp;
+    if (!exchange) continue;
+
+    // Reaction on the same stencil nodes, ghosts mapped to their images.
+    for (int c = 0; c < 3; ++c) {
+      double* K = exchange->coefficient[c].values.data();
+      double* S = exchange->source[c].values.data();
+      const double kk = weight * bv * inv_vf;
+      const double ss = kk * up[c];
+      const auto& f0 = w[c].first;
+      if (f0[0] >= lo[c][0] && f0[0] <= hi[c][0] && f0[1] >= lo[c][1] && f0[1] <= hi[c][1] &&
+          f0[2] >= lo[c][2] && f0[2] <= hi[c][2]) {
+        for (int q = 0; q < 8; ++q) {
+          const std::size_t n =
+              std::size_t(std::ptrdiff_t(fst[c].base) + fst[c].offset[std::size_t(q)]);
+          K[n] += kk * fst[c].weight[std::size_t(q)];
+          S[n] += ss * fst[c].weight[std::size_t(q)];
+        }
+        continue;
+      }
+      GridField& Kf = exchange->coefficient[c];
+      GridField& Sf = exchange->source[c];
+      for (int kc = 0; kc < 2; ++kc)
+        for (int jb = 0; jb < 2; ++jb)
+          for (int ia = 0; ia < 2; ++ia) {
+            const double ww = w[c].weight(ia, jb, kc);
+            if (ww == 0.0) continue;
+            const int n[3] = {f0[0] + ia, f0[1] + jb, f0[2] + kc};
+            // Compose the images in the order of the halo fill (z outermost).
+            double sign = 1.0, wf = 0.0;
+            int m[3];
+            for (int d = 2; d >= 0; --d) {
+              const Image& im = images_[c][d][std::size_t(n[d] + H)];
+              m[d] = im.node;
+              wf += sign * im.wall_factor;
+              sign *= im.sign;
+            }
+            const double constant = wf * wall_velocity_z;
+            if (layout_.is_active(c, m[0], m[1], m[2])) {
+              Kf(m[0], m[1], m[2]) += weight * ww * sign * bv * inv_vf;
+              Sf(m[0], m[1], m[2]) += weight * ww * bv * (up[c] - constant) * inv_vf;
+            } else {
+              tot.to_boundaries[c] -=
+                  ww * bv * (sign * gas.velocity[c](m[0], m[1], m[2]) + constant - up[c]);
+            }
+          }
+    }
+  }
+  return tot;
+}
+
+Eigen::Vector3d gas_momentum_from_exchange(const BoundaryLayout& layout,
+                                           const InterphaseExchange& e, const GasFields& gas) {
+  const StaggeredGrid& g = layout.grid();
+  const double vf = g.cell_volume();
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (int c = 0; c < 3; ++c)
+    for (int k = layout.active_lo(c, 2); k <= layout.active_hi(c, 2); ++k)
+      for (int j = layout.active_lo(c, 1); j <= layout.active_hi(c, 1); ++j)
+        for (int i = layout.active_lo(c, 0); i <= layout.active_hi(c, 0); ++i)
+          m[c] +=
+              vf * (e.source[c](i, j, k) - e.coefficient[c](i, j, k) * gas.velocity[c](i, j, k));
+  return m;
+}
+
+void make_explicit(InterphaseExchange& e, const GasFields& gas) {
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t q = 0; q < e.source[c].values.size(); ++q) {
+      e.source[c].values[q] -= e.coefficient[c].values[q] * gas.velocity[c].values[q];
+      e.coefficient[c].values[q] = 0.0;
+    }
+  }
+}
+
+void DragAccumulator::average_into(InterphaseExchange& out) const {
+  const double inv = time_ > 0.0 ? 1.0 / time_ : 0.0;
+  for (int c = 0; c < 3; ++c) {
+    out.coefficient[c].values = sum_.coefficient[c].values;
+    out.source[c].values = sum_.source[c].values;
+    for (double& v : out.coefficient[c].values) v *= inv;
+    for (double& v : out.source[c].values) v *= inv;
+  }
+}
+
+}  // namespace vb::gas

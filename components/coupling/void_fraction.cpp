@@ -1,0 +1,169 @@
+#include "components/coupling/void_fraction.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "components/coupling/threads.hpp"
+#include "components/coupling/kernels/interpolation.hpp"
+
+namespace vb::gas {
+
+namespace {
+
+// A cell index along one axis for a deposit: wrap through periodic sides, clamp elsewhere.
+inline int fold_cell(int n, int N, bool periodic) {
+  if (periodic) {
+    const int m = n % N;
+    return m < 0 ? m + N : m;
+  }
+  return n < 0 ? 0 : (n >= N ? N - 1 : n);
+}
+
+}  // namespace
+
+void deposit_solid_volume(const BoundaryLayout& layout, VoidFractionMethod method,
+                          double filter_width, std::span<const Eigen::Vector3d> position,
+                          std::span<const double> radius, GridField& solid_volume, int threads) {
+  const StaggeredGrid& g = layout.grid();
+  if (solid_volume.values.empty() || solid_volume.grid.cells != g.cells().cells)
+    solid_volume.allocate(g.cells(), 1, 0.0);
+  const std::size_t n = position.size();
+  threads = coupling_threads(threads, n);
+  if (threads == 1) {
+    deposit_range(layout, method, filter_width, position, radius, solid_volume, 0, n);
+    return;
+  }
+  // Deterministic for a fixed thread count: thread t deposits the contiguous particles
+  // [n t / T, n (t + 1) / T) into its own zeroed copy of the field, and the copies are added to
+  // `solid_volume` cell by cell in thread order. Each particle's volume is still deposited
+  // exactly once, so the sum stays conservative to round-off.
+  thread_local std::vector<GridField> buffers;
+  std::vector<GridField>& buf = buffers;
+  if (int(buf.size()) < threads) buf.resize(std::size_t(threads));
+  const std::size_t m = solid_volume.values.size();
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    GridField& mine = buf[std::size_t(t)];
+    if (mine.values.size() != m || mine.grid.cells != solid_volume.grid.cells)
+      mine.allocate(g.cells(), 1, 0.0);
+    else
+      std::fill(mine.values.begin(), mine.values.end(), 0.0);
+    deposit_range(layout, method, filter_width, position, radius, mine,
+                  n * std::size_t(t) / std::size_t(threads), n * std::size_t(t + 1) / std::size_t(threads));
+#pragma omp barrier
+    double* out = solid_volume.values.data();
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < m; ++q) {
+      double v = out[q];
+      for (int u = 0; u < threads; ++u) v += buf[std::size_t(u)].values[q];
+      out[q] = v;
+    }
+  }
+}
+
+void deposit_range(const BoundaryLayout& layout, VoidFractionMethod method, double filter_width,
+                   std::span<const Eigen::Vector3d> position, std::span<const double> radius,
+                   GridField& solid_volume, std::size_t begin, std::size_t end) {
+  const StaggeredGrid& g = layout.grid();
+  const double width = method == VoidFractionMethod::centroid ? 0.0 : filter_width;
+  int maxc[3];
+  bool periodic[3];
+  for (int a = 0; a < 3; ++a) {
+    maxc[a] = std::min(box_filter_max_cells(width, g.h(a)), 16);
+    periodic[a] = layout.kind(a) == AxisKind::periodic;
+  }
+  const Eigen::Vector3d o = g.cells().origin;
+  constexpr double four_thirds_pi = 4.0 / 3.0 * std::numbers::pi;
+  double fr[3][16];
+  int first[3], count[3];
+  for (std::size_t p = begin; p < end; ++p) {
+    const double r = radius[p];
+    const double vol = four_thirds_pi * r * r * r;
+    for (int a = 0; a < 3; ++a)
+      count[a] =
+          box_filter_fractions(position[p][a] - o[a], width, g.h(a), first[a], fr[a], maxc[a]);
+    for (int c = 0; c < count[2]; ++c) {
+      const int k = fold_cell(first[2] + c, g.n(2), periodic[2]);
+      for (int b = 0; b < count[1]; ++b) {
+        const int j = fold_cell(first[1] + b, g.n(1), periodic[1]);
+        const double wzy = vol * fr[2][c] * fr[1][b];
+        for (int a = 0; a < count[0]; ++a) {
+          const int i = fold_cell(first[0] + a, g.n(0), periodic[0]);
+          solid_volume(i, j, k) += wzy * fr[0][a];
+        }
+      }
+    }
+  }
+}
+
+void smooth_solid_volume(const BoundaryLayout& layout, GridField& v, int passes, double weight) {
+  const StaggeredGrid& g = layout.grid();
+  const int n[3] = {g.n(0), g.n(1), g.n(2)};
+  std::vector<double> next;
+  for (int pass = 0; pass < passes; ++pass) {
+    next.assign(g.cells().owned_count(), 0.0);
+    auto at = [&](int i, int j, int k) { return (std::size_t(k) * n[1] + j) * n[0] + i; };
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) next[at(i, j, k)] = v(i, j, k);
+    // Flux through every interior (and periodic) face, applied to both sides: conservative.
+    for (int d = 0; d < 3; ++d) {
+      const bool periodic = layout.kind(d) == AxisKind::periodic;
+      for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+          for (int i = 0; i < n[0]; ++i) {
+            int q[3] = {i, j, k};
+            q[d] += 1;
+            if (q[d] == n[d]) {
+              if (!periodic || n[d] == 1) continue;
+              q[d] = 0;
+            }
+            const double flux = weight * (v(q[0], q[1], q[2]) - v(i, j, k));
+            next[at(i, j, k)] += flux;
+            next[at(q[0], q[1], q[2])] -= flux;
+          }
+    }
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) v(i, j, k) = next[at(i, j, k)];
+  }
+}
+
+void void_fraction_from_solid_volume(const StaggeredGrid& g, const GridField& solid, double minimum,
+                                     GridField& eps) {
+  const double inv_v = 1.0 / g.cell_volume();
+  for (int k = 0; k < g.n(2); ++k)
+    for (int j = 0; j < g.n(1); ++j)
+      for (int i = 0; i < g.n(0); ++i)
+        eps(i, j, k) = std::max(1.0 - solid(i, j, k) * inv_v, minimum);
+}
+
+void compute_void_fraction(const BoundaryLayout& layout, const VoidFractionSettings& s,
+                           std::span<const Eigen::Vector3d> position,
+                           std::span<const double> radius, GridField& solid_volume,
+                           GridField& eps) {
+  const StaggeredGrid& g = layout.grid();
+  if (solid_volume.values.empty() || solid_volume.grid.cells != g.cells().cells)
+    solid_volume.allocate(g.cells(), 1, 0.0);
+  std::fill(solid_volume.values.begin(), solid_volume.values.end(), 0.0);
+  deposit_solid_volume(layout, s.method, s.filter_width, position, radius, solid_volume, s.threads);
+  if (s.smoothing_passes > 0)
+    smooth_solid_volume(layout, solid_volume, s.smoothing_passes, s.smoothing_weight);
+  void_fraction_from_solid_volume(g, solid_volume, s.minimum, eps);
+  fill_cell_halo(layout, eps, CellHalo::zero_gradient, 0.0);  // ready for interpolation
+}
+
+double owned_sum(const StaggeredGrid& g, const GridField& f) {
+  double s = 0.0;
+  for (int k = 0; k < g.n(2); ++k)
+    for (int j = 0; j < g.n(1); ++j)
+      for (int i = 0; i < g.n(0); ++i) s += f(i, j, k);
+  return s;
+}
+
+}  // namespace vb::gas

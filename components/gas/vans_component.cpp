@@ -1,0 +1,195 @@
+// gas/vans: the compressible volume-averaged Navier-Stokes solver (components/gas, paper eqs.
+// 1-11) as a pipeline component. It reads the inlet velocity and gravity as laws of time (so the
+// moving frame's oscillating gravity reaches the gas as it reaches the particles), the void
+// fraction and the interphase exchange from the coupling, and publishes its fields.
+#include <spdlog/spdlog.h>
+
+#include "components/gas/gas_view.hpp"
+#include "framework/core/component.hpp"
+
+namespace vb {
+namespace {
+
+gas::SideWall side_wall(const std::string& s) {
+  if (s == "free_slip") return gas::SideWall::free_slip;
+  if (s == "periodic") return gas::SideWall::periodic;
+  return gas::SideWall::no_slip;
+}
+
+gas::ConvectionScheme scheme(const std::string& s) {
+  if (s == "upwind") return gas::ConvectionScheme::upwind;
+  if (s == "van_leer") return gas::ConvectionScheme::van_leer;
+  if (s == "minmod") return gas::ConvectionScheme::minmod;
+  return gas::ConvectionScheme::smart;
+}
+
+class VansComponent final : public Component {
+ public:
+  VansComponent(const std::string& name, const ConfigView& cfg)
+      : name_(name), dt_(cfg.number("dt")), inlet_(cfg.string("inlet")), gravity_(cfg.string("gravity")),
+        void_fraction_(cfg.has("void_fraction") ? cfg.string("void_fraction") : ""),
+        exchange_(cfg.has("exchange") ? cfg.string("exchange") : ""),
+        wall_motion_(cfg.has("wall_motion") ? cfg.string("wall_motion") : ""), where_(cfg.location().str() + ": " + cfg.path()) {
+    const auto g = cfg.child("grid");
+    const auto lo = g.numbers("lo"), hi = g.numbers("hi"), n = g.numbers("cells");
+    for (int a = 0; a < 3; ++a) {
+      if (!(hi[a] > lo[a])) g.fail("hi", "every component must exceed 'lo'");
+      if (n[a] < 1 || n[a] != std::floor(n[a])) g.fail("cells", "cell counts must be positive integers");
+      config_.grid.origin[a] = lo[a];
+      config_.grid.cells[a] = int(n[a]);
+      config_.grid.spacing[a] = (hi[a] - lo[a]) / n[a];
+    }
+    if (g.has("cell_size")) {
+      // The paper's grid is given by its cell size: it must divide the domain.
+      const double h = g.number("cell_size");
+      for (int a = 0; a < 3; ++a) {
+        const double k = (hi[a] - lo[a]) / h;
+        char what[200];
+        if (std::abs(k - std::round(k)) > 1e-9 * k) {
+          std::snprintf(what, sizeof what, "%g m does not divide the domain along %c (%g m = %.4g cells); pick a divisor of it",
+                        h, "xyz"[a], hi[a] - lo[a], k);
+          g.fail("cell_size", what);
+        }
+        if (std::round(k) != n[a]) {
+          std::snprintf(what, sizeof what, "%g m gives %d cells along %c, but cells says %d", h, int(std::round(k)), "xyz"[a], int(n[a]));
+          g.fail("cell_size", what);
+        }
+      }
+    }
+    config_.gas.molar_mass = cfg.number("molar_mass");
+    config_.gas.temperature = cfg.number("temperature");
+    config_.gas.viscosity = cfg.number("viscosity");
+    config_.boundaries.outlet_pressure = cfg.number("outlet_pressure");
+    config_.boundaries.x_walls = side_wall(cfg.string("x_walls"));
+    config_.boundaries.y_walls = side_wall(cfg.string("y_walls"));
+    const auto s = cfg.child("solver");
+    config_.solver.convection = scheme(s.string("convection"));
+    config_.solver.max_iterations = int(s.integer("max_iterations"));
+    config_.solver.mass_tolerance = s.number("mass_tolerance");
+    config_.solver.momentum_tolerance = s.number("momentum_tolerance");
+    config_.solver.dt_min = s.number("dt_min");
+    config_.solver.dt_max = dt_;
+  }
+  double period() const override { return dt_; }
+  std::vector<DataPort> reads() const override {
+    std::vector<DataPort> out{port<VectorLawPtr>(inlet_), port<VectorLawPtr>(gravity_)};
+    if (!void_fraction_.empty()) out.push_back(port<GridField>(void_fraction_));
+    if (!exchange_.empty()) out.push_back(port<gas::InterphaseExchange>(exchange_));
+    if (!wall_motion_.empty()) out.push_back(port<MotionLawPtr>(wall_motion_));
+    return out;
+  }
+  std::vector<DataPort> writes() const override {
+    return {port<GasView>(name_), port<GridField>(name_ + ".pressure"), port<GridField>(name_ + ".void_fraction"),
+            port<GridField>(name_ + ".velocity"), port<double>(name_ + ".mass"), port<double>(name_ + ".iterations")};
+  }
+  void setup(SetupContext& ctx) override {
+    const VectorLawPtr inlet = ctx.data.get<VectorLawPtr>(inlet_);
+    const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
+    config_.boundaries.inlet_superficial_velocity = [inlet](double t) { return inlet->at(t).z(); };
+    config_.gravity = [gravity](double t) { return gravity->at(t); };
+    if (!wall_motion_.empty()) {
+      const MotionLawPtr wall = ctx.data.get<MotionLawPtr>(wall_motion_);
+      config_.boundaries.wall_velocity_z = [wall](double t) { return wall->at(t).velocity; };
+    }
+    solver_ = std::make_unique<gas::GasSolver>(config_);
+    if (!void_fraction_.empty()) eps_in_ = &ctx.data.get<GridField>(void_fraction_);
+    if (!exchange_.empty()) exchange_in_ = &ctx.data.get<gas::InterphaseExchange>(exchange_);
+    if (eps_in_ && !eps_in_->values.empty()) copy_void_fraction();
+    restarting_ = ctx.restarting;
+    solver_->initialise(ctx.restarting ? ctx.restart_time : 0.0);
+    solver_->commit_void_fraction_history();
+    GasView& view = ctx.data.get<GasView>(name_);
+    view.fields = &solver_->fields();
+    view.layout = &solver_->layout();
+    view.properties = config_.gas;
+    view.wall_velocity_z = config_.boundaries.wall_velocity_z;
+    data_ = &ctx.data;
+    publish_ticks_ = std::gcd(std::gcd(ctx.read_interval_ticks(name_ + ".pressure"), ctx.read_interval_ticks(name_ + ".void_fraction")),
+                              std::gcd(ctx.read_interval_ticks(name_ + ".velocity"), ctx.read_interval_ticks(name_ + ".mass")));
+    publish();
+  }
+  void advance(const StepInfo& step) override {
+    if (eps_in_ && !eps_in_->values.empty()) {
+      copy_void_fraction();
+      // The coupling deposits the packing only once the gas has published its grid, so at the
+      // first step the gas starts again from the real packing: hydrostatic pressure and plug
+      // flow through it, and no spurious d(eps)/dt from eps = 1.
+      if (!history_set_) {
+        if (!restarting_) solver_->initialise(step.t_begin);
+        solver_->commit_void_fraction_history();
+      }
+      history_set_ = true;
+    }
+    if (exchange_in_ && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
+    const auto report = solver_->advance(step.t_begin, step.t_end);
+    iterations_ += report.steps;
+    assemble_s_ += report.timings.assemble_s;
+    solve_s_ += report.timings.solve_s;
+    if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
+  }
+  // Everything the solver carries between steps, so a restart continues bitwise (issue 6).
+  void save_state(StateArchive& a) const override {
+    solver_->save_state(a);
+    a.put_int("vans.history_set", history_set_ ? 1 : 0);
+    a.put_int("vans.steps", iterations_);
+  }
+  void load_state(const StateArchive& a) override {
+    solver_->load_state(a);
+    history_set_ = a.integer("vans.history_set") != 0;
+    iterations_ = a.integer("vans.steps");
+    publish();
+  }
+  std::string performance_note(double seconds) const override {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "assembly %.0f%%, linear solve %.0f%%", seconds > 0 ? 100 * assemble_s_ / seconds : 0.0,
+                  seconds > 0 ? 100 * solve_s_ / seconds : 0.0);
+    return buf;
+  }
+
+ private:
+  void copy_void_fraction() {
+    GridField& eps = solver_->void_fraction();
+    const auto& g = eps.grid;
+    if (eps_in_->grid.cells != g.cells)
+      throw RunError(where_ + ": void fraction field '" + void_fraction_ + "' is on a different grid than the gas");
+    for (int k = 0; k < g.cells[2]; ++k)
+      for (int j = 0; j < g.cells[1]; ++j)
+        for (int i = 0; i < g.cells[0]; ++i) eps(i, j, k) = (*eps_in_)(i, j, k);
+  }
+  // Cell-centred copies for probes and snapshots, made only when something reads them.
+  void publish() {
+    const gas::GasFields& f = solver_->fields();
+    data_->get<GridField>(name_ + ".pressure") = f.pressure;
+    data_->get<GridField>(name_ + ".void_fraction") = f.void_fraction;
+    GridField& u = data_->get<GridField>(name_ + ".velocity");
+    u.allocate(f.pressure.grid, 3);
+    u.units = "m/s";
+    const auto& g = f.pressure.grid;
+    for (int k = 0; k < g.cells[2]; ++k)
+      for (int j = 0; j < g.cells[1]; ++j)
+        for (int i = 0; i < g.cells[0]; ++i) {
+          // Face n along a sits at n h_a: cell i lies between faces i and i + 1.
+          u(i, j, k, 0) = 0.5 * (f.velocity[0](i, j, k) + f.velocity[0](i + 1, j, k));
+          u(i, j, k, 1) = 0.5 * (f.velocity[1](i, j, k) + f.velocity[1](i, j + 1, k));
+          u(i, j, k, 2) = 0.5 * (f.velocity[2](i, j, k) + f.velocity[2](i, j, k + 1));
+        }
+    data_->get<double>(name_ + ".mass") = solver_->gas_mass();
+    data_->get<double>(name_ + ".iterations") = double(iterations_);
+  }
+
+  std::string name_;
+  double dt_;
+  std::string inlet_, gravity_, void_fraction_, exchange_, wall_motion_, where_;
+  gas::GasConfig config_;
+  std::unique_ptr<gas::GasSolver> solver_;
+  const GridField* eps_in_ = nullptr;
+  const gas::InterphaseExchange* exchange_in_ = nullptr;
+  DataStore* data_ = nullptr;
+  std::int64_t publish_ticks_ = 0, iterations_ = 0;
+  double assemble_s_ = 0, solve_s_ = 0;
+  bool history_set_ = false, restarting_ = false;
+};
+
+}  // namespace
+VIBROBED_REGISTER_COMPONENT(VansComponent, "gas/vans", "compressible volume-averaged Navier-Stokes gas on a staggered grid");
+}  // namespace vb

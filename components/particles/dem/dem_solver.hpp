@@ -1,0 +1,191 @@
+#pragma once
+// The DEM engine: spheres with Hertz-Mindlin contacts, plane walls with motion laws, prescribed
+// particles, velocity Verlet, cell + Verlet neighbour lists, OpenMP. Standalone of the component
+// framework; copy-in/copy-out with vb::ParticleSet (whose order it never changes).
+//
+// Typical use:
+//   MaterialTable mats; mats.add(Material{...});       // pair coefficients derived in the ctor
+//   DemSolver dem(settings, mats);
+//   dem.add_wall(Wall({0,0,0}, {0,0,1}).moving(shaker, {0,0,1}));
+//   dem.set_gravity(constant_gravity({0,0,-9.81}));
+//   dem.initialise(particles, 0.0);
+//   dem.run(1000); dem.copy_to(particles);
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "components/particles/dem/contact_forces.hpp"
+#include "components/particles/dem/diagnostics.hpp"
+#include "components/particles/dem/material.hpp"
+#include "components/particles/dem/neighbour_list.hpp"
+#include "components/particles/dem/particle_store.hpp"
+#include "components/particles/dem/time_step_check.hpp"
+#include "components/particles/dem/wall.hpp"
+#include "framework/core/state_archive.hpp"
+#include "framework/data/particle_set.hpp"
+#include "framework/motion/motion_law.hpp"
+
+namespace vb::dem {
+
+// Gravity (or any uniform body acceleration) as a function of time, evaluated at each step's time.
+using GravityLaw = std::function<Eigen::Vector3d(double)>;
+GravityLaw constant_gravity(const Eigen::Vector3d& g);
+// The moving frame of a shaker displaced by law(t) along `axis`: g - delta''(t) axis.
+GravityLaw moving_frame_gravity(const Eigen::Vector3d& g, MotionLawPtr shaker, const Eigen::Vector3d& axis);
+
+// The motion of every prescribed particle: x(t) = x_ref + delta(t) axis, v(t) = delta'(t) axis,
+// with x_ref = x(t0) - delta(t0) axis taken at initialise().
+struct PrescribedMotion {
+  MotionLawPtr law;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+};
+
+struct DemSettings {
+  double dt = 1e-6;                 // s
+  Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero();  // the cell grid, and the "outside" count
+  Eigen::Vector3d domain_hi = Eigen::Vector3d::Ones();
+  double skin = -1.0;               // m; < 0 picks 0.1 x the largest diameter
+  int sort_interval = 10;           // spatial sort every this many rebuilds (0: only at set-up)
+  // Leave prescribed particles out of the neighbour search (no contacts at all). Only valid when
+  // a wall separates them from the free particles: give its index as `separating_wall` and it is
+  // checked at set-up and at every rebuild.
+  bool exclude_prescribed_from_search = false;
+  int separating_wall = -1;
+  bool allow_large_dt = false;      // accept dt > T_R
+  // false skips the set-up check of dt altogether; only for measuring the bare integration past
+  // the limits (the step sweep of tests/hard), never set by the pipeline.
+  bool check_time_step = true;
+  double characteristic_speed = 1.0;  // m/s, for the reported Hertz contact duration
+  // NaN/Inf check of positions, velocities, forces and torques in every step (the state left by
+  // the last force evaluation), throwing vb::RunError with the particle's index, id and time.
+  bool check_finite = true;
+  // Initial overlaps (hard case 2 of issue 6, tests/hard/README.md). At initialise(), pairs that
+  // overlap by more than `max_initial_overlap` x the smaller diameter (walls: x the diameter)
+  // are refused (vb::RunError with their count and the deepest pair) unless a start-up
+  // relaxation is configured: for t < relax_time every free particle then drifts at most at
+  // relax_max_speed in each step (the kicked velocity is scaled down before the drift), so the
+  // stored elastic energy is taken out instead of launching the particles; at relax_time the
+  // overlaps must be back under the limit, or the run stops saying so.
+  double max_initial_overlap = 0.05;
+  double relax_time = 0.0;       // s (simulated time from t = 0); 0 = off
+  double relax_max_speed = 0.0;  // m/s, > 0 when relax_time > 0
+  // Free particles whose centre leaves the domain box stop the run (vb::RunError naming each one,
+  // its position, the face it crossed and the time), checked at every step: the cell grid clamps
+  // escaped particles into its edge cells, so they would go on silently otherwise.
+  bool stop_outside_domain = true;
+  int threads = 0;                  // 0: omp_get_max_threads() at each step
+  // The contact kernel's SIMD width: "auto" (the widest this CPU has) or "sse2", "avx2",
+  // "avx512". All give bitwise the same results; the choice only changes the speed.
+  std::string simd = "auto";
+};
+
+// Wall-clock seconds per phase, summed over steps.
+struct DemTimings {
+  double contacts = 0.0, neighbour = 0.0, integrate = 0.0, walls = 0.0;
+};
+
+struct DemStats {
+  std::int64_t rebuilds = 0, sorts = 0;
+  std::size_t pair_candidates = 0, pair_contacts = 0, wall_candidates = 0, wall_contacts = 0;
+};
+
+class DemSolver {
+ public:
+  DemSolver(DemSettings settings, MaterialTable materials);
+
+  // Set-up, before initialise().
+  std::size_t add_wall(Wall wall);
+  void set_gravity(GravityLaw g);
+  void set_prescribed_motion(PrescribedMotion m);
+
+  // Copies the particles in (all n_owned; ghosts are not supported yet), checks the time step,
+  // builds the lists and evaluates the forces at t0.
+  void initialise(const ParticleSet& particles, double t0 = 0.0);
+
+  void step();
+  void run(std::int64_t steps);
+
+  // External force per particle (e.g. gas drag), in ParticleSet order; kept until replaced.
+  void set_external_forces(const std::vector<Eigen::Vector3d>& f);
+  // Copies position, velocity, angular velocity (all at time()), force and torque out, in
+  // ParticleSet order. Prescribed particles get their law's state and zero force (their contact
+  // forces are not accumulated).
+  void copy_to(ParticleSet& particles) const;
+
+  // Rebuilds the neighbour lists now (optionally with a spatial sort); the physics is unchanged.
+  void force_rebuild(bool sort);
+  // Re-evaluates forces and torques at the current state and time, without advancing the contact
+  // histories. Velocity Verlet's next half-kick uses these forces, so call it after changing
+  // gravity, external forces or walls between steps (e.g. after loading a state into a solver
+  // with other walls or gravity). A continued restart must not call it (it would not be bitwise).
+  void recompute_forces();
+  // Forgets every contact's tangential history (diagnostics: shows what the history carries).
+  void clear_contact_history() { list_.restore({}, {}); }
+
+  // Complete state under keys "dem.*" (particles in the solver's order, contact histories keyed
+  // by global ids, the lists' reference positions and counters): a run continued from
+  // load_state() with the same thread count is bitwise the run that was saved. Load into a solver
+  // constructed with the same settings, materials, walls, gravity and prescribed motion
+  // (initialise() is not needed).
+  void save_state(StateArchive& archive) const;
+  void load_state(const StateArchive& archive);
+
+  double time() const { return t0_ + double(steps_) * settings_.dt; }
+  std::int64_t steps_done() const { return steps_; }
+  const DemSettings& settings() const { return settings_; }
+  const TimeStepReport& time_step_report() const { return dt_report_; }
+  std::size_t count_outside_domain() const;
+  const DemTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = {}; }
+  DemStats stats() const;
+  const std::vector<Wall>& walls() const { return walls_; }
+  // The wall states the last force evaluation used: positions at time(), surface velocities at
+  // the contacts' velocity time level (integrator.hpp), i.e. what entered the contact forces.
+  const std::vector<WallState>& wall_states() const { return wall_now_; }
+  double skin() const { return skin_; }
+  // The contact kernel in use: "sse2", "avx2" or "avx512".
+  const std::string& simd_isa() const { return kernel_isa_; }
+
+ private:
+  int thread_count() const;
+  void rebuild(bool sort);
+  void check_separation() const;
+  void compute_forces(double t, double history_dt);
+  bool rebuild_needed(const struct DisplacementBox& moved) const;
+  void finish_setup();
+  void check_domain(const struct DisplacementBox& moved);
+  void check_initial_overlaps();
+  void end_of_relaxation();
+  [[noreturn]] void throw_outside(const std::vector<OutsideParticle>& out) const;
+
+  DemSettings settings_;
+  MaterialTable materials_;
+  std::vector<Wall> walls_;
+  GravityLaw gravity_;
+  PrescribedMotion prescribed_;
+  bool initialised_ = false;
+
+  ParticleStore store_;
+  NeighbourList list_;
+  CellGrid grid_;
+  std::vector<std::vector<ForceTorque>> spill_;
+  std::vector<WallState> wall_now_, wall_built_;
+  Kinematics prescribed_built_;
+  double skin_ = 0.0;
+  double t0_ = 0.0, t_built_ = 0.0;
+  std::int64_t steps_ = 0;
+  std::int64_t rebuilds_ = 0, sorts_ = 0, rebuilds_since_sort_ = 0;
+  std::size_t pair_contacts_ = 0, wall_contacts_ = 0;
+  bool rolling_ = false;
+  bool half_step_ = false;  // stored velocities are v(t - dt/2) (after a step), see integrator.hpp
+  void (*kernel_)(Batch&, const PairLoop&, bool, bool) = nullptr;
+  std::string kernel_isa_;
+  TimeStepReport dt_report_;
+  DomainClearance clearance_{};  // of the free particles at the last rebuild
+  bool relaxing_ = false;         // inside the start-up relaxation
+  DemTimings timings_;
+};
+
+}  // namespace vb::dem

@@ -1,0 +1,80 @@
+#pragma once
+// Verlet neighbour lists built from cell lists, with the contacts' tangential history stored
+// beside each entry (no hash map in the contact loop).
+//
+// Pairs: a half list, one row per free particle i holding the j > i (index order) whose surfaces
+// are closer than `skin`; prescribed particles come after all free ones, so free-prescribed
+// pairs sit in the free particle's row and prescribed-prescribed pairs never appear. Rows are
+// sorted by j. Walls: one entry per (free particle, wall) closer than `skin`, sorted by particle.
+//
+// History survives rebuilds and spatial sorts: at a rebuild every stored non-zero history is
+// carried over by particle identity (through the sort's permutation; by global id when loading a
+// checkpoint), oriented from the lower index of the new order (xi_ji = -xi_ij).
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "components/particles/dem/cell_grid.hpp"
+#include "components/particles/dem/kernels/vec3.hpp"
+#include "components/particles/dem/particle_store.hpp"
+#include "components/particles/dem/wall.hpp"
+
+namespace vb::dem {
+
+struct PairHistory {
+  std::uint32_t i, j;  // store indices, i < j
+  Vec3 xi;  // tangential displacement of i relative to j
+};
+struct WallHistory {
+  std::uint32_t particle;
+  std::uint16_t wall;
+  Vec3 xi;
+};
+
+class NeighbourList {
+ public:
+  // Rebuilds from the current positions. `renumber` (may be empty = identity) maps each old
+  // store index to its new one after a sort. `include_prescribed` false leaves prescribed
+  // particles out of the search altogether.
+  void rebuild(const ParticleStore& store, const CellGrid& grid, double skin, bool include_prescribed,
+               const std::vector<Wall>& walls, const std::vector<WallState>& wall_states,
+               const std::vector<std::uint32_t>& renumber);
+
+  // The non-zero histories, for checkpoints and transfers.
+  std::vector<PairHistory> pair_histories() const;
+  std::vector<WallHistory> wall_histories() const;
+  // Puts histories into the current lists; entries without a matching pair are dropped (they
+  // cannot be in contact: the lists hold every pair within the skin).
+  void restore(std::vector<PairHistory> pairs, std::vector<WallHistory> walls);
+
+  // Splits the rows into `threads` blocks of about equal work, and the wall entries into blocks
+  // that never split one particle's entries. The work of a row is estimated from its candidates
+  // and its contacts at the build (row_work), so the split depends on the lists alone.
+  void partition(int threads);
+
+  // Pair rows, CSR over free particles.
+  std::vector<std::uint32_t> row_start;
+  std::vector<std::uint32_t> nbr;
+  std::vector<Vec3> history;
+  // Wall entries.
+  std::vector<std::uint32_t> wall_particle;
+  std::vector<std::uint16_t> wall_index;
+  std::vector<Vec3> wall_history;
+  // Positions of the free particles at the build; the prescribed and wall displacements at the
+  // build are kept by the solver.
+  std::vector<Eigen::Vector3d> built_at;
+  // Per wall, the smallest gap (Wall::gap) of a free particle left out of its candidates (>= skin;
+  // infinite if none): the wall part of the rebuild test.
+  std::vector<double> wall_clearance;
+
+  // Per row: 1 + its candidates + 6 x its contacts at the build (a contact costs about six times
+  // a rejected candidate in the pair loop).
+  std::vector<std::uint32_t> row_work;
+  // Thread blocks: rows [row_block[t], row_block[t+1]); scatters to free j >= row_block[t+1]
+  // land in a private buffer of spill_extent[t] entries starting at row_block[t+1].
+  int threads = 1;
+  std::vector<std::uint32_t> row_block, spill_extent, wall_block;
+  std::size_t n_free = 0;
+};
+
+}  // namespace vb::dem

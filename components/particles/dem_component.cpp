@@ -1,0 +1,301 @@
+// particles/dem: the Hertz-Mindlin DEM (components/particles) wired into a pipeline. It gathers
+// the particle groups and wall sets that other components describe, reads gravity as a law of
+// time (so the moving frame's oscillating gravity is evaluated at every DEM step's own time),
+// and publishes the particles only at the ticks where some reader needs them. Per wall set it
+// also publishes the wall velocity seen in the wall contacts (only when something reads it):
+//   <writes>.wall_contacts.<set>.side_contacts / side_velocity_z: the active contacts with the
+//     set's vertical walls (horizontal normal) and the mean z component of those walls' tangential
+//     surface velocity at them (Method 4: the side walls sliding with delta'(t));
+//   <writes>.wall_contacts.<set>.floor_contacts / floor_velocity_z: the same for its horizontal
+//     walls (floor, top, plate) with their normal velocity (Methods 3-4: the plate).
+// The velocities are those the last DEM step put into the contact forces; NaN with no contact.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+
+#include "components/particles/dem/dem_solver.hpp"
+#include "framework/config/diagnostics.hpp"
+#include "framework/core/component.hpp"
+
+namespace vb {
+namespace {
+
+class DemComponent final : public Component {
+ public:
+  DemComponent(const std::string& name, const ConfigView& cfg)
+      : name_(name), dt_(cfg.number("dt")), gravity_(cfg.string("gravity")), groups_(cfg.strings("groups")),
+        wall_sets_(cfg.strings("walls")), output_(cfg.string("writes")), where_(cfg.location().str() + ": " + cfg.path()) {
+    const auto mats = cfg.child("materials");
+    for (const auto& m : mats.keys()) {
+      const auto c = mats.child(m);
+      dem::Material mat;
+      mat.density = c.number("density");
+      mat.young = c.number("youngs_modulus");
+      mat.poisson = c.number("poisson_ratio");
+      mat.restitution_normal = c.number("restitution_normal");
+      mat.restitution_tangential = c.number("restitution_tangential");
+      mat.friction = c.number("friction");
+      mat.rolling_friction = c.number("rolling_friction");
+      material_names_.push_back(m);
+      materials_.push_back(mat);
+    }
+    if (cfg.has("pairs")) {
+      const auto pairs = cfg.child("pairs");
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const auto pc = pairs.item(i);
+        const auto names = pc.strings("materials");
+        PairSpec spec{names[0], names[1], {pc.number("restitution_normal"), pc.number("restitution_tangential"),
+                                           pc.number("friction"), pc.number("rolling_friction")}, pc.location().str() + ": " + pc.path()};
+        pairs_.push_back(spec);
+      }
+    }
+    settings_.dt = dt_;
+    const auto dom = cfg.child("domain");
+    const auto lo = dom.numbers("lo"), hi = dom.numbers("hi");
+    settings_.domain_lo = {lo[0], lo[1], lo[2]};
+    settings_.domain_hi = {hi[0], hi[1], hi[2]};
+    if (!(settings_.domain_hi.array() > settings_.domain_lo.array()).all()) dom.fail("hi", "every component must exceed 'lo'");
+    settings_.skin = cfg.has("skin") ? cfg.number("skin") : -1.0;
+    settings_.sort_interval = int(cfg.integer("sort_interval"));
+    settings_.allow_large_dt = cfg.boolean("allow_large_dt");
+    settings_.characteristic_speed = cfg.number("impact_speed");
+    if (cfg.has("initial_overlap")) {
+      const auto o = cfg.child("initial_overlap");
+      settings_.max_initial_overlap = o.number("max_fraction");
+      if (o.has("relax_time")) settings_.relax_time = o.number("relax_time");
+      if (o.has("relax_max_speed")) settings_.relax_max_speed = o.number("relax_max_speed");
+      if (settings_.relax_time > 0.0 && !(settings_.relax_max_speed > 0.0)) o.fail("relax_max_speed", "a relaxation (relax_time > 0) needs relax_max_speed > 0");
+    }
+    if (cfg.has("separating_wall")) separating_wall_ = cfg.string("separating_wall");
+    if (cfg.has("fluid_forces")) fluid_forces_name_ = cfg.string("fluid_forces");
+  }
+
+  double period() const override { return dt_; }
+  std::vector<DataPort> reads() const override {
+    std::vector<DataPort> out{port<VectorLawPtr>(gravity_)};
+    for (const auto& g : groups_) out.push_back(port<ParticleGroup>(g));
+    for (const auto& w : wall_sets_) out.push_back(port<WallSet>(w));
+    // The coupling computes the gas force from the particles before this step, then the step
+    // uses it: a same-step read of forces written from a lagged read of the particles.
+    if (!fluid_forces_name_.empty()) out.push_back(port<ParticleForces>(fluid_forces_name_));
+    return out;
+  }
+  std::vector<DataPort> writes() const override {
+    std::vector<DataPort> out{port<ParticleSet>(output_), port<double>(output_ + ".kinetic_energy"),
+                              port<double>(output_ + ".bed_height"), port<double>(output_ + ".outside")};
+    for (const auto& set : wall_sets_)
+      for (const char* q : kWallContactQuantities) out.push_back(port<double>(wall_contact_name(set, q)));
+    return out;
+  }
+
+  void setup(SetupContext& ctx) override {
+    dem::MaterialTable table;
+    for (const auto& m : materials_) table.add(m);
+    // Pair values that do not follow from the two materials (particle-particle vs particle-wall).
+    for (const auto& p : pairs_) {
+      auto index = [&](const std::string& n) {
+        for (std::size_t i = 0; i < material_names_.size(); ++i)
+          if (material_names_[i] == n) return std::uint16_t(i);
+        throw ConfigError(p.where + ": material '" + n + "' is not defined; " + did_you_mean(n, material_names_));
+      };
+      table.set_pair(index(p.a), index(p.b), p.properties);
+    }
+    table.finalise();
+
+    data_ = &ctx.data;
+    particles_ = &ctx.data.get<ParticleSet>(output_);
+    ParticleSet& p = *particles_;
+    p = ParticleSet{};
+    MotionLawPtr prescribed_law;
+    Eigen::Vector3d prescribed_axis = Eigen::Vector3d::UnitZ();
+    std::uint64_t next_id = 0;
+    for (const auto& gname : groups_) {
+      const ParticleGroup& g = ctx.data.get<ParticleGroup>(gname);
+      const std::uint16_t mat = material_index(g.material, "particle group '" + gname + "'");
+      if (g.prescribed) {
+        if (prescribed_law && g.motion != prescribed_law)
+          throw ConfigError(where_ + ": groups: prescribed groups follow different motion laws; one DEM supports one");
+        prescribed_law = g.motion;
+        prescribed_axis = g.motion_axis;
+      }
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double r = 0.5 * g.diameter[i];
+        p.position.push_back(g.position[i]);
+        p.velocity.push_back(Eigen::Vector3d::Zero());
+        p.angular_velocity.push_back(Eigen::Vector3d::Zero());
+        p.force.push_back(Eigen::Vector3d::Zero());
+        p.torque.push_back(Eigen::Vector3d::Zero());
+        p.radius.push_back(r);
+        p.mass.push_back(materials_[mat].density * 4.0 / 3.0 * std::numbers::pi * r * r * r);
+        p.kind.push_back(std::uint8_t(g.prescribed ? ParticleKind::prescribed : ParticleKind::free));
+        p.material.push_back(mat);
+        p.id.push_back(next_id++);
+      }
+    }
+    p.n_owned = p.position.size();
+    if (p.n_owned == 0) throw ConfigError(where_ + ": groups: the particle groups hold no particles");
+
+    // Only a DEM that a separating wall cuts off from its prescribed particles may drop them from
+    // the contact search (CASE.md: the plate above the distributor).
+    int separating = -1;
+    int index = 0;
+    for (const auto& wname : wall_sets_) {
+      for (const WallSpec& w : ctx.data.get<WallSet>(wname).walls) {
+        dem::Wall wall(w.point, w.normal, material_index(w.material, "wall '" + w.name + "'"), wname + "." + w.name);
+        if (w.motion) wall.moving(w.motion, w.motion_axis);
+        walls_.push_back(wall);
+        wall_set_of_.push_back(std::size_t(&wname - wall_sets_.data()));
+        if (!separating_wall_.empty() && (wname == separating_wall_ || wname + "." + w.name == separating_wall_))
+          separating = index;
+        ++index;
+      }
+    }
+    if (!separating_wall_.empty() && separating < 0)
+      throw ConfigError(where_ + ": separating_wall: no wall named '" + separating_wall_ + "' among " + [&] {
+        std::string s;
+        for (const auto& w : walls_) s += (s.empty() ? "" : ", ") + w.name();
+        return s;
+      }());
+    settings_.exclude_prescribed_from_search = separating >= 0;
+    settings_.separating_wall = separating;
+
+    if (!fluid_forces_name_.empty()) fluid_forces_ = &ctx.data.get<ParticleForces>(fluid_forces_name_);
+    solver_ = std::make_unique<dem::DemSolver>(settings_, table);
+    for (const auto& w : walls_) solver_->add_wall(w);
+    const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
+    solver_->set_gravity([gravity](double t) { return gravity->at(t); });
+    if (prescribed_law) solver_->set_prescribed_motion({prescribed_law, prescribed_axis});
+    try {
+      // Set up from the initial packing at t = 0 even when restarting: the checkpoint replaces
+      // the state afterwards, and the packing only fits the walls where they stood at t = 0
+      // (a moving plate has left it behind by the restart time).
+      solver_->initialise(p, 0.0);
+    } catch (const RunError& e) {
+      throw ConfigError(where_ + ": " + e.what());
+    }
+    spdlog::info("{}: {} particles ({} prescribed), {} walls; {}", name_, p.n_owned,
+                 std::count(p.kind.begin(), p.kind.end(), std::uint8_t(ParticleKind::prescribed)), walls_.size(),
+                 solver_->time_step_report().message);
+    publish_ticks_ = 0;
+    for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
+    wall_contacts_read_ = false;
+    for (const auto& set : wall_sets_)
+      for (const char* q : kWallContactQuantities)
+        wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval_ticks(wall_contact_name(set, q)) > 0;
+    publish();
+  }
+
+  void advance(const StepInfo& step) override {
+    if (fluid_forces_ && fluid_forces_->force.size() == particles_->n_owned) solver_->set_external_forces(fluid_forces_->force);
+    solver_->step();
+    if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
+  }
+  void finish() override { publish(); }
+
+  void save_state(StateArchive& a) const override { solver_->save_state(a); }
+  void load_state(const StateArchive& a) override {
+    solver_->load_state(a);
+    publish();
+  }
+  std::string performance_note(double seconds) const override {
+    if (!solver_ || seconds <= 0) return {};
+    const auto& t = solver_->timings();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%.3g particle-steps/s; contacts %.0f%%, neighbours %.0f%%, integrate %.0f%%, walls %.0f%%",
+                  double(particles_->n_owned) * double(solver_->steps_done()) / seconds,
+                  100 * t.contacts / seconds, 100 * t.neighbour / seconds, 100 * t.integrate / seconds,
+                  100 * t.walls / seconds);
+    return buf;
+  }
+
+ private:
+  std::uint16_t material_index(const std::string& name, const std::string& user) const {
+    for (std::size_t i = 0; i < material_names_.size(); ++i)
+      if (material_names_[i] == name) return std::uint16_t(i);
+    throw ConfigError(where_ + ".materials: " + user + " uses material '" + name + "', which is not defined; " +
+                      did_you_mean(name, material_names_));
+  }
+
+  void publish() {
+    solver_->copy_to(*particles_);
+    const ParticleSet& p = *particles_;
+    double ke = 0.0, top = -1e300;
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      if (p.kind[i] != std::uint8_t(ParticleKind::free)) continue;
+      ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+      top = std::max(top, p.position[i].z() + p.radius[i]);
+    }
+    *kinetic_energy_ptr() = ke;
+    *bed_height_ptr() = top;
+    *outside_ptr() = double(solver_->count_outside_domain());
+    if (wall_contacts_read_) publish_wall_contacts();
+  }
+
+  // The free particles touching each wall now, with the wall state the last step's contact forces
+  // used (DemSolver::wall_states); O(particles x walls), so only done when something reads it.
+  void publish_wall_contacts() {
+    const ParticleSet& p = *particles_;
+    const auto& states = solver_->wall_states();
+    const auto& walls = solver_->walls();
+    struct Sums {
+      double side_n = 0, side_v = 0, floor_n = 0, floor_v = 0;
+    };
+    std::vector<Sums> sums(wall_sets_.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const bool side = std::abs(states[w].normal.z()) < 0.5;
+      const double v = side ? dem::Wall::tangential_velocity(states[w]).z() : states[w].velocity.z();
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < p.n_owned; ++i)
+        if (p.kind[i] == std::uint8_t(ParticleKind::free) && walls[w].touches(p.position[i], p.radius[i], states[w])) ++n;
+      Sums& s = sums[wall_set_of_[w]];
+      (side ? s.side_n : s.floor_n) += double(n);
+      (side ? s.side_v : s.floor_v) += double(n) * v;  // every contact of a plane wall sees the same velocity
+    }
+    for (std::size_t k = 0; k < wall_sets_.size(); ++k) {
+      const Sums& s = sums[k];
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      data_->get<double>(wall_contact_name(wall_sets_[k], "side_contacts")) = s.side_n;
+      data_->get<double>(wall_contact_name(wall_sets_[k], "side_velocity_z")) = s.side_n > 0 ? s.side_v / s.side_n : nan;
+      data_->get<double>(wall_contact_name(wall_sets_[k], "floor_contacts")) = s.floor_n;
+      data_->get<double>(wall_contact_name(wall_sets_[k], "floor_velocity_z")) = s.floor_n > 0 ? s.floor_v / s.floor_n : nan;
+    }
+  }
+  static constexpr const char* kWallContactQuantities[] = {"side_contacts", "side_velocity_z", "floor_contacts",
+                                                           "floor_velocity_z"};
+  std::string wall_contact_name(const std::string& set, const char* quantity) const {
+    return output_ + ".wall_contacts." + set + "." + quantity;
+  }
+  double* kinetic_energy_ptr() { return &data_->get<double>(output_ + ".kinetic_energy"); }
+  double* bed_height_ptr() { return &data_->get<double>(output_ + ".bed_height"); }
+  double* outside_ptr() { return &data_->get<double>(output_ + ".outside"); }
+
+  std::string name_;
+  double dt_;
+  std::string gravity_;
+  std::vector<std::string> groups_, wall_sets_;
+  std::string output_, where_, separating_wall_, fluid_forces_name_;
+  const ParticleForces* fluid_forces_ = nullptr;
+  std::vector<std::string> material_names_;
+  std::vector<dem::Material> materials_;
+  struct PairSpec {
+    std::string a, b;
+    dem::PairProperties properties;
+    std::string where;
+  };
+  std::vector<PairSpec> pairs_;
+  dem::DemSettings settings_;
+  std::vector<dem::Wall> walls_;
+  std::vector<std::size_t> wall_set_of_;  // index into wall_sets_ of each wall
+  bool wall_contacts_read_ = false;
+  std::unique_ptr<dem::DemSolver> solver_;
+  ParticleSet* particles_ = nullptr;
+  DataStore* data_ = nullptr;
+  std::int64_t publish_ticks_ = 0;
+};
+
+}  // namespace
+VIBROBED_REGISTER_COMPONENT(DemComponent, "particles/dem", "Hertz-Mindlin DEM of spheres, walls and prescribed particles");
+}  // namespace vb
