@@ -1,0 +1,202 @@
+// The gas-particle coupling checked through the code path of a user's run: pipeline files in
+// tests/verification/pipelines/ run by the real `vibrobed run` binary (VIBROBED_BINARY), one
+// thread, with `--set` overrides, and the results read back from probes.h5.
+//
+//  - OneBeadDragImpulse: one bead at rest in a uniform gas stream, no gravity. The speed it
+//    gains must not depend on whether the fluid force is computed once per gas step (explicit
+//    coupling, coupling.dt = gas step) or at every DEM step, and both must match the drag law
+//    integrated independently here (RK4).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "framework/io/h5.hpp"
+
+namespace vb {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kPipelines = std::string(VIBROBED_SOURCE_DIR) + "/tests/verification/pipelines/";
+
+// A scratch directory per test, removed afterwards.
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / ("vibrobed_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// `vibrobed run PIPELINE -o OUT --overwrite --set ...` on one thread, or with an empty pipeline
+// `vibrobed run --resume OUT --set ...` (continuing OUT from its last checkpoint); the output is
+// appended to OUT.log. Returns the exit code.
+int vibrobed_run(const std::string& pipeline, const fs::path& out, const std::vector<std::string>& sets) {
+  std::string cmd = "OMP_NUM_THREADS=1 " + quoted(VIBROBED_BINARY) + " run " +
+                    (pipeline.empty() ? "--resume " + quoted(out.string())
+                                      : quoted(pipeline) + " -o " + quoted(out.string()) + " --overwrite");
+  for (const auto& s : sets) cmd += " --set " + quoted(s);
+  cmd += " >> " + quoted(out.string() + ".log") + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+std::string log_of(const fs::path& out) {
+  std::ifstream f(out.string() + ".log");
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<double> series(const fs::path& out, const std::string& dataset) {
+  auto f = io::H5File::open_read((out / "probes.h5").string());
+  return io::read_double_dataset(f.id(), dataset);
+}
+
+std::string num(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One bead (tests/verification/pipelines/one_bead.yaml)
+// ---------------------------------------------------------------------------------------------
+
+// The reference, from the pipeline's inputs only (none of the coupling's code):
+//  - Bead: d = 0.5 mm, rho_p = 2500 kg/m^3, V_p = pi d^3 / 6, m = rho_p V_p, at rest at the centre
+//    of the 2 mm cell (0, 0, 1) (V_c = 8e-9 m^3, phi = V_p / V_c = 0.0082).
+//  - Void fraction the drag sees: the bead's whole volume in its cell (divided particle volume,
+//    0.5 mm square filter, which at a cell centre lies inside the cell; far above the 0.37
+//    floor), interpolated at the cell centre where it is that cell's value: eps = 1 - phi.
+//  - Gas velocity the bead sees: the interstitial velocity U / eps_f. The gas carries the
+//    interstitial velocity on the cell faces; continuity of the superficial flux eps_f u_f = U
+//    through the faces, each with the mean void fraction of its two cells, eps_f = 1 - phi/2,
+//    and the bead at the cell centre sees the mean of its cell's two z faces. (U / (1 - phi) would
+//    be 0.4 % more slip. Held constant here; in the run the bead's reaction diverts some gas
+//    around its cell, and the gas at the bead (probe at_bead, printed) falls from 1.0034 to
+//    0.9981 m/s over the 1 ms, which lowers the impulse by about 0.4 %.)
+//  - Gas: isothermal ideal gas at the outlet pressure (gravity off: no hydrostatic head), rho_g =
+//    p M / (R T) with p = 101325 Pa, M = 0.029 kg/mol, T = 293.15 K; mu = 1.8e-5 Pa s (the
+//    schema defaults of gas/vans).
+//  - Drag: Wen & Yu (1966), the dilute branch of the paper's eq. 9, as the momentum exchange
+//    coefficient per unit mixture volume beta_m = 3/4 C_D eps (1 - eps) rho_g |s| eps^-2.65 / d,
+//    with s = u_g - v the interstitial slip, C_D = 24/Re (1 + 0.15 Re^0.687) and Re = rho_g eps d
+//    |s| / mu (eq. 11). The force on one particle is beta_m V_p / (1 - eps) s (each particle takes
+//    its share V_p / (1 - eps) of the mixture volume), so
+//      F = 3/4 C_D rho_g eps |s| eps^-2.65 V_p / d s
+//        = 18 mu / d^2 (1 + 0.15 Re^0.687) eps^-2.65 V_p s
+//        = 3 pi mu d (1 + 0.15 Re^0.687) eps^-2.65 s,
+//    which at eps = 1 is Stokes' drag with the Schiller-Naumann correction (a check of the
+//    normalisation). At U = 1 m/s: Re = 33, F = 2.3e-7 N, dv/dt = 1.4 m/s^2.
+//  - The pressure-gradient force -V_p grad p of the pipeline's default is left in: in a uniform
+//    stream grad p is only the reaction of this one bead, about F / (column cross-section x
+//    height) per unit volume, i.e. 5e-4 F on the bead.
+//  - m dv/dt = F(v) integrated from v = 0 with RK4 (1000 steps per ms: converged to round-off).
+//  - Time level of the probe: particles.kinetic_energy comes from the DEM's stored velocities,
+//    which between steps are the half-step ones (velocity Verlet, integrator.hpp), so at time t
+//    the probe reports v(t - dt/2), dt = 1e-6 s the DEM step: the reference is taken there (0.5 %
+//    less than v(t) after one gas step, 0.05 % after ten).
+struct BeadReference {
+  double d = 0.5e-3, rho_p = 2500.0, U = 1.0, cell = 2e-3, mu = 1.8e-5;
+  double vp() const { return std::numbers::pi * d * d * d / 6.0; }
+  double mass() const { return rho_p * vp(); }
+  double phi() const { return vp() / (cell * cell * cell); }
+  double eps() const { return 1.0 - phi(); }
+  double gas_velocity() const { return U / (1.0 - 0.5 * phi()); }
+  double rho_g() const { return 101325.0 * 0.029 / (8.314462618 * 293.15); }
+  double force(double v) const {
+    const double s = gas_velocity() - v;
+    const double re = rho_g() * eps() * d * std::abs(s) / mu;
+    return 3.0 * std::numbers::pi * mu * d * (1.0 + 0.15 * std::pow(re, 0.687)) * std::pow(eps(), -2.65) * s;
+  }
+  double speed_at(double t) const {
+    const int n = std::max(1, int(std::lround(t / 1e-6)));
+    const double h = t / n;
+    double v = 0.0;
+    auto a = [&](double u) { return force(u) / mass(); };
+    for (int i = 0; i < n; ++i) {
+      const double k1 = a(v), k2 = a(v + 0.5 * h * k1), k3 = a(v + 0.5 * h * k2), k4 = a(v + h * k3);
+      v += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return v;
+  }
+};
+
+struct BeadRun {
+  double speed = 0.0;       // |v| = sqrt(2 KE / m) at the end
+  double gas_speed = 0.0;   // gas velocity (z) at the bead at the end (probe/point_monitor)
+  double void_fraction = 0.0;
+};
+
+BeadRun run_bead(const fs::path& out, double coupling_dt, double end_time, double mass) {
+  const int rc = vibrobed_run(kPipelines + "one_bead.yaml", out,
+                              {"components.coupling.dt=" + num(coupling_dt), "run.end_time=" + num(end_time)});
+  EXPECT_EQ(rc, 0) << log_of(out);
+  BeadRun r;
+  if (rc != 0) return r;
+  const auto t = series(out, "bead_state/time");
+  const auto ke = series(out, "bead_state/kinetic_energy");
+  const auto u = series(out, "at_bead/bead.gas_velocity");  // rows of (x, y, z)
+  const auto e = series(out, "at_bead/bead.void_fraction");
+  EXPECT_NEAR(t.back(), end_time, 1e-12);
+  r.speed = std::sqrt(2.0 * ke.back() / mass);
+  r.gas_speed = u.back();
+  r.void_fraction = e.back();
+  return r;
+}
+
+TEST(CouplingPipeline, OneBeadDragImpulse) {
+  Scratch tmp("OneBeadDragImpulse");
+  const BeadReference ref;
+  std::printf("[ figures  ] one bead: eps %.6f, gas velocity seen %.6f m/s, Re %.2f, F(0) %.4e N, m %.4e kg\n",
+              ref.eps(), ref.gas_velocity(), ref.rho_g() * ref.eps() * ref.d * ref.gas_velocity() / ref.mu,
+              ref.force(0.0), ref.mass());
+  for (double end : {1e-4, 1e-3}) {
+    SCOPED_TRACE("end time " + num(end) + " s");
+    const BeadRun expl = run_bead(tmp.dir / ("explicit_" + num(end)), 1e-4, end, ref.mass());
+    const BeadRun every = run_bead(tmp.dir / ("every_" + num(end)), 1e-6, end, ref.mass());
+    const double v_ref = ref.speed_at(end - 0.5e-6);
+    std::printf("[ figures  ] t = %g s (%d gas steps): speed explicit %.6e m/s, every DEM step %.6e m/s, "
+                "RK4 reference %.6e m/s; explicit / every-step %.4f, explicit / ref %.4f, every-step / ref %.4f; "
+                "gas at the bead %.5f m/s (eps %.6f)\n",
+                end, int(std::lround(end / 1e-4)), expl.speed, every.speed, v_ref, expl.speed / every.speed,
+                expl.speed / v_ref, every.speed / v_ref, every.gas_speed, every.void_fraction);
+    // (a) Explicit coupling gives the bead the same impulse as recomputing the force at every
+    // DEM step: the force held over a gas step differs from the recomputed one only through the
+    // bead's own speed change in that step (1e-4 of the slip here).
+    // About 0.005 after one gas step and 0.90 after ten means the force acts one gas step late:
+    // the force computed at t_n over [t_n+1, t_n+2], none over the first 99 DEM steps.
+    EXPECT_NEAR(expl.speed / every.speed, 1.0, 0.01) << "explicit coupling's force lags";
+    // (b) Both match the drag impulse integrated above. After one gas step a ratio of 0.976 is
+    // F(eps = 1, u_g = U) / F(eps, U / eps_f): the first interval's force taken from the gas as
+    // it is before its first step (no particles deposited yet) instead of the gas at t = 0 with
+    // the bead in it.
+    EXPECT_NEAR(expl.speed / v_ref, 1.0, 0.02) << "explicit coupling";
+    EXPECT_NEAR(every.speed / v_ref, 1.0, 0.02) << "coupling at every DEM step";
+  }
+}
+
+}  // namespace
+}  // namespace vb
