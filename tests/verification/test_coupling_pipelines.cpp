@@ -6,6 +6,9 @@
 //    gains must not depend on whether the fluid force is computed once per gas step (explicit
 //    coupling, coupling.dt = gas step) or at every DEM step, and both must match the drag law
 //    integrated independently here (RK4).
+//  - MinimumFluidization: the bed of test_minimum_fluidization.cpp (the hand-written loop, which
+//    explains the set-up) as pipelines: plateau pressure drop = weight per area and Umf = 0.22 m/s
+//    (Guo et al. 2024, section 2.2).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -196,6 +199,148 @@ TEST(CouplingPipeline, OneBeadDragImpulse) {
     EXPECT_NEAR(expl.speed / v_ref, 1.0, 0.02) << "explicit coupling";
     EXPECT_NEAR(every.speed / v_ref, 1.0, 0.02) << "coupling at every DEM step";
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Minimum fluidization (tests/verification/pipelines/min_fluidization.yaml)
+// ---------------------------------------------------------------------------------------------
+
+// The packed bed's particles (x, y, z, d per line) from its committed packing file.
+std::vector<double> packing_diameters(const std::string& file) {
+  std::ifstream f(file);
+  std::string line;
+  std::getline(f, line);  // header
+  std::vector<double> d;
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    std::stringstream s(line);
+    std::string x, y, z, dd;
+    std::getline(s, x, ',');
+    std::getline(s, y, ',');
+    std::getline(s, z, ',');
+    std::getline(s, dd, ',');
+    d.push_back(std::stod(dd));
+  }
+  return d;
+}
+
+// The references, as in test_minimum_fluidization.cpp:
+//  - the plateau: in a fluidized bed the gas carries the whole bed, so the bed's pressure drop is
+//    its weight per area net of buoyancy, sum m g (1 - rho_g / rho_p) / A, from the particles of
+//    the packing file (the side walls are frictionless, so they carry none of it);
+//  - Umf = 0.22 m/s: the paper's measured and simulated value for these particles (Guo et al.
+//    2024, section 2.2; CASE.md "Materials"), found by the usual construction (Kunii & Levenspiel,
+//    Fluidization Engineering, 2nd ed., ch. 3): the fixed-bed points fitted with Ergun's form
+//    dp = a U + b U^2, intersected with the plateau.
+// Each superficial velocity is one `vibrobed run` continuing the previous one's state (`--resume`
+// with the new `--set components.inlet.superficial_velocity`): the velocity steps up as in an
+// experiment (the hand-written test ramps it over 2 ms; a run can only step it). Holds as in the
+// hand-written test: 8 ms up to 0.20 m/s (a fixed bed only needs the gas to settle, ~1e-4 s),
+// averaged over the last 4 ms; 60 ms from 0.25 m/s (the lifted bed must dilate, and the narrow
+// column slugs), averaged over the last 45 ms. The distributor's own pressure drop (and the gas's
+// hydrostatic head) is measured in the column without the bed at each velocity and subtracted.
+TEST(CouplingPipeline, MinimumFluidization) {
+  Scratch tmp("MinimumFluidizationPipeline");
+  const std::string pipeline = kPipelines + "min_fluidization.yaml";
+  const double rho_p = 2500.0, g = 9.81, area = 4e-3 * 4e-3, bed_depth = 12e-3, mu = 1.8e-5;
+  const double rho_g = 101325.0 * 0.029 / (8.314462618 * 293.15);
+  const std::vector<double> d = packing_diameters(kPipelines + "min_fluidization_bed.csv");
+  double mass = 0.0, solid = 0.0, d2 = 0.0, d3 = 0.0;
+  for (double di : d) {
+    const double v = std::numbers::pi * di * di * di / 6.0;
+    mass += rho_p * v, solid += v, d2 += di * di, d3 += di * di * di;
+  }
+  const double weight = mass * g * (1.0 - rho_g / rho_p) / area;
+  const double eps_bulk = 1.0 - solid / (area * bed_depth);
+
+  struct Level {
+    double U, end, average_from, dp = 0, dp_sd = 0;
+  };
+  std::vector<Level> levels;
+  double t = 0.0;
+  for (double U : {0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35}) {
+    const bool fixed_bed = U < 0.249;
+    const double hold = fixed_bed ? 0.008 : 0.060;
+    levels.push_back({U, t + hold, t + (fixed_bed ? 0.004 : 0.015)});
+    t += hold;
+  }
+  const fs::path bed = tmp.dir / "bed";
+  for (std::size_t q = 0; q < levels.size(); ++q) {
+    const std::vector<std::string> sets = {"components.inlet.superficial_velocity=" + num(levels[q].U),
+                                           "run.end_time=" + num(levels[q].end)};
+    ASSERT_EQ(vibrobed_run(q == 0 ? pipeline : "", bed, sets), 0) << log_of(bed);
+  }
+  const auto time = series(bed, "dp/time");
+  const auto dp = series(bed, "dp/column");
+  ASSERT_EQ(time.size(), dp.size());
+  ASSERT_NEAR(time.back(), levels.back().end, 1e-9);
+  for (Level& l : levels) {
+    // The distributor alone: the same column and velocity without the bed, 4 ms, last 2 ms.
+    const fs::path blank = tmp.dir / ("blank_" + num(l.U));
+    ASSERT_EQ(vibrobed_run(pipeline, blank,
+                           {"components.inlet.superficial_velocity=" + num(l.U), "run.end_time=0.004",
+                            "components.bed=~", "components.dem.groups=[distributor]"}),
+              0)
+        << log_of(blank);
+    const auto bt = series(blank, "dp/time"), bp = series(blank, "dp/column");
+    double b = 0.0;
+    int nb = 0;
+    for (std::size_t i = 0; i < bt.size(); ++i)
+      if (bt[i] > 0.002 + 1e-9) b += bp[i], ++nb;
+    b /= nb;
+    double s = 0.0, s2 = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < time.size(); ++i)
+      if (time[i] > l.average_from + 1e-9 && time[i] < l.end + 1e-9) s += dp[i] - b, s2 += (dp[i] - b) * (dp[i] - b), ++n;
+    ASSERT_GT(n, 0);
+    l.dp = s / n;
+    l.dp_sd = std::sqrt(std::max(s2 / n - l.dp * l.dp, 0.0));
+    std::printf("[ figures  ] U = %.3f m/s: bed pressure drop %.2f Pa (sd %.2f), %.3f of the weight "
+                "(distributor and gas head alone %.2f Pa)\n",
+                l.U, l.dp, l.dp_sd, l.dp / weight, b);
+  }
+
+  // Plateau: the points at 1.4 Umf and beyond (U >= 0.30, the paper's operating point), each
+  // within 5 % of the weight.
+  double plateau = 0.0;
+  int np = 0;
+  for (const Level& l : levels)
+    if (l.U >= 0.30 - 1e-12) {
+      EXPECT_NEAR(l.dp / weight, 1.0, 0.05) << "U = " << l.U;
+      plateau += l.dp, ++np;
+    }
+  plateau /= np;
+  // Umf: the fixed-bed branch (the points below 90 % of the weight) fitted by least squares with
+  // dp = a U + b U^2, intersected with the plateau: a Umf + b Umf^2 = plateau.
+  double s22 = 0, s23 = 0, s33 = 0, s2p = 0, s3p = 0;
+  int fixed_points = 0;
+  for (const Level& l : levels) {
+    if (l.dp > 0.90 * weight) break;
+    const double u = l.U;
+    s22 += u * u, s23 += u * u * u, s33 += u * u * u * u, s2p += u * l.dp, s3p += u * u * l.dp;
+    ++fixed_points;
+  }
+  ASSERT_GE(fixed_points, 2);
+  const double det = s22 * s33 - s23 * s23;
+  const double a = (s2p * s33 - s3p * s23) / det, b = (s22 * s3p - s23 * s2p) / det;
+  const double umf = b != 0.0 ? (-a + std::sqrt(a * a + 4 * b * plateau)) / (2 * b) : plateau / a;
+  // For comparison only: Ergun's Umf at the bulk voidage and the Sauter mean diameter.
+  const double d32 = d3 / d2;
+  auto ergun = [&](double u) {
+    const double e = eps_bulk;
+    return (150.0 * mu * u * (1 - e) * (1 - e) / (e * e * e * d32 * d32) + 1.75 * rho_g * u * u * (1 - e) / (e * e * e * d32)) *
+           bed_depth;
+  };
+  double lo = 0.01, hi = 1.0;
+  for (int it = 0; it < 100; ++it) (ergun(0.5 * (lo + hi)) > weight ? hi : lo) = 0.5 * (lo + hi);
+  std::printf("[ figures  ] bed: %zu particles, voidage %.4f (bulk, 12 mm), weight per area %.2f Pa; fixed-bed fit on "
+              "%d points: dp = %.1f U + %.1f U^2; plateau %.2f Pa (%.3f of the weight); Umf = %.4f m/s (paper 0.22; "
+              "Ergun at the bulk voidage and d32 = %.3f mm: %.4f)\n",
+              d.size(), eps_bulk, weight, fixed_points, a, b, plateau, plateau / weight, umf, d32 * 1e3, 0.5 * (lo + hi));
+  EXPECT_NEAR(umf / 0.22, 1.0, 0.10);
+  // A realistic packing (the paper's bed: eps 0.41; poured beds 0.36-0.42).
+  EXPECT_GT(eps_bulk, 0.37);
+  EXPECT_LT(eps_bulk, 0.44);
 }
 
 }  // namespace
