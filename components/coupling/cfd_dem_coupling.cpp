@@ -1,16 +1,19 @@
 // coupling/cfd_dem: the two-way coupling of the gas and the particles (paper eqs. 2, 8-11).
 //
-// Scheme (explicit coupling with sub-cycling). Every `dt` (before the DEM in that tick) it
-// interpolates the gas of the last completed gas step (a lagged read) to the particles as they
-// were after the previous DEM step and writes the fluid force F = -V_p grad p + V_p beta (u_g -
-// u_p); the DEM adds it at each of its steps until the next update.
-//  - dt = the gas step: the force is computed once per gas step and held over its DEM sub-steps,
-//    as in the reference case (MFiX explicit coupling); the gas gets that step's reaction.
-//  - dt = the DEM step: the force is recomputed at every sub-step with the current particle
-//    velocity, and the reaction of every sub-step is accumulated, weighted by its length
-//    (gas::DragAccumulator); the gas gets the time average.
-// Either way the reaction is implicit in u_g, and at the end of each gas interval the void
-// fraction is deposited from the particles for the gas.
+// Scheme (explicit coupling with sub-cycling). Its step over [t_b, t_e] reads the gas and the
+// particles as they were at t_b (both lagged reads) and writes the fluid force
+// F = -V_p grad p + V_p beta (u_g - u_p) that acts over [t_b, t_e]; the DEM, which reads it in the
+// same step, adds it at each of its steps in that interval. Because the DEM's steps are shorter,
+// the scheduler runs this step at the start of its interval (framework/scheduler/schedule.hpp),
+// so the first DEM step of a run already has its fluid force.
+//  - dt = the gas step: the force of t_n is computed once and held over the DEM sub-steps of
+//    [t_n, t_n+1], as in the reference case (MFiX explicit coupling); the gas step over the same
+//    interval gets the matching reaction.
+//  - dt = the DEM step: the force is recomputed at every sub-step with the particles of that
+//    sub-step's start, and the reaction of every sub-step is accumulated, weighted by its length
+//    (gas::DragAccumulator); the gas step over the interval gets the time average.
+// Either way the reaction is implicit in u_g, and the void fraction for the gas step over
+// [t_n, t_n+1] is deposited from the particles at t_n.
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
 #include "components/coupling/drag_coupling.hpp"
@@ -24,8 +27,10 @@ namespace {
 class CfdDemCoupling final : public Component {
  public:
   CfdDemCoupling(const std::string& name, const ConfigView& cfg)
-      : name_(name), dt_(cfg.number("dt")), particles_name_(cfg.string("particles")), gas_name_(cfg.string("gas")),
-        forces_name_(cfg.string("forces")), eps_name_(cfg.string("void_fraction")), exchange_name_(cfg.string("exchange")) {
+      : name_(name), dt_(cfg.number("dt")), particles_(input<ParticleSet>(cfg.string("particles"), Read::lagged)),
+        gas_(input<GasView>(cfg.string("gas"), Read::lagged)), forces_(output<ParticleForces>(cfg.string("forces"))),
+        eps_out_(output<GridField>(cfg.string("void_fraction"))),
+        exchange_(output<gas::InterphaseExchange>(cfg.string("exchange"))) {
     const std::string law = cfg.string("drag_law");
     drag_.law = law == "wen_yu" ? gas::DragLaw::wen_yu : law == "di_felice" ? gas::DragLaw::di_felice : law == "beetstra" ? gas::DragLaw::beetstra : gas::DragLaw::gidaspow;
     drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
@@ -39,31 +44,23 @@ class CfdDemCoupling final : public Component {
     eps_.minimum = v.number("minimum");
   }
   double period() const override { return dt_; }
-  std::vector<DataPort> reads() const override {
-    return {port<ParticleSet>(particles_name_, true), port<GasView>(gas_name_, true)};
-  }
-  std::vector<DataPort> writes() const override {
-    return {port<ParticleForces>(forces_name_), port<GridField>(eps_name_), port<gas::InterphaseExchange>(exchange_name_)};
-  }
   void setup(SetupContext& ctx) override {
-    particles_ = &ctx.data.get<ParticleSet>(particles_name_);
-    gas_ = &ctx.data.get<GasView>(gas_name_);
-    forces_ = &ctx.data.get<ParticleForces>(forces_name_);
-    eps_out_ = &ctx.data.get<GridField>(eps_name_);
-    exchange_ = &ctx.data.get<gas::InterphaseExchange>(exchange_name_);
-    exchange_ticks_ = ctx.read_interval_ticks(exchange_name_);
-    // The void fraction of the initial packing, for the gas's first step.
+    exchange_ticks_ = ctx.read_interval(exchange_);
+    // The void fraction of the initial packing, for the gas to start from (gas/vans start()):
+    // the particles and the gas's grid are set up before this component (lagged reads).
     if (gas_->layout) deposit();
   }
   void advance(const StepInfo& step) override {
     if (!coupling_) initialise();
+    // The void fraction the gas step starting here will use: the particles at its start.
+    if (exchange_ticks_ > 0 && step.tick_begin % exchange_ticks_ == 0) deposit();
     forces_->force.resize(particles_->n_owned);
     accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
                               gas::owned_particles(*particles_), forces_->force, step.dt);
+    // The last sub-step of a gas interval: the reaction that gas step gets, averaged over it.
     if (exchange_ticks_ > 0 && step.tick % exchange_ticks_ == 0) {
       accumulator_->average_into(*exchange_);
       accumulator_->reset();
-      deposit();
     }
   }
 
@@ -96,11 +93,10 @@ class CfdDemCoupling final : public Component {
 
  private:
   void initialise() {
-    if (!gas_->layout) throw RunError("coupling '" + name_ + "': gas '" + gas_name_ + "' has not published its grid");
+    if (!gas_->layout) throw RunError("coupling '" + name_ + "': gas '" + gas_.name() + "' has not published its grid");
     coupling_ = std::make_unique<gas::DragCoupling>(*gas_->layout);
     accumulator_ = std::make_unique<gas::DragAccumulator>(gas_->layout->grid());
     exchange_->allocate(gas_->layout->grid());
-    deposit();
   }
   void deposit() {
     const auto& grid = gas_->layout->grid();
@@ -114,15 +110,14 @@ class CfdDemCoupling final : public Component {
 
   std::string name_;
   double dt_;
-  std::string particles_name_, gas_name_, forces_name_, eps_name_, exchange_name_;
+  Input<ParticleSet> particles_;
+  Input<GasView> gas_;
+  Output<ParticleForces> forces_;
+  Output<GridField> eps_out_;
+  Output<gas::InterphaseExchange> exchange_;
   gas::DragSettings drag_;
   gas::VoidFractionSettings eps_;
-  const ParticleSet* particles_ = nullptr;
-  const GasView* gas_ = nullptr;
-  ParticleForces* forces_ = nullptr;
-  GridField* eps_out_ = nullptr;
   GridField solid_;
-  gas::InterphaseExchange* exchange_ = nullptr;
   std::unique_ptr<gas::DragCoupling> coupling_;
   std::unique_ptr<gas::DragAccumulator> accumulator_;
   std::int64_t exchange_ticks_ = 0;

@@ -12,23 +12,13 @@ namespace {
 class BouncingBall final : public Component {
  public:
   BouncingBall(const std::string& name, const ConfigView& cfg)
-      : dt_(cfg.number("dt")), plate_(cfg.string("plate_motion")), gravity_(cfg.string("gravity")),
-        restitution_(cfg.number("restitution")), height_(cfg.number("initial_height")), prefix_(name) {}
+      : dt_(cfg.number("dt")), plate_law_(input<MotionLawPtr>(cfg.string("plate_motion"))),
+        gravity_law_(input<VectorLawPtr>(cfg.string("gravity"))), restitution_(cfg.number("restitution")),
+        height_(cfg.number("initial_height")), prefix_(name), out_height_(output<double>(name + ".height")),
+        out_velocity_(output<double>(name + ".velocity")), out_impacts_(output<double>(name + ".impacts")) {}
 
   double period() const override { return dt_; }
-  std::vector<DataPort> reads() const override {
-    return {port<MotionLawPtr>(plate_), port<VectorLawPtr>(gravity_)};
-  }
-  std::vector<DataPort> writes() const override {
-    return {port<double>(prefix_ + ".height"), port<double>(prefix_ + ".velocity"),
-            port<double>(prefix_ + ".impacts")};
-  }
-  void setup(SetupContext& ctx) override {
-    plate_law_ = &ctx.data.get<MotionLawPtr>(plate_);
-    gravity_law_ = &ctx.data.get<VectorLawPtr>(gravity_);
-    out_height_ = &ctx.data.get<double>(prefix_ + ".height");
-    out_velocity_ = &ctx.data.get<double>(prefix_ + ".velocity");
-    out_impacts_ = &ctx.data.get<double>(prefix_ + ".impacts");
+  void setup(SetupContext&) override {
     const double plate0 = (*plate_law_)->at(0.0).displacement;
     if (height_ < plate0)
       throw ConfigError("demo/bouncing_ball '" + prefix_ + "': initial_height " + std::to_string(height_) +
@@ -69,13 +59,12 @@ class BouncingBall final : public Component {
     *out_impacts_ = double(impacts_);
   }
   double dt_;
-  std::string plate_, gravity_;
+  Input<MotionLawPtr> plate_law_;
+  Input<VectorLawPtr> gravity_law_;
   double restitution_, height_, velocity_ = 0.0;
   std::int64_t impacts_ = 0;
   std::string prefix_;
-  const MotionLawPtr* plate_law_ = nullptr;
-  const VectorLawPtr* gravity_law_ = nullptr;
-  double *out_height_ = nullptr, *out_velocity_ = nullptr, *out_impacts_ = nullptr;
+  Output<double> out_height_, out_velocity_, out_impacts_;
 };
 
 }  // namespace

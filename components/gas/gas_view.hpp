@@ -3,7 +3,7 @@
 // fields, the boundary layout and the gas properties. Readers see the fields of the gas's last
 // completed step, which is what a lagged read means.
 #include "components/gas/gas_solver.hpp"
-#include "framework/core/data_store.hpp"
+#include "framework/core/ports.hpp"
 
 namespace vb {
 
@@ -16,6 +16,8 @@ struct GasView {
 };
 
 template <> struct DataTypeName<GasView> { static constexpr const char* value = "gas"; };
+// A copy of the view still looks at the solver's live fields: never a snapshot of the gas.
+template <> struct CopyIsSnapshot<GasView> : std::false_type {};
 template <> struct DataTypeName<gas::InterphaseExchange> { static constexpr const char* value = "interphase_exchange"; };
 
 }  // namespace vb

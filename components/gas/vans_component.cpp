@@ -26,10 +26,15 @@ gas::ConvectionScheme scheme(const std::string& s) {
 class VansComponent final : public Component {
  public:
   VansComponent(const std::string& name, const ConfigView& cfg)
-      : name_(name), dt_(cfg.number("dt")), inlet_(cfg.string("inlet")), gravity_(cfg.string("gravity")),
-        void_fraction_(cfg.has("void_fraction") ? cfg.string("void_fraction") : ""),
-        exchange_(cfg.has("exchange") ? cfg.string("exchange") : ""),
-        wall_motion_(cfg.has("wall_motion") ? cfg.string("wall_motion") : ""), where_(cfg.location().str() + ": " + cfg.path()) {
+      : name_(name), dt_(cfg.number("dt")), inlet_(input<VectorLawPtr>(cfg.string("inlet"))),
+        gravity_(input<VectorLawPtr>(cfg.string("gravity"))),
+        // The coupling offers the void fraction and the reaction for this step's interval.
+        eps_in_(input_named_by<GridField>(cfg, "void_fraction")),
+        exchange_in_(input_named_by<gas::InterphaseExchange>(cfg, "exchange")),
+        wall_motion_(input_named_by<MotionLawPtr>(cfg, "wall_motion")), where_(cfg.location().str() + ": " + cfg.path()),
+        view_(output<GasView>(name)), pressure_(output<GridField>(name + ".pressure")),
+        void_fraction_out_(output<GridField>(name + ".void_fraction")), velocity_(output<GridField>(name + ".velocity")),
+        mass_(output<double>(name + ".mass")), iterations_out_(output<double>(name + ".iterations")) {
     const auto g = cfg.child("grid");
     const auto lo = g.numbers("lo"), hi = g.numbers("hi"), n = g.numbers("cells");
     for (int a = 0; a < 3; ++a) {
@@ -71,45 +76,42 @@ class VansComponent final : public Component {
     config_.solver.dt_max = dt_;
   }
   double period() const override { return dt_; }
-  std::vector<DataPort> reads() const override {
-    std::vector<DataPort> out{port<VectorLawPtr>(inlet_), port<VectorLawPtr>(gravity_)};
-    if (!void_fraction_.empty()) out.push_back(port<GridField>(void_fraction_));
-    if (!exchange_.empty()) out.push_back(port<gas::InterphaseExchange>(exchange_));
-    if (!wall_motion_.empty()) out.push_back(port<MotionLawPtr>(wall_motion_));
-    return out;
-  }
-  std::vector<DataPort> writes() const override {
-    return {port<GasView>(name_), port<GridField>(name_ + ".pressure"), port<GridField>(name_ + ".void_fraction"),
-            port<GridField>(name_ + ".velocity"), port<double>(name_ + ".mass"), port<double>(name_ + ".iterations")};
-  }
   void setup(SetupContext& ctx) override {
-    const VectorLawPtr inlet = ctx.data.get<VectorLawPtr>(inlet_);
-    const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
+    const VectorLawPtr inlet = *inlet_;
+    const VectorLawPtr gravity = *gravity_;
     config_.boundaries.inlet_superficial_velocity = [inlet](double t) { return inlet->at(t).z(); };
     config_.gravity = [gravity](double t) { return gravity->at(t); };
-    if (!wall_motion_.empty()) {
-      const MotionLawPtr wall = ctx.data.get<MotionLawPtr>(wall_motion_);
+    if (wall_motion_.declared()) {
+      const MotionLawPtr wall = *wall_motion_;
       config_.boundaries.wall_velocity_z = [wall](double t) { return wall->at(t).velocity; };
     }
     solver_ = std::make_unique<gas::GasSolver>(config_);
-    if (!void_fraction_.empty()) eps_in_ = &ctx.data.get<GridField>(void_fraction_);
-    if (!exchange_.empty()) exchange_in_ = &ctx.data.get<gas::InterphaseExchange>(exchange_);
-    if (eps_in_ && !eps_in_->values.empty()) copy_void_fraction();
+    if (eps_in_.declared() && !eps_in_->values.empty()) copy_void_fraction();
     restarting_ = ctx.restarting;
     solver_->initialise(ctx.restarting ? ctx.restart_time : 0.0);
     solver_->commit_void_fraction_history();
-    GasView& view = ctx.data.get<GasView>(name_);
+    GasView& view = *view_;
     view.fields = &solver_->fields();
     view.layout = &solver_->layout();
     view.properties = config_.gas;
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
-    data_ = &ctx.data;
-    publish_ticks_ = std::gcd(std::gcd(ctx.read_interval_ticks(name_ + ".pressure"), ctx.read_interval_ticks(name_ + ".void_fraction")),
-                              std::gcd(ctx.read_interval_ticks(name_ + ".velocity"), ctx.read_interval_ticks(name_ + ".mass")));
+    publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
+                              std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
+    publish();
+  }
+  // The void fraction of the initial packing is there once the coupling is set up (after the
+  // gas, whose grid it deposits on): start from it, with hydrostatic pressure and plug flow
+  // through the packing, so the coupling's first force already sees the gas of the packed bed.
+  void start() override {
+    if (!eps_in_.declared() || eps_in_->values.empty() || restarting_) return;
+    copy_void_fraction();
+    solver_->initialise(0.0);
+    solver_->commit_void_fraction_history();
+    history_set_ = true;
     publish();
   }
   void advance(const StepInfo& step) override {
-    if (eps_in_ && !eps_in_->values.empty()) {
+    if (eps_in_.declared() && !eps_in_->values.empty()) {
       copy_void_fraction();
       // The coupling deposits the packing only once the gas has published its grid, so at the
       // first step the gas starts again from the real packing: hydrostatic pressure and plug
@@ -120,7 +122,7 @@ class VansComponent final : public Component {
       }
       history_set_ = true;
     }
-    if (exchange_in_ && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
+    if (exchange_in_.declared() && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
     const auto report = solver_->advance(step.t_begin, step.t_end);
     iterations_ += report.steps;
     assemble_s_ += report.timings.assemble_s;
@@ -151,7 +153,7 @@ class VansComponent final : public Component {
     GridField& eps = solver_->void_fraction();
     const auto& g = eps.grid;
     if (eps_in_->grid.cells != g.cells)
-      throw RunError(where_ + ": void fraction field '" + void_fraction_ + "' is on a different grid than the gas");
+      throw RunError(where_ + ": void fraction field '" + eps_in_.name() + "' is on a different grid than the gas");
     for (int k = 0; k < g.cells[2]; ++k)
       for (int j = 0; j < g.cells[1]; ++j)
         for (int i = 0; i < g.cells[0]; ++i) eps(i, j, k) = (*eps_in_)(i, j, k);
@@ -159,9 +161,9 @@ class VansComponent final : public Component {
   // Cell-centred copies for probes and snapshots, made only when something reads them.
   void publish() {
     const gas::GasFields& f = solver_->fields();
-    data_->get<GridField>(name_ + ".pressure") = f.pressure;
-    data_->get<GridField>(name_ + ".void_fraction") = f.void_fraction;
-    GridField& u = data_->get<GridField>(name_ + ".velocity");
+    *pressure_ = f.pressure;
+    *void_fraction_out_ = f.void_fraction;
+    GridField& u = *velocity_;
     u.allocate(f.pressure.grid, 3);
     u.units = "m/s";
     const auto& g = f.pressure.grid;
@@ -173,18 +175,22 @@ class VansComponent final : public Component {
           u(i, j, k, 1) = 0.5 * (f.velocity[1](i, j, k) + f.velocity[1](i, j + 1, k));
           u(i, j, k, 2) = 0.5 * (f.velocity[2](i, j, k) + f.velocity[2](i, j, k + 1));
         }
-    data_->get<double>(name_ + ".mass") = solver_->gas_mass();
-    data_->get<double>(name_ + ".iterations") = double(iterations_);
+    *mass_ = solver_->gas_mass();
+    *iterations_out_ = double(iterations_);
   }
 
   std::string name_;
   double dt_;
-  std::string inlet_, gravity_, void_fraction_, exchange_, wall_motion_, where_;
+  Input<VectorLawPtr> inlet_, gravity_;
+  Input<GridField> eps_in_;
+  Input<gas::InterphaseExchange> exchange_in_;
+  Input<MotionLawPtr> wall_motion_;
+  std::string where_;
+  Output<GasView> view_;
+  Output<GridField> pressure_, void_fraction_out_, velocity_;
+  Output<double> mass_, iterations_out_;
   gas::GasConfig config_;
   std::unique_ptr<gas::GasSolver> solver_;
-  const GridField* eps_in_ = nullptr;
-  const gas::InterphaseExchange* exchange_in_ = nullptr;
-  DataStore* data_ = nullptr;
   std::int64_t publish_ticks_ = 0, iterations_ = 0;
   double assemble_s_ = 0, solve_s_ = 0;
   bool history_set_ = false, restarting_ = false;

@@ -13,13 +13,12 @@ Eigen::Vector3d vec3(const ConfigView& cfg, const std::string& key) {
 class ConstantGravity final : public Component {
  public:
   ConstantGravity(const std::string&, const ConfigView& cfg)
-      : output_(cfg.string("writes")), g_(vec3(cfg, "acceleration")) {}
+      : output_(output<VectorLawPtr>(cfg.string("writes"))), g_(vec3(cfg, "acceleration")) {}
   Role role() const override { return Role::source; }
-  std::vector<DataPort> writes() const override { return {port<VectorLawPtr>(output_)}; }
-  void setup(SetupContext& ctx) override { ctx.data.get<VectorLawPtr>(output_) = std::make_shared<ConstantVector>(g_); }
+  void setup(SetupContext&) override { *output_ = std::make_shared<ConstantVector>(g_); }
 
  private:
-  std::string output_;
+  Output<VectorLawPtr> output_;
   Eigen::Vector3d g_;
 };
 
@@ -28,17 +27,14 @@ class ConstantGravity final : public Component {
 class MovingFrameGravityComponent final : public Component {
  public:
   MovingFrameGravityComponent(const std::string&, const ConfigView& cfg)
-      : output_(cfg.string("writes")), shaker_(cfg.string("shaker")), g_(vec3(cfg, "acceleration")) {}
+      : output_(output<VectorLawPtr>(cfg.string("writes"))), shaker_(input<MotionLawPtr>(cfg.string("shaker"))),
+        g_(vec3(cfg, "acceleration")) {}
   Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override { return {port<MotionLawPtr>(shaker_)}; }
-  std::vector<DataPort> writes() const override { return {port<VectorLawPtr>(output_)}; }
-  void setup(SetupContext& ctx) override {
-    ctx.data.get<VectorLawPtr>(output_) = std::make_shared<MovingFrameGravity>(
-        g_, ctx.data.get<MotionLawPtr>(shaker_), Eigen::Vector3d::UnitZ());
-  }
+  void setup(SetupContext&) override { *output_ = std::make_shared<MovingFrameGravity>(g_, *shaker_, Eigen::Vector3d::UnitZ()); }
 
  private:
-  std::string output_, shaker_;
+  Output<VectorLawPtr> output_;
+  Input<MotionLawPtr> shaker_;
   Eigen::Vector3d g_;
 };
 

@@ -23,26 +23,21 @@ class InletVelocityLaw final : public VectorLaw {
 class Inlet final : public Component {
  public:
   Inlet(const std::string& name, const ConfigView& cfg)
-      : output_(cfg.has("writes") ? cfg.string("writes") : name), u_(cfg.number("superficial_velocity")),
-        c_(cfg.number("shaker_velocity_factor")), shaker_(cfg.has("shaker") ? cfg.string("shaker") : "") {
-    if (c_ != 0.0 && shaker_.empty())
+      : output_(output<VectorLawPtr>(cfg.has("writes") ? cfg.string("writes") : name)), u_(cfg.number("superficial_velocity")),
+        c_(cfg.number("shaker_velocity_factor")) {
+    if (cfg.has("shaker")) shaker_ = input<MotionLawPtr>(cfg.string("shaker"));
+    if (c_ != 0.0 && !shaker_.declared())
       cfg.fail("shaker_velocity_factor", "is not zero, so the inlet needs 'shaker' to name the motion law");
   }
   Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override {
-    if (shaker_.empty()) return {};
-    return {port<MotionLawPtr>(shaker_)};
-  }
-  std::vector<DataPort> writes() const override { return {port<VectorLawPtr>(output_)}; }
-  void setup(SetupContext& ctx) override {
-    ctx.data.get<VectorLawPtr>(output_) =
-        std::make_shared<InletVelocityLaw>(u_, c_, shaker_.empty() ? nullptr : ctx.data.get<MotionLawPtr>(shaker_));
+  void setup(SetupContext&) override {
+    *output_ = std::make_shared<InletVelocityLaw>(u_, c_, shaker_.declared() ? *shaker_ : nullptr);
   }
 
  private:
-  std::string output_;
+  Output<VectorLawPtr> output_;
   double u_, c_;
-  std::string shaker_;
+  Input<MotionLawPtr> shaker_;
 };
 
 }  // namespace

@@ -9,28 +9,24 @@ namespace {
 class Shaker final : public Component {
  public:
   Shaker(const std::string& name, const ConfigView& cfg)
-      : name_(name), amplitude_(cfg.number("amplitude")), frequency_(cfg.number("frequency")),
+      : law_(output<MotionLawPtr>(name)), amplitude_(cfg.number("amplitude")), frequency_(cfg.number("frequency")),
         phase_(cfg.number("phase")) {}
   Role role() const override { return Role::source; }
-  std::vector<DataPort> writes() const override { return {port<MotionLawPtr>(name_)}; }
-  void setup(SetupContext& ctx) override {
-    ctx.data.get<MotionLawPtr>(name_) = std::make_shared<SinusoidalLaw>(amplitude_, frequency_, phase_);
-  }
+  void setup(SetupContext&) override { *law_ = std::make_shared<SinusoidalLaw>(amplitude_, frequency_, phase_); }
 
  private:
-  std::string name_;
+  Output<MotionLawPtr> law_;
   double amplitude_, frequency_, phase_;
 };
 
 class Stationary final : public Component {
  public:
-  Stationary(const std::string& name, const ConfigView&) : name_(name) {}
+  Stationary(const std::string& name, const ConfigView&) : law_(output<MotionLawPtr>(name)) {}
   Role role() const override { return Role::source; }
-  std::vector<DataPort> writes() const override { return {port<MotionLawPtr>(name_)}; }
-  void setup(SetupContext& ctx) override { ctx.data.get<MotionLawPtr>(name_) = std::make_shared<StationaryLaw>(); }
+  void setup(SetupContext&) override { *law_ = std::make_shared<StationaryLaw>(); }
 
  private:
-  std::string name_;
+  Output<MotionLawPtr> law_;
 };
 
 }  // namespace

@@ -26,8 +26,17 @@ namespace {
 class DemComponent final : public Component {
  public:
   DemComponent(const std::string& name, const ConfigView& cfg)
-      : name_(name), dt_(cfg.number("dt")), gravity_(cfg.string("gravity")), groups_(cfg.strings("groups")),
-        wall_sets_(cfg.strings("walls")), output_(cfg.string("writes")), where_(cfg.location().str() + ": " + cfg.path()) {
+      : name_(name), dt_(cfg.number("dt")), gravity_(input<VectorLawPtr>(cfg.string("gravity"))),
+        wall_sets_(cfg.strings("walls")), output_(cfg.string("writes")), where_(cfg.location().str() + ": " + cfg.path()),
+        particles_(output<ParticleSet>(output_)), kinetic_energy_(output<double>(output_ + ".kinetic_energy")),
+        bed_height_(output<double>(output_ + ".bed_height")), outside_(output<double>(output_ + ".outside")) {
+    for (const auto& g : cfg.strings("groups")) groups_.push_back(input<ParticleGroup>(g));
+    for (const auto& w : wall_sets_) walls_in_.push_back(input<WallSet>(w));
+    for (const auto& set : wall_sets_)
+      for (const char* q : kWallContactQuantities) wall_contacts_.push_back(output<double>(wall_contact_name(set, q)));
+    // The coupling computes the gas force for the interval of this step (it runs at the start of
+    // its own, longer step), and this step uses it: a same-step read (framework/core/ports.hpp).
+    if (cfg.has("fluid_forces")) fluid_forces_ = input<ParticleForces>(cfg.string("fluid_forces"));
     const auto mats = cfg.child("materials");
     for (const auto& m : mats.keys()) {
       const auto c = mats.child(m);
@@ -70,26 +79,9 @@ class DemComponent final : public Component {
       if (settings_.relax_time > 0.0 && !(settings_.relax_max_speed > 0.0)) o.fail("relax_max_speed", "a relaxation (relax_time > 0) needs relax_max_speed > 0");
     }
     if (cfg.has("separating_wall")) separating_wall_ = cfg.string("separating_wall");
-    if (cfg.has("fluid_forces")) fluid_forces_name_ = cfg.string("fluid_forces");
   }
 
   double period() const override { return dt_; }
-  std::vector<DataPort> reads() const override {
-    std::vector<DataPort> out{port<VectorLawPtr>(gravity_)};
-    for (const auto& g : groups_) out.push_back(port<ParticleGroup>(g));
-    for (const auto& w : wall_sets_) out.push_back(port<WallSet>(w));
-    // The coupling computes the gas force from the particles before this step, then the step
-    // uses it: a same-step read of forces written from a lagged read of the particles.
-    if (!fluid_forces_name_.empty()) out.push_back(port<ParticleForces>(fluid_forces_name_));
-    return out;
-  }
-  std::vector<DataPort> writes() const override {
-    std::vector<DataPort> out{port<ParticleSet>(output_), port<double>(output_ + ".kinetic_energy"),
-                              port<double>(output_ + ".bed_height"), port<double>(output_ + ".outside")};
-    for (const auto& set : wall_sets_)
-      for (const char* q : kWallContactQuantities) out.push_back(port<double>(wall_contact_name(set, q)));
-    return out;
-  }
 
   void setup(SetupContext& ctx) override {
     dem::MaterialTable table;
@@ -105,15 +97,14 @@ class DemComponent final : public Component {
     }
     table.finalise();
 
-    data_ = &ctx.data;
-    particles_ = &ctx.data.get<ParticleSet>(output_);
     ParticleSet& p = *particles_;
     p = ParticleSet{};
     MotionLawPtr prescribed_law;
     Eigen::Vector3d prescribed_axis = Eigen::Vector3d::UnitZ();
     std::uint64_t next_id = 0;
-    for (const auto& gname : groups_) {
-      const ParticleGroup& g = ctx.data.get<ParticleGroup>(gname);
+    for (const auto& group : groups_) {
+      const std::string& gname = group.name();
+      const ParticleGroup& g = *group;
       const std::uint16_t mat = material_index(g.material, "particle group '" + gname + "'");
       if (g.prescribed) {
         if (prescribed_law && g.motion != prescribed_law)
@@ -142,12 +133,13 @@ class DemComponent final : public Component {
     // the contact search (CASE.md: the plate above the distributor).
     int separating = -1;
     int index = 0;
-    for (const auto& wname : wall_sets_) {
-      for (const WallSpec& w : ctx.data.get<WallSet>(wname).walls) {
+    for (const auto& wall_set : walls_in_) {
+      const std::string& wname = wall_set.name();
+      for (const WallSpec& w : wall_set->walls) {
         dem::Wall wall(w.point, w.normal, material_index(w.material, "wall '" + w.name + "'"), wname + "." + w.name);
         if (w.motion) wall.moving(w.motion, w.motion_axis);
         walls_.push_back(wall);
-        wall_set_of_.push_back(std::size_t(&wname - wall_sets_.data()));
+        wall_set_of_.push_back(std::size_t(&wall_set - walls_in_.data()));
         if (!separating_wall_.empty() && (wname == separating_wall_ || wname + "." + w.name == separating_wall_))
           separating = index;
         ++index;
@@ -162,10 +154,9 @@ class DemComponent final : public Component {
     settings_.exclude_prescribed_from_search = separating >= 0;
     settings_.separating_wall = separating;
 
-    if (!fluid_forces_name_.empty()) fluid_forces_ = &ctx.data.get<ParticleForces>(fluid_forces_name_);
     solver_ = std::make_unique<dem::DemSolver>(settings_, table);
     for (const auto& w : walls_) solver_->add_wall(w);
-    const VectorLawPtr gravity = ctx.data.get<VectorLawPtr>(gravity_);
+    const VectorLawPtr gravity = *gravity_;
     solver_->set_gravity([gravity](double t) { return gravity->at(t); });
     if (prescribed_law) solver_->set_prescribed_motion({prescribed_law, prescribed_axis});
     try {
@@ -182,14 +173,13 @@ class DemComponent final : public Component {
     publish_ticks_ = 0;
     for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
     wall_contacts_read_ = false;
-    for (const auto& set : wall_sets_)
-      for (const char* q : kWallContactQuantities)
-        wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval_ticks(wall_contact_name(set, q)) > 0;
+    for (const auto& out : wall_contacts_) wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval(out) > 0;
     publish();
   }
 
   void advance(const StepInfo& step) override {
-    if (fluid_forces_ && fluid_forces_->force.size() == particles_->n_owned) solver_->set_external_forces(fluid_forces_->force);
+    if (fluid_forces_.declared() && fluid_forces_->force.size() == particles_->n_owned)
+      solver_->set_external_forces(fluid_forces_->force);
     solver_->step();
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
   }
@@ -228,9 +218,9 @@ class DemComponent final : public Component {
       ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
       top = std::max(top, p.position[i].z() + p.radius[i]);
     }
-    *kinetic_energy_ptr() = ke;
-    *bed_height_ptr() = top;
-    *outside_ptr() = double(solver_->count_outside_domain());
+    *kinetic_energy_ = ke;
+    *bed_height_ = top;
+    *outside_ = double(solver_->count_outside_domain());
     if (wall_contacts_read_) publish_wall_contacts();
   }
 
@@ -254,13 +244,15 @@ class DemComponent final : public Component {
       (side ? s.side_n : s.floor_n) += double(n);
       (side ? s.side_v : s.floor_v) += double(n) * v;  // every contact of a plane wall sees the same velocity
     }
+    // wall_contacts_ holds, per set, the quantities in the order of kWallContactQuantities.
     for (std::size_t k = 0; k < wall_sets_.size(); ++k) {
       const Sums& s = sums[k];
       const double nan = std::numeric_limits<double>::quiet_NaN();
-      data_->get<double>(wall_contact_name(wall_sets_[k], "side_contacts")) = s.side_n;
-      data_->get<double>(wall_contact_name(wall_sets_[k], "side_velocity_z")) = s.side_n > 0 ? s.side_v / s.side_n : nan;
-      data_->get<double>(wall_contact_name(wall_sets_[k], "floor_contacts")) = s.floor_n;
-      data_->get<double>(wall_contact_name(wall_sets_[k], "floor_velocity_z")) = s.floor_n > 0 ? s.floor_v / s.floor_n : nan;
+      const Output<double>* q = &wall_contacts_[4 * k];
+      *q[0] = s.side_n;
+      *q[1] = s.side_n > 0 ? s.side_v / s.side_n : nan;
+      *q[2] = s.floor_n;
+      *q[3] = s.floor_n > 0 ? s.floor_v / s.floor_n : nan;
     }
   }
   static constexpr const char* kWallContactQuantities[] = {"side_contacts", "side_velocity_z", "floor_contacts",
@@ -268,16 +260,18 @@ class DemComponent final : public Component {
   std::string wall_contact_name(const std::string& set, const char* quantity) const {
     return output_ + ".wall_contacts." + set + "." + quantity;
   }
-  double* kinetic_energy_ptr() { return &data_->get<double>(output_ + ".kinetic_energy"); }
-  double* bed_height_ptr() { return &data_->get<double>(output_ + ".bed_height"); }
-  double* outside_ptr() { return &data_->get<double>(output_ + ".outside"); }
 
   std::string name_;
   double dt_;
-  std::string gravity_;
-  std::vector<std::string> groups_, wall_sets_;
-  std::string output_, where_, separating_wall_, fluid_forces_name_;
-  const ParticleForces* fluid_forces_ = nullptr;
+  Input<VectorLawPtr> gravity_;
+  std::vector<Input<ParticleGroup>> groups_;
+  std::vector<Input<WallSet>> walls_in_;
+  std::vector<std::string> wall_sets_;
+  std::string output_, where_, separating_wall_;
+  Output<ParticleSet> particles_;
+  Output<double> kinetic_energy_, bed_height_, outside_;
+  std::vector<Output<double>> wall_contacts_;
+  Input<ParticleForces> fluid_forces_;
   std::vector<std::string> material_names_;
   std::vector<dem::Material> materials_;
   struct PairSpec {
@@ -291,8 +285,6 @@ class DemComponent final : public Component {
   std::vector<std::size_t> wall_set_of_;  // index into wall_sets_ of each wall
   bool wall_contacts_read_ = false;
   std::unique_ptr<dem::DemSolver> solver_;
-  ParticleSet* particles_ = nullptr;
-  DataStore* data_ = nullptr;
   std::int64_t publish_ticks_ = 0;
 };
 

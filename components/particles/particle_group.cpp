@@ -38,8 +38,8 @@ GenerateRequest parse_generate(const ConfigView& g) {
 class ParticleGroupComponent : public Component {
  public:
   ParticleGroupComponent(const std::string& name, const ConfigView& cfg, bool distributor)
-      : output_(cfg.has("writes") ? cfg.string("writes") : name), material_(cfg.string("material")),
-        motion_(cfg.has("motion") ? cfg.string("motion") : ""), prescribed_(distributor || !motion_.empty()) {
+      : output_(output<ParticleGroup>(cfg.has("writes") ? cfg.string("writes") : name)), material_(cfg.string("material")),
+        motion_(input_named_by<MotionLawPtr>(cfg, "motion")), prescribed_(distributor || motion_.declared()) {
     if (cfg.has("file") == cfg.has("generate"))
       cfg.fail("", "give exactly one of 'file' (a packing to read) or 'generate' (a region to fill)");
     if (cfg.has("file")) {
@@ -65,11 +65,6 @@ class ParticleGroupComponent : public Component {
     }
   }
   Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override {
-    if (motion_.empty()) return {};
-    return {port<MotionLawPtr>(motion_)};
-  }
-  std::vector<DataPort> writes() const override { return {port<ParticleGroup>(output_)}; }
   void setup(SetupContext& ctx) override {
     Packing p;
     if (!file_.empty()) {
@@ -81,12 +76,12 @@ class ParticleGroupComponent : public Component {
     } else {
       p = generate_loose_packing(request_);
     }
-    ParticleGroup& g = ctx.data.get<ParticleGroup>(output_);
+    ParticleGroup& g = *output_;
     g = ParticleGroup{};
-    g.name = output_;
+    g.name = output_.name();
     g.material = material_;
     g.prescribed = prescribed_;
-    if (!motion_.empty()) g.motion = ctx.data.get<MotionLawPtr>(motion_);
+    if (motion_.declared()) g.motion = *motion_;
     else if (prescribed_) g.motion = std::make_shared<StationaryLaw>();
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.position[i].z() < z_lo_ || p.position[i].z() > z_hi_) continue;
@@ -96,7 +91,10 @@ class ParticleGroupComponent : public Component {
   }
 
  private:
-  std::string output_, material_, motion_, file_, file_key_;
+  Output<ParticleGroup> output_;
+  std::string material_;
+  Input<MotionLawPtr> motion_;
+  std::string file_, file_key_;
   bool prescribed_;
   GenerateRequest request_;
   double z_lo_ = -1e300, z_hi_ = 1e300;

@@ -12,16 +12,13 @@ namespace {
 class FieldSnapshot final : public Component {
  public:
   FieldSnapshot(const std::string&, const ConfigView& cfg)
-      : every_(cfg.number("every")), fields_(cfg.strings("fields")), file_(cfg.string("file")) {}
+      : every_(cfg.number("every")), file_(cfg.string("file")) {
+    for (const auto& f : cfg.strings("fields")) fields_.push_back(input<GridField>(f));
+  }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override {
-    std::vector<DataPort> out;
-    for (const auto& f : fields_) out.push_back(port<GridField>(f));
-    return out;
-  }
   void setup(SetupContext& ctx) override {
-    for (const auto& f : fields_) refs_.push_back({f, &ctx.data.get<GridField>(f)});
+    for (const auto& f : fields_) refs_.push_back({f.name(), f.get()});
     if (!ctx.outputs) return;
     outputs_ = ctx.outputs;
     writer_ = std::make_unique<io::FieldSnapshotWriter>(
@@ -40,7 +37,7 @@ class FieldSnapshot final : public Component {
 
  private:
   double every_;
-  std::vector<std::string> fields_;
+  std::vector<Input<GridField>> fields_;
   std::string file_;
   std::vector<io::FieldRef> refs_;
   std::unique_ptr<io::FieldSnapshotWriter> writer_;

@@ -21,7 +21,7 @@ std::unique_ptr<io::TimeSeriesWriter> open_series(SetupContext& ctx, const std::
 
 class PointMonitor final : public Component {
  public:
-  PointMonitor(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), gas_(cfg.string("gas")) {
+  PointMonitor(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), gas_(input<GasView>(cfg.string("gas"))) {
     const auto pts = cfg.child("points");
     for (const auto& key : pts.keys()) {
       const auto v = pts.numbers(key);
@@ -32,9 +32,8 @@ class PointMonitor final : public Component {
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override { return {port<GasView>(gas_)}; }
   void setup(SetupContext& ctx) override {
-    view_ = &ctx.data.get<GasView>(gas_);
+    view_ = gas_.get();
     outputs_ = ctx.outputs;
     writer_ = open_series(ctx, name_);
   }
@@ -61,7 +60,7 @@ class PointMonitor final : public Component {
  private:
   std::string name_;
   double every_;
-  std::string gas_;
+  Input<GasView> gas_;
   std::vector<std::string> labels_;
   std::vector<Eigen::Vector3d> points_;
   const GasView* view_ = nullptr;
@@ -71,7 +70,7 @@ class PointMonitor final : public Component {
 
 class PressureDrop final : public Component {
  public:
-  PressureDrop(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), field_(cfg.string("field")) {
+  PressureDrop(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))) {
     const auto spans = cfg.child("spans");
     for (const auto& key : spans.keys()) {
       const auto v = spans.numbers(key);
@@ -82,9 +81,8 @@ class PressureDrop final : public Component {
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override { return {port<GridField>(field_)}; }
   void setup(SetupContext& ctx) override {
-    p_ = &ctx.data.get<GridField>(field_);
+    p_ = field_.get();
     outputs_ = ctx.outputs;
     writer_ = open_series(ctx, name_);
   }
@@ -116,7 +114,7 @@ class PressureDrop final : public Component {
   }
   std::string name_;
   double every_;
-  std::string field_;
+  Input<GridField> field_;
   std::vector<std::string> labels_;
   std::vector<std::pair<double, double>> spans_;
   const GridField* p_ = nullptr;

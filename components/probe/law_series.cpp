@@ -13,28 +13,21 @@ namespace {
 class LawSeries final : public Component {
  public:
   LawSeries(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")) {
-    for (const auto& n : cfg.strings("vector_laws")) vector_laws_.push_back(n);
-    for (const auto& n : cfg.strings("motion_laws")) motion_laws_.push_back(n);
+    for (const auto& n : cfg.strings("vector_laws")) vectors_.push_back(input<VectorLawPtr>(n));
+    for (const auto& n : cfg.strings("motion_laws")) motions_.push_back(input<MotionLawPtr>(n));
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override {
-    std::vector<DataPort> out;
-    for (const auto& n : vector_laws_) out.push_back(port<VectorLawPtr>(n));
-    for (const auto& n : motion_laws_) out.push_back(port<MotionLawPtr>(n));
-    return out;
-  }
   void setup(SetupContext& ctx) override {
-    for (const auto& n : vector_laws_) vectors_.push_back(&ctx.data.get<VectorLawPtr>(n));
-    for (const auto& n : motion_laws_) motions_.push_back(&ctx.data.get<MotionLawPtr>(n));
     if (!ctx.outputs) return;
     if (ctx.restarting) {
       writer_ = ctx.outputs->reopen_series(name_, ctx.restart_time);
       return;
     }
     writer_ = std::make_unique<io::TimeSeriesWriter>(ctx.outputs->probes(), name_);
-    for (const auto& n : vector_laws_) writer_->add_column(n, "SI", 3);
-    for (const auto& n : motion_laws_) {
+    for (const auto& v : vectors_) writer_->add_column(v.name(), "SI", 3);
+    for (const auto& m : motions_) {
+      const std::string& n = m.name();
       writer_->add_column(n + ".displacement", "m");
       writer_->add_column(n + ".velocity", "m/s");
       writer_->add_column(n + ".acceleration", "m/s^2");
@@ -43,11 +36,11 @@ class LawSeries final : public Component {
   void advance(const StepInfo& s) override {
     if (!writer_) return;
     std::vector<double> row;
-    for (const auto* v : vectors_) {
+    for (const auto& v : vectors_) {
       const Eigen::Vector3d x = (*v)->at(s.t_end);
       row.insert(row.end(), {x.x(), x.y(), x.z()});
     }
-    for (const auto* m : motions_) {
+    for (const auto& m : motions_) {
       const Kinematics k = (*m)->at(s.t_end);
       row.insert(row.end(), {k.displacement, k.velocity, k.acceleration});
     }
@@ -57,9 +50,8 @@ class LawSeries final : public Component {
  private:
   std::string name_;
   double every_;
-  std::vector<std::string> vector_laws_, motion_laws_;
-  std::vector<const VectorLawPtr*> vectors_;
-  std::vector<const MotionLawPtr*> motions_;
+  std::vector<Input<VectorLawPtr>> vectors_;
+  std::vector<Input<MotionLawPtr>> motions_;
   std::unique_ptr<io::TimeSeriesWriter> writer_;
 };
 

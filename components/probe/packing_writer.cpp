@@ -13,7 +13,7 @@ namespace {
 class PackingWriter final : public Component {
  public:
   PackingWriter(const std::string&, const ConfigView& cfg)
-      : particles_(cfg.string("particles")), file_(cfg.string("file")), every_(cfg.number("every")),
+      : particles_(input<ParticleSet>(cfg.string("particles"))), file_(cfg.string("file")), every_(cfg.number("every")),
         kind_(cfg.string("kind")) {
     if (cfg.has("z_range")) {
       const auto z = cfg.numbers("z_range");
@@ -22,9 +22,8 @@ class PackingWriter final : public Component {
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override { return {port<ParticleSet>(particles_)}; }
   void setup(SetupContext& ctx) override {
-    p_ = &ctx.data.get<ParticleSet>(particles_);
+    p_ = particles_.get();
     if (ctx.outputs) path_ = std::filesystem::path(file_).is_absolute() ? file_ : (ctx.outputs->dir() / file_).string();
   }
   void advance(const StepInfo&) override {}
@@ -45,7 +44,8 @@ class PackingWriter final : public Component {
   }
 
  private:
-  std::string particles_, file_;
+  Input<ParticleSet> particles_;
+  std::string file_;
   double every_;
   std::string kind_;
   double z_lo_ = -1e300, z_hi_ = 1e300;

@@ -16,18 +16,12 @@ class ScalarSeries final : public Component {
     for (const auto& key : q.keys()) {
       quantities_.push_back(key);
       units_.push_back(q.child(key).string("units"));
-      sources_.push_back(q.child(key).string("data"));
+      values_.push_back(input<double>(q.child(key).string("data")));
     }
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override {
-    std::vector<DataPort> out;
-    for (const auto& s : sources_) out.push_back(port<double>(s));
-    return out;
-  }
   void setup(SetupContext& ctx) override {
-    for (const auto& s : sources_) values_.push_back(&ctx.data.get<double>(s));
     if (!ctx.outputs) return;
     if (ctx.restarting) {
       writer_ = ctx.outputs->reopen_series(name_, ctx.restart_time);
@@ -39,15 +33,15 @@ class ScalarSeries final : public Component {
   void advance(const StepInfo& s) override {
     if (!writer_) return;
     row_.clear();
-    for (const double* v : values_) row_.push_back(*v);
+    for (const auto& v : values_) row_.push_back(*v);
     writer_->append(s.t_end, row_);
   }
 
  private:
   std::string name_;
   double every_;
-  std::vector<std::string> quantities_, units_, sources_;
-  std::vector<const double*> values_;
+  std::vector<std::string> quantities_, units_;
+  std::vector<Input<double>> values_;
   std::vector<double> row_;
   std::unique_ptr<io::TimeSeriesWriter> writer_;
 };

@@ -19,13 +19,12 @@ namespace {
 class VoidFractionMap final : public Component {
  public:
   VoidFractionMap(const std::string& name, const ConfigView& cfg)
-      : name_(name), every_(cfg.number("every")), field_(cfg.string("field")), png_(cfg.boolean("png")),
+      : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))), png_(cfg.boolean("png")),
         eps_min_(cfg.number("png_eps_min")), upscale_(int(cfg.integer("png_upscale"))) {}
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
-  std::vector<DataPort> reads() const override { return {port<GridField>(field_)}; }
   void setup(SetupContext& ctx) override {
-    field_ptr_ = &ctx.data.get<GridField>(field_);
+    field_ptr_ = field_.get();
     outputs_ = ctx.outputs;
     if (!outputs_) return;
     if (ctx.restarting) {
@@ -64,7 +63,7 @@ class VoidFractionMap final : public Component {
  private:
   std::string name_;
   double every_;
-  std::string field_;
+  Input<GridField> field_;
   bool png_;
   double eps_min_;
   int upscale_;

@@ -15,16 +15,12 @@ class FaultInjector final : public Component {
  public:
   FaultInjector(const std::string&, const ConfigView& cfg)
       : dt_(cfg.number("dt")), at_(cfg.number("at")), particle_(std::size_t(cfg.integer("particle"))),
-        particles_name_(cfg.string("particles")), output_(cfg.string("writes")),
+        particles_(input<ParticleSet>(cfg.string("particles"), Read::lagged)), forces_(output<ParticleForces>(cfg.string("writes"))),
         value_(cfg.string("value") == "inf" ? std::numeric_limits<double>::infinity()
                                             : std::numeric_limits<double>::quiet_NaN()) {}
   double period() const override { return dt_; }
   // Like the coupling: forces for this step from the particles of the previous one.
-  std::vector<DataPort> reads() const override { return {port<ParticleSet>(particles_name_, true)}; }
-  std::vector<DataPort> writes() const override { return {port<ParticleForces>(output_)}; }
-  void setup(SetupContext& ctx) override {
-    particles_ = &ctx.data.get<ParticleSet>(particles_name_);
-    forces_ = &ctx.data.get<ParticleForces>(output_);
+  void setup(SetupContext&) override {
     forces_->force.assign(particles_->n_owned, Eigen::Vector3d::Zero());
   }
   void advance(const StepInfo& step) override {
@@ -35,10 +31,9 @@ class FaultInjector final : public Component {
  private:
   double dt_, at_;
   std::size_t particle_;
-  std::string particles_name_, output_;
+  Input<ParticleSet> particles_;
+  Output<ParticleForces> forces_;
   double value_;
-  const ParticleSet* particles_ = nullptr;
-  ParticleForces* forces_ = nullptr;
 };
 
 }  // namespace

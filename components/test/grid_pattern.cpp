@@ -9,16 +9,14 @@ namespace {
 
 class GridPattern final : public Component {
  public:
-  GridPattern(const std::string&, const ConfigView& cfg) : dt_(cfg.number("dt")), output_(cfg.string("writes")) {
+  GridPattern(const std::string&, const ConfigView& cfg) : dt_(cfg.number("dt")), field_(output<GridField>(cfg.string("writes"))) {
     const auto c = cfg.numbers("cells");
     grid_.cells = {int(c[0]), int(c[1]), int(c[2])};
     const auto h = cfg.numbers("spacing");
     grid_.spacing = {h[0], h[1], h[2]};
   }
   double period() const override { return dt_; }
-  std::vector<DataPort> writes() const override { return {port<GridField>(output_)}; }
   void setup(SetupContext& ctx) override {
-    field_ = &ctx.data.get<GridField>(output_);
     field_->allocate(grid_, 1);
     field_->units = "1";
     fill(0.0);
@@ -35,9 +33,8 @@ class GridPattern final : public Component {
         }
   }
   double dt_;
-  std::string output_;
   GridSpec grid_;
-  GridField* field_ = nullptr;
+  Output<GridField> field_;
 };
 
 }  // namespace

@@ -8,49 +8,34 @@
 namespace vb::testing {
 
 TestNode::TestNode(const std::string&, const ConfigView& cfg)
-    : period_(cfg.number("dt")), inputs_(cfg.strings("reads")), outputs_(cfg.strings("writes")),
-      offset_(cfg.number("offset")) {
+    : period_(cfg.number("dt")), offset_(cfg.number("offset")) {
+  for (const auto& n : cfg.strings("reads")) in_.push_back(input<double>(n));
+  for (const auto& n : cfg.strings("writes")) out_.push_back(output<double>(n));
   const std::string role = cfg.string("role");
   role_ = role == "observer" ? Role::observer : role == "source" ? Role::source : Role::solver;
   if (cfg.has("input_file") && !std::filesystem::exists(cfg.resolve_path("input_file")))
     cfg.fail("input_file", "file '" + cfg.resolve_path("input_file") + "' not found");
 }
 
-std::vector<DataPort> TestNode::reads() const {
-  std::vector<DataPort> out;
-  for (const auto& n : inputs_) out.push_back(port<double>(n));
-  return out;
-}
-
-std::vector<DataPort> TestNode::writes() const {
-  std::vector<DataPort> out;
-  for (const auto& n : outputs_) out.push_back(port<double>(n));
-  return out;
-}
-
-void TestNode::setup(SetupContext& ctx) {
-  for (const auto& n : inputs_) in_.push_back(&ctx.data.get<double>(n));
-  for (const auto& n : outputs_) {
-    out_.push_back(&ctx.data.get<double>(n));
-    *out_.back() = offset_;
-  }
+void TestNode::setup(SetupContext&) {
+  for (const auto& o : out_) *o = offset_;
 }
 
 void TestNode::advance(const StepInfo& step) {
   Record r{step.t_begin, step.t_end, step.step, {}};
   double sum = offset_;
-  for (const double* v : in_) {
+  for (const auto& v : in_) {
     r.inputs.push_back(*v);
     sum += *v;
   }
   // Each output becomes "own end time + sum of inputs": values reveal when and what was read.
-  for (double* o : out_) *o = step.t_end + sum;
+  for (const auto& o : out_) *o = step.t_end + sum;
   log_.push_back(std::move(r));
 }
 
 void TestNode::save_state(StateArchive& a) const {
   std::vector<double> values;
-  for (const double* o : out_) values.push_back(*o);
+  for (const auto& o : out_) values.push_back(*o);
   a.put("outputs", values);
   a.put_int("steps", std::int64_t(log_.size()));
 }

@@ -15,8 +15,6 @@ class TestNode final : public Component {
   TestNode(const std::string& name, const ConfigView& cfg);
   Role role() const override { return role_; }
   double period() const override { return period_; }
-  std::vector<DataPort> reads() const override;
-  std::vector<DataPort> writes() const override;
   void setup(SetupContext& ctx) override;
   void advance(const StepInfo& step) override;
   void save_state(StateArchive& a) const override;
@@ -26,10 +24,9 @@ class TestNode final : public Component {
  private:
   Role role_;
   double period_;
-  std::vector<std::string> inputs_, outputs_;
   double offset_;
-  std::vector<const double*> in_;
-  std::vector<double*> out_;
+  std::vector<Input<double>> in_;
+  std::vector<Output<double>> out_;
   std::vector<Record> log_;
 };
 

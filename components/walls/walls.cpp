@@ -7,38 +7,24 @@
 namespace vb {
 namespace {
 
-std::vector<DataPort> motion_reads(const std::vector<std::string>& names) {
-  std::vector<DataPort> out;
-  for (const auto& n : names)
-    if (!n.empty()) out.push_back(port<MotionLawPtr>(n));
-  return out;
-}
-
-MotionLawPtr law_or_null(SetupContext& ctx, const std::string& name) {
-  return name.empty() ? nullptr : ctx.data.get<MotionLawPtr>(name);
-}
-
 class BoxWalls final : public Component {
  public:
   BoxWalls(const std::string& name, const ConfigView& cfg)
-      : output_(cfg.has("writes") ? cfg.string("writes") : name), x_(cfg.numbers("x")), y_(cfg.numbers("y")),
-        material_(cfg.string("material")),
-        side_motion_(cfg.has("side_motion") ? cfg.string("side_motion") : ""),
-        floor_motion_(cfg.has("floor_motion") ? cfg.string("floor_motion") : "") {
+      : output_(output<WallSet>(cfg.has("writes") ? cfg.string("writes") : name)), x_(cfg.numbers("x")), y_(cfg.numbers("y")),
+        material_(cfg.string("material")), side_motion_(input_named_by<MotionLawPtr>(cfg, "side_motion")),
+        floor_motion_(input_named_by<MotionLawPtr>(cfg, "floor_motion")) {
     if (cfg.has("floor")) floor_ = cfg.number("floor"), has_floor_ = true;
     if (cfg.has("top")) top_ = cfg.number("top"), has_top_ = true;
     if (!(x_[1] > x_[0])) cfg.fail("x", "upper bound must exceed lower bound");
     if (!(y_[1] > y_[0])) cfg.fail("y", "upper bound must exceed lower bound");
     if (has_floor_ && has_top_ && !(top_ > floor_)) cfg.fail("top", "must lie above the floor");
-    if (!floor_motion_.empty() && !has_floor_) cfg.fail("floor_motion", "there is no floor to move (set floor: z)");
+    if (floor_motion_.declared() && !has_floor_) cfg.fail("floor_motion", "there is no floor to move (set floor: z)");
   }
   Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override { return motion_reads({side_motion_, floor_motion_}); }
-  std::vector<DataPort> writes() const override { return {port<WallSet>(output_)}; }
-  void setup(SetupContext& ctx) override {
-    WallSet& set = ctx.data.get<WallSet>(output_);
+  void setup(SetupContext&) override {
+    WallSet& set = *output_;
     set.walls.clear();
-    const MotionLawPtr side = law_or_null(ctx, side_motion_);
+    const MotionLawPtr side = side_motion_.value_or(nullptr);
     auto side_wall = [&](const char* name, Eigen::Vector3d point, Eigen::Vector3d normal) {
       WallSpec w;
       w.name = std::string(name);
@@ -58,7 +44,7 @@ class BoxWalls final : public Component {
       w.name = "floor";
       w.point = {0, 0, floor_};
       w.normal = Eigen::Vector3d::UnitZ();
-      w.motion = law_or_null(ctx, floor_motion_);
+      w.motion = floor_motion_.value_or(nullptr);
       w.material = material_;
       set.walls.push_back(w);
     }
@@ -74,9 +60,10 @@ class BoxWalls final : public Component {
   }
 
  private:
-  std::string output_;
+  Output<WallSet> output_;
   std::vector<double> x_, y_;
-  std::string material_, side_motion_, floor_motion_;
+  std::string material_;
+  Input<MotionLawPtr> side_motion_, floor_motion_;
   double floor_ = 0, top_ = 0;
   bool has_floor_ = false, has_top_ = false;
 };
@@ -84,26 +71,25 @@ class BoxWalls final : public Component {
 class Plate final : public Component {
  public:
   Plate(const std::string& name, const ConfigView& cfg)
-      : output_(cfg.has("writes") ? cfg.string("writes") : name), z_(cfg.number("z")), material_(cfg.string("material")),
-        motion_(cfg.has("motion") ? cfg.string("motion") : "") {}
+      : output_(output<WallSet>(cfg.has("writes") ? cfg.string("writes") : name)), z_(cfg.number("z")),
+        material_(cfg.string("material")), motion_(input_named_by<MotionLawPtr>(cfg, "motion")) {}
   Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override { return motion_reads({motion_}); }
-  std::vector<DataPort> writes() const override { return {port<WallSet>(output_)}; }
-  void setup(SetupContext& ctx) override {
+  void setup(SetupContext&) override {
     WallSpec w;
-    w.name = output_;
+    w.name = output_.name();
     w.point = {0, 0, z_};
     w.normal = Eigen::Vector3d::UnitZ();
-    w.motion = law_or_null(ctx, motion_);
+    w.motion = motion_.value_or(nullptr);
     w.material = material_;
     w.blocks_gas = false;
-    ctx.data.get<WallSet>(output_).walls = {w};
+    output_->walls = {w};
   }
 
  private:
-  std::string output_;
+  Output<WallSet> output_;
   double z_;
-  std::string material_, motion_;
+  std::string material_;
+  Input<MotionLawPtr> motion_;
 };
 
 }  // namespace

@@ -37,6 +37,37 @@ std::unique_ptr<Component> ComponentRegistry::create(const std::string& type, co
   return c;
 }
 
+void throw_unbound_port(const PortRecord& rec) {
+  throw std::logic_error("data '" + rec.name + "' is used before the scheduler bound it (or was never declared)");
+}
+
+void Component::check_declaration(const PortRecord& rec) const {
+  for (const auto& p : ports_)
+    if (p->name == rec.name && p->output == rec.output)
+      throw std::logic_error("a component declares " + std::string(rec.output ? "output" : "input") + " '" + rec.name +
+                             "' twice" + (rec.output ? "" : " with different types or timings"));
+}
+
+std::vector<DataPort> Component::reads() const {
+  std::vector<DataPort> out;
+  for (const auto& p : ports_)
+    if (!p->output) out.push_back({p->name, p->type_name, p->read == Read::lagged});
+  return out;
+}
+
+std::vector<DataPort> Component::writes() const {
+  std::vector<DataPort> out;
+  for (const auto& p : ports_)
+    if (p->output) out.push_back({p->name, p->type_name, false});
+  return out;
+}
+
+PortRecord* Component::find_input(const std::string& name) const {
+  for (const auto& p : ports_)
+    if (!p->output && p->name == name) return p.get();
+  return nullptr;
+}
+
 namespace {
 bool g_check_mode = false;
 }

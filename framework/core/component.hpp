@@ -11,21 +11,19 @@
 
 #include "framework/config/config_view.hpp"
 #include "framework/core/data_store.hpp"
+#include "framework/core/ports.hpp"
 #include "framework/core/state_archive.hpp"
 
 namespace vb {
 
 class OutputFiles;
 
-// One named datum a component reads or writes.
+// One named datum a component reads or writes, as the scheduler sees it.
 struct DataPort {
   std::string name;
   std::string type;     // DataTypeName<T>::value
-  bool lagged = false;  // reads the value of the previous step of its writer (breaks a cycle)
+  bool lagged = false;  // sees the writer's value from before the reader's step began (ports.hpp)
 };
-template <class T> DataPort port(std::string name, bool lagged = false) {
-  return {std::move(name), DataTypeName<T>::value, lagged};
-}
 
 // The exact interval a component advances over. Times are computed from integer tick counts
 // (t = ticks * base step), so they never accumulate round-off over a long run.
@@ -35,6 +33,7 @@ struct StepInfo {
   double dt = 0.0;
   std::int64_t step = 0;  // this component's own step counter, 1 for its first step
   std::int64_t tick = 0;  // scheduler tick at t_end (t_end = tick * base step)
+  std::int64_t tick_begin = 0;  // scheduler tick at t_begin
 };
 
 // True while `vibrobed check` (or `sweep --check`) builds a pipeline: inputs that another pipeline
@@ -43,7 +42,6 @@ bool check_mode();
 void set_check_mode(bool on);
 
 struct SetupContext {
-  DataStore& data;
   OutputFiles* outputs = nullptr;  // null in `vibrobed check`: build everything, write nothing
   double end_time = 0.0;
   bool restarting = false;    // continuing from a checkpoint: append to existing outputs
@@ -51,6 +49,7 @@ struct SetupContext {
   // Ticks between the moments some reader needs `data` (gcd of its readers' periods; 0 if
   // nothing reads it), so a writer publishes only when it will be read.
   std::function<std::int64_t(const std::string& data)> read_interval_ticks;
+  template <class T> std::int64_t read_interval(const Output<T>& out) const { return read_interval_ticks(out.name()); }
 };
 
 enum class Role {
@@ -70,11 +69,22 @@ class Component {
   virtual Role role() const { return Role::solver; }
   // Time step (solver) or sampling interval (observer), in seconds. Ignored for sources.
   virtual double period() const { return 0.0; }
-  virtual std::vector<DataPort> reads() const { return {}; }
-  virtual std::vector<DataPort> writes() const { return {}; }
+  // The declared ports (Input/Output handles made by input() and output()).
+  std::vector<DataPort> reads() const;
+  std::vector<DataPort> writes() const;
+  const std::vector<std::unique_ptr<PortRecord>>& ports() const { return ports_; }
+  // The framework's side of the handles: `lagged:` in the pipeline, then binding before setup.
+  PortRecord* find_input(const std::string& name) const;
 
-  // Allocates, reads input files, binds data slots. Called once, in execution order.
+  // Allocates and reads input files. Called once per component, in set-up order: the writers of
+  // what a component reads lagged come first where the graph allows (so a coupling can deposit
+  // the initial particles on the gas's grid), then same-step writers before their readers.
   virtual void setup(SetupContext& ctx) = 0;
+  // Called once after every component's set-up, in set-up order, before the first step of a run
+  // that starts at t = 0 (not on a restart, whose state comes from the checkpoint): the place to
+  // build an initial state from inputs that were set up after this component (the gas starting
+  // from the void fraction of the initial packing).
+  virtual void start() {}
   // Advances from step.t_begin to step.t_end (solvers) or samples at step.t_end (observers).
   virtual void advance(const StepInfo& step) {}
   virtual void finish() {}
@@ -85,9 +95,43 @@ class Component {
   // A line for the timing table, beyond wall time (e.g. "particle-steps/s 1.2e7").
   virtual std::string performance_note(double seconds) const { return {}; }
 
+ protected:
+  // Declares a datum this component reads (in its constructor) and returns the handle that
+  // reads it. Declaring one output twice, or one input with two types, is a programming error.
+  template <class T> Input<T> input(std::string name, Read read = Read::same_step) {
+    return Input<T>(declare<T>(std::move(name), false, read));
+  }
+  // The input named by configuration key `key`, or an undeclared handle if the key is absent.
+  template <class T> Input<T> input_named_by(const ConfigView& cfg, const std::string& key, Read read = Read::same_step) {
+    return cfg.has(key) ? input<T>(cfg.string(key), read) : Input<T>();
+  }
+  // Declares a datum this component writes.
+  template <class T> Output<T> output(std::string name) { return Output<T>(declare<T>(std::move(name), true, Read::same_step)); }
+
  private:
+  template <class T> PortRecord* declare(std::string name, bool is_output, Read read) {
+    // Two reads of one datum (a wall set whose sides and floor follow the same law) share a port.
+    for (const auto& p : ports_)
+      if (!is_output && !p->output && p->name == name && p->type == std::type_index(typeid(T)) && p->read == read)
+        return p.get();
+    auto rec = std::make_unique<PortRecord>();
+    rec->name = std::move(name);
+    rec->type_name = DataTypeName<T>::value;
+    rec->type = std::type_index(typeid(T));
+    rec->output = is_output;
+    rec->read = read;
+    rec->slot_of = [](DataStore& d, const std::string& slot) -> void* { return &d.get<T>(slot); };
+    if constexpr (CopyIsSnapshot<T>::value)
+      rec->copy = [](DataStore& d, const std::string& from, const std::string& to) { d.get<T>(to) = d.get<T>(from); };
+    check_declaration(*rec);
+    ports_.push_back(std::move(rec));
+    return ports_.back().get();
+  }
+  void check_declaration(const PortRecord& rec) const;
+
   friend class ComponentRegistry;
   std::string name_, type_;
+  std::vector<std::unique_ptr<PortRecord>> ports_;
 };
 
 using ComponentFactory = std::function<std::unique_ptr<Component>(const std::string& name, const ConfigView&)>;

@@ -143,8 +143,32 @@ Component* Simulation::find(const std::string& name) const {
   return nullptr;
 }
 
+// Each declared port points at its slot: outputs at the datum, inputs at the datum or, for a
+// lagged read served from a copy, at the copy (schedule.hpp).
+void Simulation::bind_ports() {
+  for (std::size_t i = 0; i < schedule_.components.size(); ++i) {
+    Component& c = *schedule_.components[i].component;
+    for (const auto& p : c.ports()) {
+      std::string slot = p->name;
+      if (!p->output)
+        for (const auto& e : schedule_.edges)
+          if (e.reader == i && e.data == p->name && e.snapshot) slot = schedule_.snapshot_slot(e);
+      p->bound = p->slot_of(data_, slot);
+    }
+  }
+}
+
+void Simulation::take_snapshots(std::int64_t tick) {
+  for (const auto& e : schedule_.edges) {
+    if (!e.snapshot || tick % schedule_.period_ticks[e.reader] != 0) continue;
+    for (const auto& p : schedule_.components[e.writer].component->ports())
+      if (p->output && p->name == e.data) p->copy(data_, e.data, schedule_.snapshot_slot(e));
+  }
+}
+
 void Simulation::setup(OutputFiles* outputs) {
-  SetupContext ctx{data_, outputs, end_time_, restarted_, time(), {}};
+  bind_ports();
+  SetupContext ctx{outputs, end_time_, restarted_, time(), {}};
   ctx.read_interval_ticks = [this](const std::string& data) {
     std::int64_t g = 0;
     for (std::size_t i = 0; i < schedule_.components.size(); ++i) {
@@ -158,7 +182,7 @@ void Simulation::setup(OutputFiles* outputs) {
   // A component whose set-up failed leaves its data empty; set up its readers anyway and they
   // would report that emptiness as errors of their own. Skip them: one mistake, one message.
   std::set<std::string> unset_data;
-  for (std::size_t i : schedule_.order) {
+  for (std::size_t i : schedule_.setup_order) {
     Component* c = schedule_.components[i].component;
     const auto reads = c->reads();
     const bool input_failed = std::any_of(reads.begin(), reads.end(), [&](const DataPort& r) { return unset_data.count(r.name) > 0; });
@@ -173,16 +197,20 @@ void Simulation::setup(OutputFiles* outputs) {
     }
   }
   diag.throw_if_any(pipeline_.main_file);
+  if (!restarted_)
+    for (std::size_t i : schedule_.setup_order) schedule_.components[i].component->start();
+  take_snapshots(tick_);
 }
 
-void Simulation::advance_component(std::size_t i, std::int64_t tick) {
+void Simulation::advance_component(std::size_t i, std::int64_t tick_begin, std::int64_t tick_end) {
   const std::int64_t k = schedule_.period_ticks[i];
   StepInfo step;
-  step.t_end = double(tick) * schedule_.base_dt;
-  step.t_begin = double(tick - k) * schedule_.base_dt;
+  step.t_end = double(tick_end) * schedule_.base_dt;
+  step.t_begin = double(tick_begin) * schedule_.base_dt;
   step.dt = double(k) * schedule_.base_dt;
-  step.step = tick / k;
-  step.tick = tick;
+  step.step = tick_end / k;
+  step.tick = tick_end;
+  step.tick_begin = tick_begin;
   const auto t0 = std::chrono::steady_clock::now();
   Component& c = *schedule_.components[i].component;
   try {
@@ -231,11 +259,13 @@ void Simulation::run(std::ostream* progress, const RunHooks& hooks) {
 
   while (tick_ < end_tick_) {
     const std::int64_t next = tick_ + 1;
+    std::int64_t tb = 0, te = 0;
     for (std::size_t i : solver_order_)
-      if (next % schedule_.period_ticks[i] == 0) advance_component(i, next);
+      if (schedule_.runs_in_tick(i, next, tb, te)) advance_component(i, tb, te);
     tick_ = next;
+    take_snapshots(tick_);
     for (std::size_t i : observer_order_)
-      if (tick_ % schedule_.period_ticks[i] == 0) advance_component(i, tick_);
+      if (tick_ % schedule_.period_ticks[i] == 0) advance_component(i, tick_ - schedule_.period_ticks[i], tick_);
     if (hooks.checkpoint_ticks > 0 && tick_ % hooks.checkpoint_ticks == 0 && hooks.checkpoint) hooks.checkpoint();
     if (hooks.snapshot_ticks > 0 && tick_ % hooks.snapshot_ticks == 0 && hooks.snapshot) hooks.snapshot();
     if ((tick_ & 255) == 0 || tick_ == end_tick_) {
@@ -291,6 +321,7 @@ void Simulation::load_state(const std::map<std::string, StateArchive>& state) {
     c->load_state(cs->second);
   }
   restarted_ = true;
+  take_snapshots(tick_);
 }
 
 std::string Simulation::timing_table() const {

@@ -68,7 +68,9 @@ class Simulation {
   std::string timing_table() const;
 
  private:
-  void advance_component(std::size_t i, std::int64_t tick);
+  void advance_component(std::size_t i, std::int64_t tick_begin, std::int64_t tick_end);
+  void bind_ports();
+  void take_snapshots(std::int64_t tick);  // copies for lagged reads whose step begins at `tick`
 
   ResolvedPipeline pipeline_;
   std::vector<std::unique_ptr<Component>> components_;

@@ -76,15 +76,91 @@ components:
   EXPECT_EQ(dem.log()[99].inputs[0], 0.0);
   EXPECT_EQ(dem.log()[100].inputs[0], gas.log()[0].t_end + gas.log()[0].inputs[0]);
   EXPECT_EQ(dem.log()[199].inputs[0], dem.log()[100].inputs[0]);
-  // The gas is also lagged on the DEM here, so no same-step edge orders them and the tie is
-  // broken by name: at tick 100 "dem" runs before "gas", which sees the DEM after 100 steps.
-  EXPECT_EQ(gas.log()[0].inputs[0], double(100) * 1e-6);
+  // The gas reads the DEM lagged too: each gas step sees the DEM as it was at the step's start
+  // (a copy taken then, since the gas runs at the end of its step), never the 100 sub-steps
+  // that ran meanwhile. (The old rule let the names decide: "dem" < "gas" gave 100 steps later.)
+  auto dem_value_at_step = [&](std::size_t n) { return dem.log()[n].t_end + dem.log()[n].inputs[0]; };
+  EXPECT_EQ(gas.log()[0].inputs[0], 0.0);
+  for (std::size_t k = 1; k < gas.log().size(); ++k) EXPECT_EQ(gas.log()[k].inputs[0], dem_value_at_step(100 * k - 1)) << k;
   for (std::size_t k = 0; k < gas.log().size(); ++k) {
     EXPECT_EQ(gas.log()[k].t_begin, double(k) * 100 * 1e-6);
     EXPECT_EQ(gas.log()[k].t_end, double(k + 1) * 100 * 1e-6);
   }
   EXPECT_EQ(probe.log()[0].t_end, 0.0);
   EXPECT_EQ(probe.log()[2].t_end, 400 * 1e-6);
+}
+
+// The same multi-rate graph under other names and in another declaration order: every value seen
+// must be identical, because what a read sees is defined by its kind, not by the order.
+TEST(Scheduler, LaggedValuesDoNotDependOnNamesOrDeclarationOrder) {
+  auto logs = [](const std::string& gas, const std::string& dem, bool reversed) {
+    const std::string g = "  " + gas + ": {type: test/node, dt: 1.0e-4, reads: [dem_out], writes: [gas_out], lagged: [dem_out]}\n";
+    const std::string d = "  " + dem + ": {type: test/node, dt: 1.0e-6, reads: [gas_out], writes: [dem_out], lagged: [gas_out]}\n";
+    auto sim = make("run: {end_time: 3.0e-4}\ncomponents:\n" + (reversed ? d + g : g + d));
+    sim->run();
+    std::vector<double> seen;
+    for (const auto* name : {&gas, &dem})
+      for (const auto& r : dynamic_cast<TestNode&>(*sim->find(*name)).log()) seen.insert(seen.end(), r.inputs.begin(), r.inputs.end());
+    return seen;
+  };
+  const auto reference = logs("gas", "dem", false);
+  EXPECT_EQ(logs("a_gas", "z_dem", false), reference);
+  EXPECT_EQ(logs("z_gas", "a_dem", true), reference);
+  EXPECT_EQ(logs("gas", "dem", true), reference);
+}
+
+// Explicit coupling as test nodes: a coupling at the gas step reads the particles and the gas
+// lagged and writes a force the DEM reads in the same step; the gas reads the coupling's
+// reaction in the same step. The coupling must run at the start of its step, so the force of
+// t_n (made from the particles and the gas at t_n) acts over the DEM steps of [t_n, t_n+1], from
+// the very first one, and the gas step over [t_n, t_n+1] sees the same coupling step.
+TEST(Scheduler, ExplicitCouplingActsOverItsOwnInterval) {
+  auto sim = make(R"(run: {end_time: 3.0e-4}
+components:
+  coupling: {type: test/node, dt: 1.0e-4, reads: [dem_out, gas_out], writes: [force], lagged: [dem_out, gas_out]}
+  dem: {type: test/node, dt: 1.0e-6, reads: [force], writes: [dem_out]}
+  gas: {type: test/node, dt: 1.0e-4, reads: [force], writes: [gas_out]}
+)");
+  sim->run();
+  auto& coupling = dynamic_cast<TestNode&>(*sim->find("coupling"));
+  auto& dem = dynamic_cast<TestNode&>(*sim->find("dem"));
+  auto& gas = dynamic_cast<TestNode&>(*sim->find("gas"));
+  ASSERT_EQ(coupling.log().size(), 3u);
+  ASSERT_EQ(dem.log().size(), 300u);
+  ASSERT_EQ(gas.log().size(), 3u);
+  for (std::size_t n = 0; n < 3; ++n) {
+    const auto& c = coupling.log()[n];
+    EXPECT_EQ(c.t_begin, double(100 * n) * 1e-6);
+    // Lagged: the DEM and the gas as they were at the coupling step's start.
+    const double dem_at_start = n == 0 ? 0.0 : dem.log()[100 * n - 1].t_end + dem.log()[100 * n - 1].inputs[0];
+    const double gas_at_start = n == 0 ? 0.0 : gas.log()[n - 1].t_end + gas.log()[n - 1].inputs[0];
+    EXPECT_EQ(c.inputs[0], dem_at_start) << n;
+    EXPECT_EQ(c.inputs[1], gas_at_start) << n;
+    const double force = c.t_end + c.inputs[0] + c.inputs[1];
+    for (std::size_t k = 100 * n; k < 100 * (n + 1); ++k) EXPECT_EQ(dem.log()[k].inputs[0], force) << k;
+    EXPECT_EQ(gas.log()[n].inputs[0], force) << n;
+  }
+  EXPECT_NE(sim->schedule().describe().find("coupling [test/node] dt = 0.0001 s (runs at the start of its step)"), std::string::npos)
+      << sim->schedule().describe();
+}
+
+// A solver that faster solvers read in the same step must run at the start of its interval, one
+// that reads a faster solver in the same step at its end: both at once cannot be honoured.
+TEST(Scheduler, ConflictingTimingIsRefused) {
+  try {
+    make(R"(run: {end_time: 1.0e-4}
+components:
+  fast_in: {type: test/node, dt: 1.0e-6, writes: [x]}
+  slow: {type: test/node, dt: 1.0e-4, reads: [x], writes: [y]}
+  fast_out: {type: test/node, dt: 1.0e-6, reads: [y], writes: [z]}
+)");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("components.slow: cannot honour the timing of its data"), std::string::npos) << m;
+    EXPECT_NE(m.find("'y' slow -> fast_out"), std::string::npos) << m;
+    EXPECT_NE(m.find("'x' fast_in -> slow"), std::string::npos) << m;
+  }
 }
 
 TEST(Scheduler, SameStepReadSeesTheWritersNewValue) {
