@@ -21,19 +21,29 @@
 namespace vb {
 namespace {
 
+const Choices<gas::DragLaw> kDragLaws{"coupling/cfd_dem", "drag_law",
+                                      {{"gidaspow", gas::DragLaw::gidaspow},
+                                       {"wen_yu", gas::DragLaw::wen_yu},
+                                       {"di_felice", gas::DragLaw::di_felice},
+                                       {"beetstra", gas::DragLaw::beetstra}}};
+const Choices<gas::NearWallInterpolation> kNearWalls{"coupling/cfd_dem", "near_walls",
+                                                     {{"nearest_interior", gas::NearWallInterpolation::nearest_interior},
+                                                      {"to_wall", gas::NearWallInterpolation::to_wall}}};
+const Choices<gas::VoidFractionMethod> kVoidFractionMethods{
+    "coupling/cfd_dem", "void_fraction_method.method",
+    {{"divided_particle_volume", gas::VoidFractionMethod::divided_particle_volume},
+     {"centroid", gas::VoidFractionMethod::centroid}}};
+
 class CfdDemCoupling final : public Component {
  public:
   CfdDemCoupling(const std::string& name, const ConfigView& cfg)
       : name_(name), dt_(cfg.number("dt")), particles_name_(cfg.string("particles")), gas_name_(cfg.string("gas")),
         forces_name_(cfg.string("forces")), eps_name_(cfg.string("void_fraction")), exchange_name_(cfg.string("exchange")) {
-    const std::string law = cfg.string("drag_law");
-    drag_.law = law == "wen_yu" ? gas::DragLaw::wen_yu : law == "di_felice" ? gas::DragLaw::di_felice : law == "beetstra" ? gas::DragLaw::beetstra : gas::DragLaw::gidaspow;
+    drag_.law = cfg.choice("drag_law", kDragLaws);
     drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
-    drag_.near_walls = cfg.string("near_walls") == "to_wall" ? gas::NearWallInterpolation::to_wall
-                                                            : gas::NearWallInterpolation::nearest_interior;
+    drag_.near_walls = cfg.choice("near_walls", kNearWalls);
     const auto v = cfg.child("void_fraction_method");
-    eps_.method = v.string("method") == "centroid" ? gas::VoidFractionMethod::centroid
-                                                   : gas::VoidFractionMethod::divided_particle_volume;
+    eps_.method = v.choice("method", kVoidFractionMethods);
     eps_.filter_width = v.number("filter_width");
     eps_.smoothing_passes = int(v.integer("smoothing_passes"));
     eps_.minimum = v.number("minimum");

@@ -10,18 +10,16 @@
 namespace vb {
 namespace {
 
-gas::SideWall side_wall(const std::string& s) {
-  if (s == "free_slip") return gas::SideWall::free_slip;
-  if (s == "periodic") return gas::SideWall::periodic;
-  return gas::SideWall::no_slip;
-}
-
-gas::ConvectionScheme scheme(const std::string& s) {
-  if (s == "upwind") return gas::ConvectionScheme::upwind;
-  if (s == "van_leer") return gas::ConvectionScheme::van_leer;
-  if (s == "minmod") return gas::ConvectionScheme::minmod;
-  return gas::ConvectionScheme::smart;
-}
+const Choices<gas::SideWall> kSideWalls{"gas/vans",
+                                        {"x_walls", "y_walls"},
+                                        {{"no_slip", gas::SideWall::no_slip},
+                                         {"free_slip", gas::SideWall::free_slip},
+                                         {"periodic", gas::SideWall::periodic}}};
+const Choices<gas::ConvectionScheme> kConvectionSchemes{"gas/vans", "solver.convection",
+                                                        {{"smart", gas::ConvectionScheme::smart},
+                                                         {"van_leer", gas::ConvectionScheme::van_leer},
+                                                         {"minmod", gas::ConvectionScheme::minmod},
+                                                         {"upwind", gas::ConvectionScheme::upwind}}};
 
 class VansComponent final : public Component {
  public:
@@ -60,10 +58,10 @@ class VansComponent final : public Component {
     config_.gas.temperature = cfg.number("temperature");
     config_.gas.viscosity = cfg.number("viscosity");
     config_.boundaries.outlet_pressure = cfg.number("outlet_pressure");
-    config_.boundaries.x_walls = side_wall(cfg.string("x_walls"));
-    config_.boundaries.y_walls = side_wall(cfg.string("y_walls"));
+    config_.boundaries.x_walls = cfg.choice("x_walls", kSideWalls);
+    config_.boundaries.y_walls = cfg.choice("y_walls", kSideWalls);
     const auto s = cfg.child("solver");
-    config_.solver.convection = scheme(s.string("convection"));
+    config_.solver.convection = s.choice("convection", kConvectionSchemes);
     config_.solver.max_iterations = int(s.integer("max_iterations"));
     config_.solver.mass_tolerance = s.number("mass_tolerance");
     config_.solver.momentum_tolerance = s.number("momentum_tolerance");

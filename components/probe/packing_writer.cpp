@@ -10,11 +10,16 @@
 namespace vb {
 namespace {
 
+// Which particles go into the file.
+enum class Kind { all, free, prescribed };
+const Choices<Kind> kKinds{"probe/packing_writer", "kind",
+                           {{"all", Kind::all}, {"free", Kind::free}, {"prescribed", Kind::prescribed}}};
+
 class PackingWriter final : public Component {
  public:
   PackingWriter(const std::string&, const ConfigView& cfg)
       : particles_(cfg.string("particles")), file_(cfg.string("file")), every_(cfg.number("every")),
-        kind_(cfg.string("kind")) {
+        kind_(cfg.choice("kind", kKinds)) {
     if (cfg.has("z_range")) {
       const auto z = cfg.numbers("z_range");
       z_lo_ = z[0], z_hi_ = z[1];
@@ -33,7 +38,7 @@ class PackingWriter final : public Component {
     Packing out;
     for (std::size_t i = 0; i < p_->n_owned; ++i) {
       const bool prescribed = p_->kind[i] == std::uint8_t(ParticleKind::prescribed);
-      if ((kind_ == "free" && prescribed) || (kind_ == "prescribed" && !prescribed)) continue;
+      if ((kind_ == Kind::free && prescribed) || (kind_ == Kind::prescribed && !prescribed)) continue;
       if (p_->position[i].z() < z_lo_ || p_->position[i].z() > z_hi_) continue;
       out.position.push_back(p_->position[i]);
       out.diameter.push_back(2.0 * p_->radius[i]);
@@ -47,7 +52,7 @@ class PackingWriter final : public Component {
  private:
   std::string particles_, file_;
   double every_;
-  std::string kind_;
+  Kind kind_;
   double z_lo_ = -1e300, z_hi_ = 1e300;
   const ParticleSet* p_ = nullptr;
   std::string path_;

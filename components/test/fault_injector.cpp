@@ -11,13 +11,17 @@
 namespace vb::testing {
 namespace {
 
+// The force the chosen particle gets from `at` on.
+const Choices<double> kFaultValues{"test/fault_injector", "value",
+                                   {{"nan", std::numeric_limits<double>::quiet_NaN()},
+                                    {"inf", std::numeric_limits<double>::infinity()}}};
+
 class FaultInjector final : public Component {
  public:
   FaultInjector(const std::string&, const ConfigView& cfg)
       : dt_(cfg.number("dt")), at_(cfg.number("at")), particle_(std::size_t(cfg.integer("particle"))),
         particles_name_(cfg.string("particles")), output_(cfg.string("writes")),
-        value_(cfg.string("value") == "inf" ? std::numeric_limits<double>::infinity()
-                                            : std::numeric_limits<double>::quiet_NaN()) {}
+        value_(cfg.choice("value", kFaultValues)) {}
   double period() const override { return dt_; }
   // Like the coupling: forces for this step from the particles of the previous one.
   std::vector<DataPort> reads() const override { return {port<ParticleSet>(particles_name_, true)}; }

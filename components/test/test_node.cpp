@@ -6,12 +6,17 @@
 #include <filesystem>
 
 namespace vb::testing {
+namespace {
+
+const Choices<Role> kRoles{"test/node", "role",
+                           {{"solver", Role::solver}, {"observer", Role::observer}, {"source", Role::source}}};
+
+}  // namespace
 
 TestNode::TestNode(const std::string&, const ConfigView& cfg)
     : period_(cfg.number("dt")), inputs_(cfg.strings("reads")), outputs_(cfg.strings("writes")),
       offset_(cfg.number("offset")) {
-  const std::string role = cfg.string("role");
-  role_ = role == "observer" ? Role::observer : role == "source" ? Role::source : Role::solver;
+  role_ = cfg.choice("role", kRoles);
   if (cfg.has("input_file") && !std::filesystem::exists(cfg.resolve_path("input_file")))
     cfg.fail("input_file", "file '" + cfg.resolve_path("input_file") + "' not found");
 }

@@ -1,6 +1,7 @@
 #include "framework/config/config_view.hpp"
 
 #include <filesystem>
+#include <stdexcept>
 
 namespace vb {
 
@@ -55,6 +56,18 @@ std::vector<std::string> ConfigView::strings(const std::string& key) const {
     out.push_back(x.get<std::string>());
   }
   return out;
+}
+
+void ConfigView::check_choice_table(const std::string& key, const std::string& component,
+                                    const std::vector<std::string>& keys) const {
+  const std::string full = key_path(key);
+  for (const auto& k : keys)
+    if (choice_key_matches(full, k)) return;
+  throw std::logic_error("choice table of '" + component + "' for " + quoted_list(keys) + " used to decode '" + full + "'");
+}
+
+void ConfigView::fail_choice(const std::string& key, const std::string& value, const std::vector<std::string>& names) const {
+  fail(key, "unknown value \"" + value + "\"; the values this build knows: " + quoted_list(names));
 }
 
 ConfigView ConfigView::child(const std::string& key) const { return {raw(key), key_path(key), *marks_}; }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/config/choices.hpp"
 #include "framework/config/source_map.hpp"
 #include "framework/core/errors.hpp"
 
@@ -24,6 +25,16 @@ class ConfigView {
   std::string string(const std::string& key) const;
   std::vector<double> numbers(const std::string& key) const;
   std::vector<std::string> strings(const std::string& key) const;
+  // The enumerated setting `key`, decoded through `table` (framework/config/choices.hpp). A value
+  // the table does not know is an error naming file:line:col, the key and the known values; a
+  // table that is not registered for this key is a programming error (std::logic_error).
+  template <class E>
+  E choice(const std::string& key, const Choices<E>& table) const {
+    check_choice_table(key, table.component(), table.keys());
+    const std::string value = string(key);
+    if (const E* e = table.find(value)) return *e;
+    fail_choice(key, value, table.names());
+  }
   ConfigView child(const std::string& key) const;
   ConfigView item(std::size_t i) const;
   std::size_t size() const { return node_->size(); }
@@ -43,6 +54,11 @@ class ConfigView {
   }
 
  private:
+  void check_choice_table(const std::string& key, const std::string& component,
+                          const std::vector<std::string>& keys) const;
+  [[noreturn]] void fail_choice(const std::string& key, const std::string& value,
+                                const std::vector<std::string>& names) const;
+
   const nlohmann::json* node_;
   std::string path_;
   const SourceMap* marks_;
