@@ -1,4 +1,5 @@
-cmake_minimum_required(VERSION 3.20)
+# 3.24: $<LINK_LIBRARY:WHOLE_ARCHIVE,...> (Debian 12 has 3.25).
+cmake_minimum_required(VERSION 3.24)
 project(vibrobed VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -32,19 +33,24 @@ find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 # build-tree binary finds them without configuration.
 set(VIBROBED_SCHEMA_DIR "${CMAKE_SOURCE_DIR}/schemas")
 
-# One library holds the framework and every component, so component registration (static
-# registrars) is linked as a whole archive into each executable.
-file(GLOB_RECURSE VIBROBED_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/framework/*.cpp
-  ${CMAKE_SOURCE_DIR}/components/*.cpp)
-list(FILTER VIBROBED_SOURCES EXCLUDE REGEX ".*/framework/cli/main\\.cpp$")
+# One library per layer, so the linker enforces that the framework uses no component:
+# vibrobed_framework is framework/ (less the command's main), vibrobed_components is components/
+# on top of it. Components register themselves (static registrars), so executables link
+# vibrobed_components as a whole archive; a framework-only test binary links the whole
+# framework archive without it (tests/CMakeLists.txt).
+file(GLOB_RECURSE VIBROBED_FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/framework/*.cpp)
+list(FILTER VIBROBED_FRAMEWORK_SOURCES EXCLUDE REGEX ".*/framework/cli/main\\.cpp$")
+file(GLOB_RECURSE VIBROBED_COMPONENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/components/*.cpp)
 
-add_library(vibrobed_core STATIC ${VIBROBED_SOURCES})
-target_include_directories(vibrobed_core PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS} ${VALIJSON_INCLUDE_DIR})
-target_compile_definitions(vibrobed_core PUBLIC VIBROBED_SCHEMA_DIR="${VIBROBED_SCHEMA_DIR}"
+add_library(vibrobed_framework STATIC ${VIBROBED_FRAMEWORK_SOURCES})
+target_include_directories(vibrobed_framework PUBLIC ${CMAKE_SOURCE_DIR} ${HDF5_INCLUDE_DIRS} ${VALIJSON_INCLUDE_DIR})
+target_compile_definitions(vibrobed_framework PUBLIC VIBROBED_SCHEMA_DIR="${VIBROBED_SCHEMA_DIR}"
   VIBROBED_VERSION="${PROJECT_VERSION}")
-target_link_libraries(vibrobed_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} yaml-cpp spdlog::spdlog
+target_link_libraries(vibrobed_framework PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES} yaml-cpp spdlog::spdlog
   MPI::MPI_CXX OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_library(vibrobed_components STATIC ${VIBROBED_COMPONENT_SOURCES})
+target_link_libraries(vibrobed_components PUBLIC vibrobed_framework)
 
 # The SIMD pair kernels pick their instruction set with `#pragma GCC target`, which clang does not
 # extend to the intrinsics they inline: give clang the flag per file (the kernels are still chosen
@@ -55,11 +61,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 add_executable(vibrobed framework/cli/main.cpp)
-target_link_libraries(vibrobed PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>")
+target_link_libraries(vibrobed PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_components>")
 
 if(VIBROBED_FUZZ)
-  # Sanitize the whole library so the fuzzers see memory errors anywhere in the readers.
-  target_compile_options(vibrobed_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  # Sanitize both libraries so the fuzzers see memory errors anywhere in the readers.
+  target_compile_options(vibrobed_framework PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  target_compile_options(vibrobed_components PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   add_subdirectory(tests/fuzz)
 endif()
 

@@ -1,13 +1,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every tests/unit/*.cpp and tests/verification/*.cpp file joins one GoogleTest binary
+# The unit tests that need only the framework form their own binary, linked with the whole
+# framework archive and without the components: it fails to link if the framework uses a
+# component. Tests that need a registered component type belong in vibrobed_tests.
+set(VIBROBED_FRAMEWORK_TEST_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_config_loader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_checkpoint.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_diff.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_fields.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_h5.cpp)
+add_executable(vibrobed_framework_tests ${VIBROBED_FRAMEWORK_TEST_SOURCES})
+target_link_libraries(vibrobed_framework_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_framework>"
+  GTest::gtest GTest::gtest_main)
+target_compile_definitions(vibrobed_framework_tests PRIVATE VIBROBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(vibrobed_framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS framework)
+# And no framework source includes a component header.
+add_test(NAME layers.framework_includes_no_component
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/framework_includes_no_component.sh ${CMAKE_SOURCE_DIR})
+
+# Every other tests/unit/*.cpp and tests/verification/*.cpp file joins one GoogleTest binary
 # (tests/hard/*.cpp form their own, labelled "hard": tests/hard/CMakeLists.txt).
 file(GLOB_RECURSE VIBROBED_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/verification/*.cpp)
+list(REMOVE_ITEM VIBROBED_TEST_SOURCES ${VIBROBED_FRAMEWORK_TEST_SOURCES})
 add_executable(vibrobed_tests ${VIBROBED_TEST_SOURCES})
-target_link_libraries(vibrobed_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>" GTest::gtest GTest::gtest_main)
+target_link_libraries(vibrobed_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_components>" GTest::gtest GTest::gtest_main)
 target_compile_definitions(vibrobed_tests PRIVATE
   VIBROBED_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VIBROBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -29,7 +48,7 @@ file(GLOB VIBROBED_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/b
 foreach(src ${VIBROBED_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>")
+  target_link_libraries(${name} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_components>")
   target_compile_definitions(${name} PRIVATE VIBROBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 

@@ -1,19 +1,10 @@
 #include "components/analysis/summary.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 
 namespace vb::analysis {
-
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 namespace {
 void check_key(std::string_view key) {

@@ -13,6 +13,7 @@
 #include "components/analysis/bubbles.hpp"
 #include "components/analysis/correlation.hpp"
 #include "components/analysis/stats.hpp"
+#include "framework/core/format.hpp"
 
 namespace vb::analysis {
 
@@ -39,7 +40,8 @@ class Summary {
   std::vector<std::pair<std::string, std::string>> entries_;
 };
 
-std::string format_number(double value);
+// The shortest form that reads back to the same double; "nan", "inf" (framework/core/format.hpp).
+using vb::format_number;
 
 // The protocol's settings, the segment means and counts, and the result, under `prefix.`:
 // <prefix>.mean is the paper's CC and <prefix>.std_sample its error bar.

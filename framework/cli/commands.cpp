@@ -8,7 +8,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "components/analysis/analyze_run.hpp"
+#include "framework/analysis/analysis_provider.hpp"
 #include "framework/config/diagnostics.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/config/schema_doc.hpp"
@@ -95,21 +95,12 @@ int main(int argc, char** argv) {
   auto* diff_cmd = app.add_subcommand("diff", "compare two HDF5 result files dataset by dataset");
   add_diff_args(diff_cmd, diff_args);
 
-  analysis::AnalyzeOptions an;
-  auto* analyze_cmd = app.add_subcommand("analyze", "CC, bubble size and spacing of a run's void fraction frames");
-  analyze_cmd->add_option("run_dir", an.run_dir, "results directory of a run")->required();
-  analyze_cmd->add_option("--probe", an.probe, "probe/void_fraction_map group (default: the first)");
-  analyze_cmd->add_option("--lag", an.cc.lag, "s between correlated frames (default 0.4 = two periods at 5 Hz)");
-  analyze_cmd->add_option("--t-start", an.cc.t_start, "analysis window start, s (default 2)");
-  analyze_cmd->add_option("--t-end", an.cc.t_end, "analysis window end, s (default 8)");
-  analyze_cmd->add_option("--segments", an.cc.segments, "segments of the window (default 3)");
-  analyze_cmd->add_option("--z-min", an.cc.roi.z_min, "region of interest bottom, m (default 0.064)");
-  analyze_cmd->add_option("--z-max", an.cc.roi.z_max, "region of interest top, m (default 0.126)");
-  analyze_cmd->add_option("--threshold", an.bubbles.threshold, "bubble void fraction threshold (default 0.8)");
+  // `analyze` and the sweep's analysis options are the registered analysis's.
+  const AnalysisProvider* analysis = find_analysis_provider();
+  AnalysisProvider::Command analyze_cmd;
+  if (analysis) analyze_cmd = analysis->add_analyze_command(app);
 
   sweep::SweepOptions sw;
-  double sw_lag = 0, sw_t_start = 0, sw_t_end = 0, sw_z_min = 0, sw_z_max = 0;
-  int sw_segments = 0;
   auto* sweep_cmd = app.add_subcommand("sweep", "run a matrix of pipelines (sweep file), analyse each run, tabulate and plot");
   sweep_cmd->add_option("file", sw.file, "sweep YAML file (schemas/sweep.json)")->required();
   sweep_cmd->add_option("-j,--jobs", sw.jobs, "runs at a time, each its own vibrobed run process (default 1)");
@@ -120,12 +111,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--gather-only", sw.gather_only, "analyse and tabulate the results that exist; run nothing");
   sweep_cmd->add_option("--emit-jobs", sw.emit_jobs, "write one job script per run into DIR (cluster); run nothing");
   sweep_cmd->add_flag("--mpi", sw.mpi, "under mpirun: spread the runs over the ranks (rank r runs r, r+N, ...); rank 0 gathers");
-  auto* o_lag = sweep_cmd->add_option("--lag", sw_lag, "analysis: s between correlated frames");
-  auto* o_ts = sweep_cmd->add_option("--t-start", sw_t_start, "analysis window start, s");
-  auto* o_te = sweep_cmd->add_option("--t-end", sw_t_end, "analysis window end, s");
-  auto* o_seg = sweep_cmd->add_option("--segments", sw_segments, "analysis: segments of the window");
-  auto* o_zmin = sweep_cmd->add_option("--z-min", sw_z_min, "analysis: region of interest bottom, m");
-  auto* o_zmax = sweep_cmd->add_option("--z-max", sw_z_max, "analysis: region of interest top, m");
+  std::function<void(nlohmann::json&)> sweep_analysis_options;
+  if (analysis) sweep_analysis_options = analysis->add_sweep_options(*sweep_cmd);
 
   try {
     app.parse(argc, argv);
@@ -144,18 +131,10 @@ int main(int argc, char** argv) {
     if (*comps_cmd) return components(comps_type);
     if (*diff_cmd) return run_diff(diff_args);
     if (*sweep_cmd) {
-      if (o_lag->count()) sw.lag = sw_lag;
-      if (o_ts->count()) sw.t_start = sw_t_start;
-      if (o_te->count()) sw.t_end = sw_t_end;
-      if (o_seg->count()) sw.segments = sw_segments;
-      if (o_zmin->count()) sw.z_min = sw_z_min;
-      if (o_zmax->count()) sw.z_max = sw_z_max;
+      if (sweep_analysis_options) sweep_analysis_options(sw.analysis_overrides);
       return sweep::run_sweep(sw, std::cout);
     }
-    if (*analyze_cmd) {
-      an.bubbles.roi = an.cc.roi;
-      return analysis::analyze_run(an, std::cout);
-    }
+    if (analyze_cmd.command && *analyze_cmd.command) return analyze_cmd.run(std::cout);
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

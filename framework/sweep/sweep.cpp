@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <numeric>
 #include <optional>
 #include <ostream>
 #include <limits>
@@ -19,8 +18,7 @@
 
 #include <mpi.h>
 
-#include "components/analysis/analyze_run.hpp"
-#include "components/analysis/summary.hpp"
+#include "framework/analysis/analysis_provider.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/core/component.hpp"
 #include "framework/core/errors.hpp"
@@ -201,52 +199,7 @@ SweepPlan share_of(const SweepPlan& plan, int rank, int size) {
   return mine;
 }
 
-std::vector<Series> series_by_method(const std::vector<SweepRow>& rows, double SweepRow::*y, double SweepRow::*e,
-                                     double scale) {
-  std::vector<Series> out;
-  for (const auto& r : rows) {
-    if (std::isnan(r.amplitude)) continue;
-    auto it = std::find_if(out.begin(), out.end(), [&](const Series& s) { return s.name == r.method; });
-    if (it == out.end()) out.push_back({r.method, {}, {}, {}}), it = out.end() - 1;
-    it->x.push_back(r.amplitude * 1e3);
-    it->y.push_back(r.*y * scale);
-    it->error.push_back(r.*e * scale);
-  }
-  for (auto& s : out) {  // by amplitude, so the line runs left to right
-    std::vector<std::size_t> idx(s.x.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(), [&](auto a, auto b) { return s.x[a] < s.x[b]; });
-    Series t{s.name, {}, {}, {}};
-    for (auto i : idx) t.x.push_back(s.x[i]), t.y.push_back(s.y[i]), t.error.push_back(s.error[i]);
-    s = std::move(t);
-  }
-  return out;
-}
-
 }  // namespace
-
-LinePlot cc_plot(const std::vector<SweepRow>& rows) {
-  LinePlot p;
-  p.title = "CC against amplitude (cf. paper Fig. 8)";
-  p.x_label = "shaker amplitude A, mm";
-  p.y_label = "CC (mean +- std of segment means)";
-  p.series = series_by_method(rows, &SweepRow::cc_mean, &SweepRow::cc_std, 1.0);
-  p.x_min = 0.0;  // amplitudes from zero, as the paper's Fig. 8
-  return p;
-}
-
-std::vector<LinePlot> bubble_plots(const std::vector<SweepRow>& rows) {
-  LinePlot d, s;
-  d.title = "Bubble diameter (cf. paper Fig. 9)";
-  d.x_label = s.x_label = "shaker amplitude A, mm";
-  d.y_label = "equivalent diameter, mm (mean +- std)";
-  d.series = series_by_method(rows, &SweepRow::diameter_mean, &SweepRow::diameter_std, 1e3);
-  s.title = "Bubble spacing in a row (cf. paper Fig. 9)";
-  s.y_label = "horizontal spacing, mm (mean +- std)";
-  s.series = series_by_method(rows, &SweepRow::spacing_mean, &SweepRow::spacing_std, 1e3);
-  d.x_min = s.x_min = 0.0;
-  return {d, s};
-}
 
 std::string job_script(const SweepRun& r, const std::string& binary, const std::string& working_dir,
                        const std::string& sweep_file, bool overwrite) {
@@ -262,17 +215,12 @@ std::string job_script(const SweepRun& r, const std::string& binary, const std::
 
 int run_sweep(const SweepOptions& o, std::ostream& out) {
   SweepPlan plan = load_sweep(o.file, o.sets, o.output_dir);
-  if (o.lag) plan.cc.lag = *o.lag;
-  if (o.t_start) plan.cc.t_start = *o.t_start;
-  if (o.t_end) plan.cc.t_end = *o.t_end;
-  if (o.segments) plan.cc.segments = *o.segments;
-  if (o.z_min) plan.cc.roi.z_min = *o.z_min;
-  if (o.z_max) plan.cc.roi.z_max = *o.z_max;
-  plan.bubbles.roi = plan.cc.roi;
+  for (const auto& [key, value] : o.analysis_overrides.items()) plan.analysis[key] = value;
   if (o.jobs < 1) throw ConfigError("sweep: -j must be at least 1");
 
   if (o.check) return check_runs(plan, out);
   if (!o.emit_jobs.empty()) return emit_jobs(plan, o, out);
+  const AnalysisProvider& analysis = analysis_provider();
 
   std::optional<MpiWorld> mpi;
   if (o.mpi) mpi.emplace();
@@ -329,38 +277,34 @@ int run_sweep(const SweepOptions& o, std::ostream& out) {
       continue;
     }
     if (!fs::exists(r.results_dir)) continue;
-    analysis::AnalyzeOptions a;
-    a.run_dir = r.results_dir;
-    a.cc = plan.cc;
-    a.bubbles = plan.bubbles;
     std::ofstream log(logs / (r.name + ".analyze.log"), std::ios::trunc);
     int rc = 2;
     try {
-      rc = analysis::analyze_run(a, log);
+      rc = analysis.analyze(r.results_dir, plan.analysis, log);
     } catch (const std::exception& e) {
       log << "error: " << e.what() << "\n";
     }
     if (rc != 0) failed[r.name] = "analysis failed (see logs/" + r.name + ".analyze.log)";
   }
 
-  std::vector<SweepRow> rows = gather_rows(plan.runs);
+  const TableLayout layout = analysis.table_layout();
+  std::vector<SweepRow> rows = gather_rows(plan.runs, analysis);
   bool all_ok = true;
   for (auto& row : rows) {
     if (auto it = failed.find(row.name); it != failed.end()) {
       row.status = it->second;
-      row.cc_mean = row.cc_std = row.diameter_mean = row.diameter_std = row.spacing_mean = row.spacing_std = std::nan("");
-      row.cc_pairs = row.bubbles = row.spacings = 0;
+      blank_values(row, layout);
     }
     all_ok = all_ok && row.status == "ok";
   }
   const fs::path dir = plan.output_dir;
-  const std::string text = table_text(rows, plan.file);
+  const std::string text = table_text(rows, layout, plan.file);
   std::ofstream(dir / "summary.txt", std::ios::trunc) << text;
-  std::ofstream(dir / "sweep.csv", std::ios::trunc) << table_csv(rows);
-  write_table_h5(dir / "sweep.h5", rows, plan.file);
-  write_svg((dir / "fig8_cc.svg").string(), {cc_plot(rows)});
-  write_svg((dir / "fig9_bubbles.svg").string(), bubble_plots(rows));
-  out << text << "wrote " << (dir / "summary.txt").string() << ", sweep.csv, sweep.h5, fig8_cc.svg, fig9_bubbles.svg\n";
+  std::ofstream(dir / "sweep.csv", std::ios::trunc) << table_csv(rows, layout);
+  write_table_h5(dir / "sweep.h5", rows, layout, plan.file);
+  std::string written = (dir / "summary.txt").string() + ", sweep.csv, sweep.h5";
+  for (const auto& figure : analysis.write_figures(dir, rows)) written += ", " + figure;
+  out << text << "wrote " << written << "\n";
   return all_ok ? 0 : 1;
 }
 

@@ -1,13 +1,13 @@
 #pragma once
 // `vibrobed sweep FILE`: runs every run of a sweep file as its own `vibrobed run` process
 // (serially, or -j N at a time, or as job scripts for a cluster scheduler), analyses each run
-// with components/analysis/analyze_run, and gathers the results into a table (summary.txt,
-// sweep.csv, sweep.h5) and plots (fig8_cc.svg: CC against amplitude per method; fig9_bubbles.svg:
-// bubble diameter and spacing per method).
+// with the registered analysis (framework/analysis/analysis_provider.hpp), and gathers the
+// results into a table (summary.txt, sweep.csv, sweep.h5) and the analysis's figures.
 #include <iosfwd>
-#include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "framework/sweep/sweep_file.hpp"
 #include "framework/sweep/sweep_table.hpp"
@@ -28,19 +28,14 @@ struct SweepOptions {
   // `vibrobed run` process, -j at a time per rank), so one sweep spans the nodes of an
   // allocation; rank 0 then analyses and tabulates all of them (the file system is shared).
   bool mpi = false;
-  // Analysis overrides of the file's `analysis:` (for short runs).
-  std::optional<double> lag, t_start, t_end, z_min, z_max;
-  std::optional<int> segments;
+  // Keys replacing those of the file's `analysis:` (for short runs; the analysis's command-line
+  // options fill them).
+  nlohmann::json analysis_overrides = nlohmann::json::object();
 };
 
 // Exit code: 0 every run ran and was analysed; 1 some run failed or has no analysis (the table
 // is still written, with the run's status); 2 bad input or results that would be overwritten.
 int run_sweep(const SweepOptions& options, std::ostream& out);
-
-// The figures from a gathered table: methods in order of first appearance, rows with a NaN
-// amplitude left out of the against-amplitude plots.
-LinePlot cc_plot(const std::vector<SweepRow>& rows);
-std::vector<LinePlot> bubble_plots(const std::vector<SweepRow>& rows);
 
 // The shell script of one run for a cluster scheduler (plain bash; #SBATCH lines for Slurm).
 std::string job_script(const SweepRun& run, const std::string& binary, const std::string& working_dir,

@@ -5,10 +5,11 @@
 #include <limits>
 #include <map>
 
-#include "components/analysis/summary.hpp"
+#include "framework/analysis/analysis_provider.hpp"
 #include "framework/config/diagnostics.hpp"
 #include "framework/config/schema_validation.hpp"
 #include "framework/config/yaml_loader.hpp"
+#include "framework/core/format.hpp"
 
 namespace vb::sweep {
 namespace fs = std::filesystem;
@@ -17,12 +18,23 @@ std::string matrix_run_name(const std::string& method, double amplitude_m) {
   // Shortest decimal form of the amplitude in mm (4.5e-3 m -> "4.5"), rounded to a nanometre so
   // that 1.0e-3 * 1000 does not print as 1.0000000000000002.
   const double mm = std::round(amplitude_m * 1e6) / 1e3;
-  std::string a = analysis::format_number(mm);
+  std::string a = format_number(mm);
   if (a.find('.') == std::string::npos && a.find('e') == std::string::npos) a += ".0";
   return method + "_A" + a + "mm";
 }
 
 namespace {
+
+// schemas/sweep.json with the registered analysis's schema as its `analysis` property (without
+// an analysis: the placeholder there, any mapping).
+const nlohmann::json& sweep_schema() {
+  static const nlohmann::json schema = [] {
+    nlohmann::json s = load_schema("sweep.json");
+    if (const auto* analysis = find_analysis_provider()) s["properties"]["analysis"] = analysis->options_schema();
+    return s;
+  }();
+  return schema;
+}
 
 std::vector<std::string> strings_of(const nlohmann::json& v) {
   std::vector<std::string> out;
@@ -35,26 +47,15 @@ SweepPlan build(LoadedYaml loaded, const std::string& name, const fs::path& base
   Diagnostics diag;
   nlohmann::json& v = loaded.value;
   const SourceMap& marks = loaded.marks;
-  validate_against_schema(v, load_schema("sweep.json"), "", marks, diag);
+  validate_against_schema(v, sweep_schema(), "", marks, diag);
   diag.throw_if_any(name);
-  apply_defaults(v, load_schema("sweep.json"));
+  apply_defaults(v, sweep_schema());
 
   SweepPlan plan;
   plan.file = name;
   plan.output_dir = output_dir.empty() ? v["output_dir"].get<std::string>() : output_dir;
-  const auto& an = v["analysis"];
-  plan.cc.t_start = an["t_start"].get<double>();
-  plan.cc.t_end = an["t_end"].get<double>();
-  plan.cc.lag = an["lag"].get<double>();
-  plan.cc.segments = an["segments"].get<int>();
-  plan.cc.roi.z_min = an["z_min"].get<double>();
-  plan.cc.roi.z_max = an["z_max"].get<double>();
-  plan.bubbles.threshold = an["threshold"].get<double>();
-  plan.bubbles.roi = plan.cc.roi;
-  if (!(plan.cc.t_end > plan.cc.t_start))
-    diag.error(marks, "analysis.t_end", "must exceed analysis.t_start (" + analysis::format_number(plan.cc.t_start) + ")");
-  if (!(plan.cc.roi.z_max > plan.cc.roi.z_min))
-    diag.error(marks, "analysis.z_max", "must exceed analysis.z_min (" + analysis::format_number(plan.cc.roi.z_min) + ")");
+  plan.analysis = v["analysis"];
+  if (const auto* analysis = find_analysis_provider()) analysis->check_options(plan.analysis, "analysis", marks, diag);
 
   const std::string amp_key = v["amplitude_key"].get<std::string>();
   std::vector<std::string> shared = strings_of(v["set"]);
@@ -79,7 +80,7 @@ SweepPlan build(LoadedYaml loaded, const std::string& name, const fs::path& base
     r.results_dir = (fs::path(plan.output_dir) / "runs" / r.name).string();
     plan.runs.push_back(std::move(r));
   };
-  auto amplitude_set = [&](double a) { return amp_key + "=" + analysis::format_number(a); };
+  auto amplitude_set = [&](double a) { return amp_key + "=" + format_number(a); };
 
   for (std::size_t i = 0; i < v["methods"].size(); ++i) {
     const auto& m = v["methods"][i];

@@ -1,12 +1,12 @@
 #pragma once
 // A sweep file (schemas/sweep.json): a matrix of runs, method x amplitude, plus single runs,
 // with shared --set overrides, the analysis options and an output directory. Read through the
-// config layer, so every error names file:line:col and the key.
+// config layer, so every error names file:line:col and the key. The `analysis:` block is the
+// registered analysis's (framework/analysis/analysis_provider.hpp): its schema and checks.
 #include <string>
 #include <vector>
 
-#include "components/analysis/bubbles.hpp"
-#include "components/analysis/correlation.hpp"
+#include <nlohmann/json.hpp>
 
 namespace vb::sweep {
 
@@ -23,8 +23,8 @@ struct SweepPlan {
   std::string file;        // the sweep file
   std::string output_dir;
   std::vector<SweepRun> runs;  // methods first (in file order, amplitudes in file order), then runs
-  analysis::CcProtocol cc;
-  analysis::BubbleOptions bubbles;
+  // The `analysis:` block, validated, with its defaults: the options every run is analysed with.
+  nlohmann::json analysis = nlohmann::json::object();
 };
 
 // Run names of the matrix: "<method>_A<amplitude in mm>mm", e.g. "method4_A4.5mm".

@@ -3,7 +3,7 @@
 # tests/hard/*.sh run the real binary; all carry the ctest label "hard" (ctest -L hard).
 file(GLOB VIBROBED_HARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(vibrobed_hard_tests ${VIBROBED_HARD_SOURCES})
-target_link_libraries(vibrobed_hard_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_core>" GTest::gtest GTest::gtest_main)
+target_link_libraries(vibrobed_hard_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_components>" GTest::gtest GTest::gtest_main)
 target_compile_definitions(vibrobed_hard_tests PRIVATE VIBROBED_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(vibrobed_hard_tests TEST_PREFIX "hard." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS hard)
 

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <regex>
 
+#include "components/analysis/paper_table.hpp"
+#include "framework/analysis/analysis_provider.hpp"
 #include "framework/config/pipeline_file.hpp"
 #include "framework/io/h5.hpp"
 #include "framework/scheduler/simulation.hpp"
@@ -48,9 +50,9 @@ TEST(SweepFile, MatrixExpandsMethodsTimesAmplitudesThenSingleRuns) {
   EXPECT_EQ(plan.runs[0].results_dir, "out/runs/m3_A1.0mm");
   EXPECT_EQ(plan.runs[0].pipeline, fs::absolute(kMini + "/method3.yaml").lexically_normal().string());
   // Defaults: the paper's protocol.
-  EXPECT_EQ(plan.cc.lag, 0.4);
-  EXPECT_EQ(plan.cc.segments, 3);
-  EXPECT_EQ(plan.bubbles.roi.z_min, 0.064);
+  EXPECT_EQ(plan.analysis["lag"].get<double>(), 0.4);
+  EXPECT_EQ(plan.analysis["segments"].get<int>(), 3);
+  EXPECT_EQ(plan.analysis["z_min"].get<double>(), 0.064);
 }
 
 TEST(SweepFile, ErrorsNameFileLineAndKey) {
@@ -115,17 +117,17 @@ TEST(SweepPlot, DataMapToThePixelsOfTheAxes) {
 
 TEST(SweepPlot, CcPlotHasOneLinePerMethodSortedByAmplitude) {
   std::vector<SweepRow> rows(3);
-  rows[0].method = "m4", rows[0].amplitude = 4.5e-3, rows[0].cc_mean = 0.9, rows[0].cc_std = 0.05;
-  rows[1].method = "m1", rows[1].amplitude = 1e-3, rows[1].cc_mean = 0.5, rows[1].cc_std = 0.1;
-  rows[2].method = "m4", rows[2].amplitude = 0.0, rows[2].cc_mean = 0.2, rows[2].cc_std = 0.02;
-  const LinePlot p = cc_plot(rows);
+  rows[0].method = "m4", rows[0].amplitude = 4.5e-3, rows[0].values["cc_mean"] = 0.9, rows[0].values["cc_std"] = 0.05;
+  rows[1].method = "m1", rows[1].amplitude = 1e-3, rows[1].values["cc_mean"] = 0.5, rows[1].values["cc_std"] = 0.1;
+  rows[2].method = "m4", rows[2].amplitude = 0.0, rows[2].values["cc_mean"] = 0.2, rows[2].values["cc_std"] = 0.02;
+  const LinePlot p = analysis::cc_plot(rows);
   ASSERT_EQ(p.series.size(), 2u);
   EXPECT_EQ(p.series[0].name, "m4");
   EXPECT_EQ(p.series[0].x, (std::vector<double>{0.0, 4.5}));
   EXPECT_EQ(p.series[0].y, (std::vector<double>{0.2, 0.9}));
   EXPECT_EQ(p.series[0].error, (std::vector<double>{0.02, 0.05}));
-  rows[0].diameter_mean = 7.8e-3;
-  EXPECT_DOUBLE_EQ(bubble_plots(rows)[0].series[0].y[1], 7.8);  // mm
+  rows[0].values["diameter_mean"] = 7.8e-3;
+  EXPECT_DOUBLE_EQ(analysis::bubble_plots(rows)[0].series[0].y[1], 7.8);  // mm
 }
 
 class SweepGather : public ::testing::Test {
@@ -163,26 +165,27 @@ TEST_F(SweepGather, RowsFromAnalysisFilesAndStatusOfTheOthers) {
   std::vector<SweepRun> runs = plan.runs;
   runs.push_back(runs.back());
   runs.back().name = "method4_A8.0mm", runs.back().results_dir = (dir_ / "runs" / "method4_A8.0mm").string();
-  const auto rows = gather_rows(runs);
+  const auto rows = gather_rows(runs, analysis_provider());
+  const TableLayout layout = analysis_provider().table_layout();
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].status, "ok");
-  EXPECT_EQ(rows[0].cc_mean, 0.61);
-  EXPECT_EQ(rows[1].cc_std, 0.03);
-  EXPECT_EQ(rows[1].diameter_mean, 9.0e-3);
-  EXPECT_EQ(rows[1].spacings, 40);
+  EXPECT_EQ(rows[0].value("cc_mean"), 0.61);
+  EXPECT_EQ(rows[1].value("cc_std"), 0.03);
+  EXPECT_EQ(rows[1].value("diameter_mean"), 9.0e-3);
+  EXPECT_EQ(rows[1].value("spacings"), 40);
   EXPECT_EQ(rows[1].amplitude, 4.5e-3);
   EXPECT_EQ(rows[2].status, "no analysis");
-  EXPECT_TRUE(std::isnan(rows[2].cc_mean));
+  EXPECT_TRUE(std::isnan(rows[2].value("cc_mean")));
   EXPECT_EQ(rows[3].status, "missing");
-  const std::string csv = table_csv(rows);
+  const std::string csv = table_csv(rows, layout);
   EXPECT_NE(csv.find("method4_A4.5mm,method4,0.0045,\"ok\",0.86,0.03,281,0.009,0.002,120,0.06,0.004,40,"),
             std::string::npos) << csv;
   EXPECT_NE(csv.find("method4_A8.0mm,method4,0.006,\"missing\",nan,"), std::string::npos) << csv;
-  const std::string text = table_text(rows, "s.yaml");
+  const std::string text = table_text(rows, layout, "s.yaml");
   EXPECT_TRUE(std::regex_search(text, std::regex("method4_A4\\.5mm +method4 +4\\.50 +0\\.860 +0\\.030 +281 +9\\.00 "
                                                  "+2\\.00 +120 +60\\.00 +4\\.00 +40 +ok")))
       << text;
-  write_table_h5(dir_ / "sweep.h5", rows, "s.yaml");
+  write_table_h5(dir_ / "sweep.h5", rows, layout, "s.yaml");
   auto f = io::H5File::open_read((dir_ / "sweep.h5").string());
   EXPECT_EQ(io::read_string_dataset(f.id(), "run")[1], "method4_A4.5mm");
   EXPECT_EQ(io::read_double_dataset(f.id(), "cc_mean")[0], 0.61);
@@ -216,9 +219,9 @@ TEST(PaperSweep, TheWholeMatrixResolvesAndValidates) {
   std::vector<double> m4 = paper;
   m4.push_back(0.0);
   EXPECT_EQ(by_method["method4"], m4);
-  EXPECT_EQ(plan.cc.lag, 0.4);
-  EXPECT_EQ(plan.cc.t_start, 2.0);
-  EXPECT_EQ(plan.cc.segments, 3);
+  EXPECT_EQ(plan.analysis["lag"].get<double>(), 0.4);
+  EXPECT_EQ(plan.analysis["t_start"].get<double>(), 2.0);
+  EXPECT_EQ(plan.analysis["segments"].get<int>(), 3);
 }
 
 }  // namespace
