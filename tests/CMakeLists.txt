@@ -9,7 +9,8 @@ set(VIBROBED_FRAMEWORK_TEST_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_checkpoint.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_diff.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_fields.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_h5.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_io_h5.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_schema_extends.cpp)
 add_executable(vibrobed_framework_tests ${VIBROBED_FRAMEWORK_TEST_SOURCES})
 target_link_libraries(vibrobed_framework_tests PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_framework>"
   GTest::gtest GTest::gtest_main)

@@ -1,14 +1,13 @@
-// particles/group and distributor/packed: spheres handed to the DEM, from a packing file or
-// generated in a region. The distributor's particles are always prescribed: with a motion law
-// they follow the shaker exactly (Methods 2-4), without one they stay put (Method 1); either way
-// the DEM never integrates them.
+// particles/group: spheres handed to the DEM, from a packing file or generated in a region;
+// free unless they follow a motion law. The base ParticleGroupComponent also serves
+// distributor/packed (components/distributor/packed.cpp).
+#include "components/particles/particle_group.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 
-#include "components/particles/packing/generate.hpp"
 #include "components/particles/packing/packing_file.hpp"
-#include "framework/core/component.hpp"
 
 namespace vb {
 namespace {
@@ -35,84 +34,74 @@ GenerateRequest parse_generate(const ConfigView& g) {
   return r;
 }
 
-class ParticleGroupComponent : public Component {
- public:
-  ParticleGroupComponent(const std::string& name, const ConfigView& cfg, bool distributor)
-      : output_(cfg.has("writes") ? cfg.string("writes") : name), material_(cfg.string("material")),
-        motion_(cfg.has("motion") ? cfg.string("motion") : ""), prescribed_(distributor || !motion_.empty()) {
-    if (cfg.has("file") == cfg.has("generate"))
-      cfg.fail("", "give exactly one of 'file' (a packing to read) or 'generate' (a region to fill)");
-    if (cfg.has("file")) {
-      file_ = cfg.resolve_path("file");
-      file_key_ = cfg.location("file").str() + ": " + cfg.key_path("file");
-      if (!std::filesystem::exists(file_)) {
-        // A packing another pipeline makes (the pours of the full case): `vibrobed check` builds
-        // everything else with the declared stand-in, so the pipeline is checked before the pour.
-        if (!(check_mode() && cfg.has("stand_in")))
-          cfg.fail("file", "particle file '" + file_ + "' not found" +
-                               (cfg.has("stand_in") ? std::string(" (its stand_in is used only by vibrobed check)") : ""));
-        request_ = parse_generate(cfg.child("stand_in"));
-        spdlog::warn("{}: particle file '{}' does not exist yet; checked with its stand_in ({} particles)", file_key_,
-                     file_, request_.count);
-        file_.clear();
-      }
-    } else {
-      request_ = parse_generate(cfg.child("generate"));
-    }
-    if (cfg.has("z_range")) {
-      const auto z = cfg.numbers("z_range");
-      z_lo_ = z[0], z_hi_ = z[1];
-    }
-  }
-  Role role() const override { return Role::source; }
-  std::vector<DataPort> reads() const override {
-    if (motion_.empty()) return {};
-    return {port<MotionLawPtr>(motion_)};
-  }
-  std::vector<DataPort> writes() const override { return {port<ParticleGroup>(output_)}; }
-  void setup(SetupContext& ctx) override {
-    Packing p;
-    if (!file_.empty()) {
-      try {
-        p = read_packing(file_);
-      } catch (const ConfigError& e) {
-        throw ConfigError(file_key_ + ": " + e.what());
-      }
-    } else {
-      p = generate_loose_packing(request_);
-    }
-    ParticleGroup& g = ctx.data.get<ParticleGroup>(output_);
-    g = ParticleGroup{};
-    g.name = output_;
-    g.material = material_;
-    g.prescribed = prescribed_;
-    if (!motion_.empty()) g.motion = ctx.data.get<MotionLawPtr>(motion_);
-    else if (prescribed_) g.motion = std::make_shared<StationaryLaw>();
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.position[i].z() < z_lo_ || p.position[i].z() > z_hi_) continue;
-      g.position.push_back(p.position[i]);
-      g.diameter.push_back(p.diameter[i]);
-    }
-  }
+}  // namespace
 
- private:
-  std::string output_, material_, motion_, file_, file_key_;
-  bool prescribed_;
-  GenerateRequest request_;
-  double z_lo_ = -1e300, z_hi_ = 1e300;
-};
+ParticleGroupComponent::ParticleGroupComponent(const std::string& name, const ConfigView& cfg, bool prescribed)
+    : output_(cfg.has("writes") ? cfg.string("writes") : name), material_(cfg.string("material")),
+      motion_(cfg.has("motion") ? cfg.string("motion") : ""), prescribed_(prescribed || !motion_.empty()) {
+  if (cfg.has("file") == cfg.has("generate"))
+    cfg.fail("", "give exactly one of 'file' (a packing to read) or 'generate' (a region to fill)");
+  if (cfg.has("file")) {
+    file_ = cfg.resolve_path("file");
+    file_key_ = cfg.location("file").str() + ": " + cfg.key_path("file");
+    if (!std::filesystem::exists(file_)) {
+      // A packing another pipeline makes (the pours of the full case): `vibrobed check` builds
+      // everything else with the declared stand-in, so the pipeline is checked before the pour.
+      if (!(check_mode() && cfg.has("stand_in")))
+        cfg.fail("file", "particle file '" + file_ + "' not found" +
+                             (cfg.has("stand_in") ? std::string(" (its stand_in is used only by vibrobed check)") : ""));
+      request_ = parse_generate(cfg.child("stand_in"));
+      spdlog::warn("{}: particle file '{}' does not exist yet; checked with its stand_in ({} particles)", file_key_,
+                   file_, request_.count);
+      file_.clear();
+    }
+  } else {
+    request_ = parse_generate(cfg.child("generate"));
+  }
+  if (cfg.has("z_range")) {
+    const auto z = cfg.numbers("z_range");
+    z_lo_ = z[0], z_hi_ = z[1];
+  }
+}
 
+std::vector<DataPort> ParticleGroupComponent::reads() const {
+  if (motion_.empty()) return {};
+  return {port<MotionLawPtr>(motion_)};
+}
+
+std::vector<DataPort> ParticleGroupComponent::writes() const { return {port<ParticleGroup>(output_)}; }
+
+void ParticleGroupComponent::setup(SetupContext& ctx) {
+  Packing p;
+  if (!file_.empty()) {
+    try {
+      p = read_packing(file_);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file_key_ + ": " + e.what());
+    }
+  } else {
+    p = generate_loose_packing(request_);
+  }
+  ParticleGroup& g = ctx.data.get<ParticleGroup>(output_);
+  g = ParticleGroup{};
+  g.name = output_;
+  g.material = material_;
+  g.prescribed = prescribed_;
+  if (!motion_.empty()) g.motion = ctx.data.get<MotionLawPtr>(motion_);
+  else if (prescribed_) g.motion = std::make_shared<StationaryLaw>();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.position[i].z() < z_lo_ || p.position[i].z() > z_hi_) continue;
+    g.position.push_back(p.position[i]);
+    g.diameter.push_back(p.diameter[i]);
+  }
+}
+
+namespace {
 class FreeGroup final : public ParticleGroupComponent {
  public:
   FreeGroup(const std::string& name, const ConfigView& cfg) : ParticleGroupComponent(name, cfg, false) {}
 };
-class Distributor final : public ParticleGroupComponent {
- public:
-  Distributor(const std::string& name, const ConfigView& cfg) : ParticleGroupComponent(name, cfg, true) {}
-};
-
 }  // namespace
+
 VIBROBED_REGISTER_COMPONENT(FreeGroup, "particles/group", "particles from a packing file or generated in a region");
-VIBROBED_REGISTER_COMPONENT(Distributor, "distributor/packed",
-                            "virtual distributor: packed particles, fixed or following the shaker exactly");
 }  // namespace vb

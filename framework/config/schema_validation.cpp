@@ -5,6 +5,7 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -17,6 +18,10 @@
 
 namespace vb {
 namespace {
+
+// A schema holding this key is the schema it names (relative to the schema directory) with the
+// rest of the file applied as a JSON merge patch (RFC 7386).
+const std::string kExtends = "x-vibrobed-extends";
 
 std::string fmt_number(double v) {
   std::ostringstream s;
@@ -183,12 +188,19 @@ std::string schema_directory() {
 }
 
 const nlohmann::json& load_schema(const std::string& name) {
-  static std::mutex mutex;
+  // Recursive: a schema that extends another loads its base under the same lock.
+  static std::recursive_mutex mutex;
   static std::map<std::string, std::unique_ptr<nlohmann::json>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
+  static std::vector<std::string> loading;  // the chain of schemas being extended, outermost first
+  std::lock_guard<std::recursive_mutex> lock(mutex);
   auto it = cache.find(name);
   if (it != cache.end()) return *it->second;
   const std::string file = schema_directory() + "/" + name;
+  if (std::find(loading.begin(), loading.end(), name) != loading.end()) {
+    std::string chain;
+    for (const auto& l : loading) chain += l + " -> ";
+    throw ConfigError("schema file " + file + ": " + kExtends + " makes a cycle: " + chain + name);
+  }
   std::ifstream in(file);
   if (!in) throw ConfigError("schema file " + file + " not found (set VIBROBED_SCHEMA_DIR?)");
   auto parsed = std::make_unique<nlohmann::json>();
@@ -196,6 +208,21 @@ const nlohmann::json& load_schema(const std::string& name) {
     in >> *parsed;
   } catch (const std::exception& e) {
     throw ConfigError("schema file " + file + " is not valid JSON: " + e.what());
+  }
+  if (parsed->is_object() && parsed->contains(kExtends)) {
+    const nlohmann::json base_name = (*parsed)[kExtends];
+    if (!base_name.is_string())
+      throw ConfigError("schema file " + file + ": " + kExtends + " must name a schema file (relative to " +
+                        schema_directory() + ")");
+    parsed->erase(kExtends);
+    loading.push_back(name);
+    struct Pop {
+      std::vector<std::string>& v;
+      ~Pop() { v.pop_back(); }
+    } pop{loading};
+    nlohmann::json derived = load_schema(base_name.get<std::string>());
+    derived.merge_patch(*parsed);
+    *parsed = std::move(derived);
   }
   return *cache.emplace(name, std::move(parsed)).first->second;
 }

@@ -10,7 +10,11 @@
 
 namespace vb {
 
-// The schema file `name` (relative to the schema directory), parsed and cached.
+// The schema file `name` (relative to the schema directory), parsed and cached. A schema with
+// the key "x-vibrobed-extends": "BASE" is the schema file BASE with the rest of its own file
+// applied as a JSON merge patch (RFC 7386: objects merge key by key, null deletes a key, any
+// other value replaces), so a variant holds only what differs; chains are followed, cycles are
+// errors.
 const nlohmann::json& load_schema(const std::string& name);
 std::string schema_directory();
 
