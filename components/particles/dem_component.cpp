@@ -23,6 +23,10 @@
 namespace vb {
 namespace {
 
+const Choices<dem::TangentialDamping> kTangentialDamping{
+    "particles/dem", "tangential_damping",
+    {{"effective_mass", dem::TangentialDamping::effective_mass}, {"two_sevenths_mass", dem::TangentialDamping::two_sevenths_mass}}};
+
 class DemComponent final : public Component {
  public:
   DemComponent(const std::string& name, const ConfigView& cfg)
@@ -61,6 +65,7 @@ class DemComponent final : public Component {
         pairs_.push_back(spec);
       }
     }
+    tangential_damping_ = cfg.choice("tangential_damping", kTangentialDamping);
     settings_.dt = dt_;
     const auto dom = cfg.child("domain");
     const auto lo = dom.numbers("lo"), hi = dom.numbers("hi");
@@ -85,6 +90,7 @@ class DemComponent final : public Component {
 
   void setup(SetupContext& ctx) override {
     dem::MaterialTable table;
+    table.set_tangential_damping(tangential_damping_);
     for (const auto& m : materials_) table.add(m);
     // Pair values that do not follow from the two materials (particle-particle vs particle-wall).
     for (const auto& p : pairs_) {
@@ -281,6 +287,7 @@ class DemComponent final : public Component {
   };
   std::vector<PairSpec> pairs_;
   dem::DemSettings settings_;
+  dem::TangentialDamping tangential_damping_ = dem::TangentialDamping::effective_mass;
   std::vector<dem::Wall> walls_;
   std::vector<std::size_t> wall_set_of_;  // index into wall_sets_ of each wall
   bool wall_contacts_read_ = false;

@@ -35,6 +35,7 @@ components:
   dem:
     type: particles/dem
     dt: 1.0e-6
+    tangential_damping: two_sevenths_mass   # MFiX's eta_t with (2/7) m*, as the case files compute it
     groups: [bed, distributor]
     walls: [box, plate]
     separating_wall: plate

@@ -150,3 +150,27 @@ TEST(DemKernels, TimeScales) {
   const double tc = hertz_contact_duration(m / 2, kR / 2, kE / (2.0 * (1.0 - kNu * kNu)), 0.1);
   EXPECT_NEAR(tc, 2.07e-4, 0.01e-4);
 }
+
+namespace vb::dem {
+namespace {
+
+// The two tangential dashpots against their published formulas, written out by hand here:
+// MFiX (the reference case files, Guo et al. 2024): eta_t = sqrt(5) |ln e| / sqrt(pi^2 + ln^2 e)
+// * sqrt(k_t (2/7) m*); Tsuji et al. (1992) as in LIGGGHTS: gamma_t = 2 sqrt(5/6) |beta| sqrt(k_t m*).
+TEST(DemKernels, TangentialDampingFormsFollowTheirPublishedFormulas) {
+  const double e_t = 0.3, g_star = 2.1e5, r_star = 1.25e-4, delta = 2.0e-6, m_star = 8.2e-8;
+  const double k_t = 8.0 * g_star * std::sqrt(r_star * delta);
+  const double beta_abs = std::abs(std::log(e_t)) / std::sqrt(std::numbers::pi * std::numbers::pi + std::log(e_t) * std::log(e_t));
+  const double mfix = std::sqrt(5.0) * beta_abs * std::sqrt(k_t * 2.0 / 7.0 * m_star);
+  const double tsuji = 2.0 * std::sqrt(5.0 / 6.0) * beta_abs * std::sqrt(k_t * m_star);
+  const double beta = damping_ratio_from_restitution(e_t);
+  auto gamma = [&](TangentialDamping form) {
+    return tangential_damping_prefactor(beta, 8.0 * g_star, form) * std::sqrt(m_star * std::sqrt(r_star * delta));
+  };
+  EXPECT_NEAR(gamma(TangentialDamping::two_sevenths_mass), mfix, 1e-13 * mfix);
+  EXPECT_NEAR(gamma(TangentialDamping::effective_mass), tsuji, 1e-13 * tsuji);
+  EXPECT_NEAR(gamma(TangentialDamping::effective_mass) / gamma(TangentialDamping::two_sevenths_mass), std::sqrt(7.0 / 3.0), 1e-13);
+}
+
+}  // namespace
+}  // namespace vb::dem

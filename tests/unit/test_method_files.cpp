@@ -57,7 +57,10 @@ const Keys kMovingFrameGravity = {"gravity.type", "gravity.shaker", "shaker.phas
 const Keys kDistributorMoves = {"distributor.motion"};
 const Keys kPlateMoves = {"plate.motion"};
 const Keys kNoPlate = {"plate", "dem.walls", "dem.separating_wall"};  // the plate and the DEM's use of it
-const Keys kSideWallsSlide = {"box.side_motion", "gas.wall_motion"};  // particles and gas see the walls move
+// The side walls slide for the particles only: the case files keep the gas walls still
+// (bc_vw_g = 0 in Method 4/vibbubbling.mfx; docs/CASE.md). pipelines/methods/gas_walls_slide.yaml
+// is the named variant that moves them for the gas too.
+const Keys kSideWallsSlide = {"box.side_motion"};
 const Keys kInletFollowsShaker = {"inlet.shaker_velocity_factor"};     // U -/+ delta'(t)
 
 Keys join(std::initializer_list<Keys> parts) {

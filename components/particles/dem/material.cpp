@@ -60,7 +60,7 @@ void MaterialTable::finalise() {
       c.normal_stiffness = 4.0 / 3.0 * es;
       c.tangential_stiffness = 8.0 * gs;
       c.normal_damping = damping_prefactor(beta_n, 2.0 * es);
-      c.tangential_damping = damping_prefactor(beta_t, 8.0 * gs);
+      c.tangential_damping = tangential_damping_prefactor(beta_t, 8.0 * gs, tangential_damping_);
       c.friction = p.friction;
       c.rolling_friction = p.rolling_friction;
       young_[a * n + b] = es;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "components/particles/dem/kernels/hertz_mindlin.hpp"
+#include "components/particles/dem/kernels/viscous_damping.hpp"
 
 namespace vb::dem {
 
@@ -36,6 +37,7 @@ class MaterialTable {
   void set_pair(std::uint16_t a, std::uint16_t b, const PairProperties& p);
   // Calibrate the normal damping by the Hertz impact ODE (default) or use the Tsuji formula.
   void set_calibrate_damping(bool on) { calibrate_ = on; }
+  void set_tangential_damping(TangentialDamping form) { tangential_damping_ = form; }
 
   // Derives every pair's coefficients; call after the last add/set_pair.
   void finalise();
@@ -59,6 +61,7 @@ class MaterialTable {
   std::vector<PairCoefficients> coeffs_;
   std::vector<double> young_, shear_, beta_n_;
   bool calibrate_ = true;
+  TangentialDamping tangential_damping_ = TangentialDamping::effective_mass;
 };
 
 }  // namespace vb::dem

@@ -36,4 +36,19 @@ inline double damping_prefactor(double beta, double stiffness_modulus) {
   return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness_modulus);
 }
 
+// Two published forms of the tangential dashpot, with k_t = 8 G* sqrt(R* delta):
+//  - effective_mass (Tsuji et al. 1992 as written in LIGGGHTS/EDEM, the default):
+//      gamma_t = 2 sqrt(5/6) |beta_t| sqrt(k_t m*)
+//  - two_sevenths_mass (MFiX's Hertzian DEM, used by the reference case files, Guo et al. 2024,
+//    repository guoq52ce/VibrationModeling; docs/CASE.md): the mass of a sphere rolling without
+//    slip, (2/7) m*, in
+//      eta_t = sqrt(5) |beta_t| sqrt(k_t (2/7) m*),
+//    which is sqrt(3/7) = 0.655 of the default (the default is sqrt(7/3) = 1.53 times MFiX's).
+enum class TangentialDamping { effective_mass, two_sevenths_mass };
+inline double tangential_damping_prefactor(double beta_t, double tangential_modulus, TangentialDamping form) {
+  if (form == TangentialDamping::two_sevenths_mass)
+    return -std::sqrt(5.0) * beta_t * std::sqrt(tangential_modulus * 2.0 / 7.0);
+  return damping_prefactor(beta_t, tangential_modulus);
+}
+
 }  // namespace vb::dem
