@@ -16,6 +16,8 @@
 // [t_n, t_n+1] is deposited from the particles at t_n.
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
+#include <algorithm>
+
 #include "components/coupling/drag_coupling.hpp"
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_view.hpp"
@@ -37,6 +39,13 @@ const Choices<gas::VoidFractionMethod> kVoidFractionMethods{
     {{"divided_particle_volume", gas::VoidFractionMethod::divided_particle_volume},
      {"centroid", gas::VoidFractionMethod::centroid}}};
 
+// Gas-to-particle weights: trilinear over the cell, or the reference case files' square filter
+// (MFiX SQUARE_DPVM: the cell value except within half the filter width of a face).
+enum class Interpolation { trilinear, square_filter };
+const Choices<Interpolation> kInterpolation{"coupling/cfd_dem", "interpolation.method",
+                                            {{"trilinear", Interpolation::trilinear},
+                                             {"square_filter", Interpolation::square_filter}}};
+
 class CfdDemCoupling final : public Component {
  public:
   CfdDemCoupling(const std::string& name, const ConfigView& cfg)
@@ -52,10 +61,21 @@ class CfdDemCoupling final : public Component {
     eps_.filter_width = v.number("filter_width");
     eps_.smoothing_passes = int(v.integer("smoothing_passes"));
     eps_.minimum = v.number("minimum");
+    const auto in = cfg.child("interpolation");
+    if (in.choice("method", kInterpolation) == Interpolation::square_filter)
+      drag_.interpolation_filter_width = in.number("filter_width");
+    filter_key_ = in.location("filter_width").str() + ": " + in.key_path("filter_width");
   }
   double period() const override { return dt_; }
   void setup(SetupContext& ctx) override {
     exchange_ticks_ = ctx.read_interval(exchange_);
+    if (gas_->layout) {
+      const auto& h = gas_->layout->grid().cells().spacing;
+      const double cell = std::min({h[0], h[1], h[2]});
+      if (drag_.interpolation_filter_width >= cell)
+        throw ConfigError(filter_key_ + ": the square filter (" + std::to_string(drag_.interpolation_filter_width) +
+                          " m) must be narrower than the gas cells (" + std::to_string(cell) + " m)");
+    }
     // The void fraction of the initial packing, for the gas to start from (gas/vans start()):
     // the particles and the gas's grid are set up before this component (lagged reads).
     if (gas_->layout) deposit();
@@ -126,6 +146,7 @@ class CfdDemCoupling final : public Component {
   Output<GridField> eps_out_;
   Output<gas::InterphaseExchange> exchange_;
   gas::DragSettings drag_;
+  std::string filter_key_;
   gas::VoidFractionSettings eps_;
   GridField solid_;
   std::unique_ptr<gas::DragCoupling> coupling_;

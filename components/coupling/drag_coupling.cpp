@@ -120,12 +120,13 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
     FlatStencil fst[3];
     Eigen::Vector3d ug, gp;
     for (int c = 0; c < 3; ++c) {
-      w[c] = lattice_weights(g, c, x, interior_only[c]);
+      w[c] = lattice_weights(g, c, x, interior_only[c], s.interpolation_filter_width);
       fst[c] = flat_stencil(gas.velocity[c], w[c]);
       ug[c] = apply_stencil(gas.velocity[c].values.data(), fst[c]);
       gp[c] = apply_stencil(gas.pressure_gradient[c].values.data(), fst[c]);
     }
-    const FlatStencil cst = flat_stencil(gas.void_fraction, lattice_weights(g, -1, x));
+    const FlatStencil cst =
+        flat_stencil(gas.void_fraction, lattice_weights(g, -1, x, {false, false, false}, s.interpolation_filter_width));
     const double eps = apply_stencil(gas.void_fraction.values.data(), cst);
     const double rho = apply_stencil(gas.density.values.data(), cst);
     const Eigen::Vector3d slip = ug - up;

@@ -66,6 +66,9 @@ struct DragSettings {
   DragLaw law = DragLaw::gidaspow;
   bool pressure_gradient_force = true;
   NearWallInterpolation near_walls = NearWallInterpolation::nearest_interior;
+  // Gas-to-particle weights (shared by the reaction): 0 = trilinear over the cell; > 0 = a
+  // square filter of this width, m (the reference case files: SQUARE_DPVM, 0.5 mm).
+  double interpolation_filter_width = 0.0;
   // OpenMP threads for apply(); 0: automatic (coupling/threads.hpp: omp_get_max_threads() for
   // large clouds). Results are bitwise the same for a given thread count; one thread is the
   // plain serial loop.

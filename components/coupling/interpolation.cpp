@@ -10,6 +10,11 @@ namespace vb::gas {
 
 TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vector3d& x,
                                  const std::array<bool, 3>& interior_only) {
+  return lattice_weights(g, c, x, interior_only, 0.0);
+}
+
+TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vector3d& x,
+                                 const std::array<bool, 3>& interior_only, double filter_width) {
   const GridSpec& cs = g.cells();
   double s[3];
   for (int d = 0; d < 3; ++d) {
@@ -18,7 +23,18 @@ TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vec
     if (interior_only[d]) lo = 0.0, hi = double(nodes - 1);
     s[d] = std::clamp((x[d] - cs.origin[d]) / cs.spacing[d] - (d == c ? 0.0 : 0.5), lo, hi);
   }
-  return trilinear_weights(s[0], s[1], s[2]);
+  if (filter_width <= 0.0) return trilinear_weights(s[0], s[1], s[2]);
+  TrilinearWeights t;
+  for (int d = 0; d < 3; ++d) {
+    LinearWeights l = square_filter_weights(s[d], 0.5 * filter_width / cs.spacing[d]);
+    // Keep the two-node stencil inside the lattice and its halo (the clamp above bounds s).
+    const int nodes = cs.cells[d] + (d == c ? 1 : 0);
+    const int last_first = interior_only[d] ? nodes - 2 : nodes - 2 + cs.halo;
+    if (l.first > last_first) l = {last_first, {l.w[1], l.w[0]}};  // all weight on the upper node
+    t.first[d] = l.first;
+    t.w[d] = l.w;
+  }
+  return t;
 }
 
 TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vector3d& x) {

@@ -28,6 +28,11 @@ TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vec
 // to the wall) instead of a value interpolated towards the wall's ghost node.
 TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vector3d& x,
                                  const std::array<bool, 3>& interior_only);
+// The same stencil with square-filter weights of width `filter_width` (m; must be narrower than
+// a cell; kernels/interpolation.hpp square_filter_weights) instead of trilinear ones;
+// filter_width = 0 gives the trilinear weights.
+TrilinearWeights lattice_weights(const StaggeredGrid& g, int c, const Eigen::Vector3d& x,
+                                 const std::array<bool, 3>& interior_only, double filter_width);
 
 // The 2x2x2 stencil of lattice weights as flat offsets into a field (all fields of one lattice
 // share the layout).

@@ -51,6 +51,9 @@ components:
     dt: 1.0e-4
     drag_law: gidaspow
     void_fraction_method: {method: divided_particle_volume, filter_width: 0.0005, minimum: 0.37}
+    # Gas to particles as the case files do it (SQUARE_DPVM, 0.5 mm): the cell value except
+    # within 0.25 mm of a face, so bubble edges are not smeared across the Gidaspow switch.
+    interpolation: {method: square_filter, filter_width: 0.0005}
   gas:
     type: gas/vans
     dt: 1.0e-4

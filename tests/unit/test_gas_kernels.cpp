@@ -207,3 +207,30 @@ TEST(GasKernels, LimitersAreSecondOrderAndBounded) {
               3.0 / 8 * 0.8 + 6.0 / 8 * 0.5, 1e-15);
   EXPECT_EQ(limited_face_value(ConvectionScheme::upwind, 0.0, 0.5, 0.8), 0.5);
 }
+
+namespace vb::gas {
+namespace {
+
+// The case files' square filter (0.5 mm on 2 mm cells = half width 0.125 in lattice units):
+// the node's own value away from a dual-cell face, a linear blend within the half width of one.
+// Reference: the fraction of [s - hw, s + hw] in each dual cell [n - 1/2, n + 1/2], by hand.
+TEST(GasKernels, SquareFilterWeightsAreTheFilterFractions) {
+  const double hw = 0.125;
+  auto check = [&](double s, int first, double w0) {
+    const LinearWeights l = square_filter_weights(s, hw);
+    EXPECT_EQ(l.first, first) << s;
+    EXPECT_NEAR(l.w[0], w0, 1e-15) << s;
+    EXPECT_NEAR(l.w[0] + l.w[1], 1.0, 1e-15) << s;
+  };
+  check(3.0, 3, 1.0);    // at a node: all its own
+  check(3.3, 3, 1.0);    // 0.2 from the face at 3.5, farther than hw
+  check(3.45, 3, 0.7);   // [3.325, 3.575]: 0.175 of 0.25 below the face
+  check(3.5, 3, 0.5);    // on the face: half and half
+  check(3.55, 3, 0.3);   // [3.425, 3.675]: 0.075 of 0.25 below the face
+  check(-0.4, -1, 0.1);  // [-0.525, -0.275]: 0.025 of 0.25 in the dual cell of node -1
+  EXPECT_EQ(square_filter_weights(2.7, 0.0).w[0], 1.0);  // zero width: nearest node
+  EXPECT_EQ(square_filter_weights(2.7, 0.0).first, 3);
+}
+
+}  // namespace
+}  // namespace vb::gas

@@ -2,6 +2,7 @@
 // Each test names its reference; the measured deviations are printed so the report can quote them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -463,6 +464,27 @@ TEST(GasVerification, DragMomentumBalancesToRoundOff) {
   const Eigen::Vector3d gas = gas_momentum_from_exchange(s.layout(), s.exchange(), s.fields());
   EXPECT_EQ(tot.to_boundaries.norm(), 0.0);
   EXPECT_LT((tot.drag + gas).norm() / tot.drag.norm(), 1e-13);
+}
+
+// 6c'. The same balance with the case files' square-filter weights (a quarter-cell filter), which
+// the reaction shares with the interpolation. Reference: Newton's third law.
+TEST(GasVerification, DragMomentumBalancesWithTheSquareFilter) {
+  GasSolver s(small_box(SideWall::no_slip, SideWall::periodic));
+  randomise_gas(s, 5);
+  Cloud cl = random_cloud(s.grid(), 2000, 17, 0.0);
+  DragCoupling coupling(s.layout());
+  std::vector<Eigen::Vector3d> force(cl.x.size());
+  s.exchange().clear();
+  DragSettings settings;
+  const auto& h = s.grid().cells().spacing;
+  settings.interpolation_filter_width = 0.25 * std::min({h[0], h[1], h[2]});
+  const double uw = s.config().boundaries.wall_velocity_z(0.0);
+  const CouplingTotals tot =
+      coupling.apply(s.fields(), s.config().gas, uw, settings, ParticleView{cl.x, cl.v, cl.r}, force, &s.exchange());
+  const Eigen::Vector3d gas = gas_momentum_from_exchange(s.layout(), s.exchange(), s.fields());
+  const double rel = (tot.drag + gas + tot.to_boundaries).norm() / tot.drag.norm();
+  std::printf("[gas] drag balance with the square filter: %.2e\n", rel);
+  EXPECT_LT(rel, 1e-12);
 }
 
 // 6d. Sub-cycling: the impulse of every DEM sub-step reaches the gas. Reference: the sum over

@@ -74,6 +74,21 @@ inline int box_filter_fractions(double x, double width, double h, int& first, do
   return count;
 }
 
+// Square-filter weights along one axis of a lattice (node n at s = n): the fraction of the
+// interval [s - half_width, s + half_width] that lies in each node's dual cell [n - 1/2, n + 1/2].
+// This is the reference case files' interpolation (MFiX SQUARE_DPVM, a 0.5 mm filter on 2 mm
+// cells): the node's own value except within half_width of a dual-cell face, where it blends
+// linearly with the neighbour. Needs half_width <= 1/2 (a filter narrower than a cell), so at
+// most two nodes carry weight; half_width = 0 is nearest-node sampling.
+inline LinearWeights square_filter_weights(double s, double half_width) {
+  const double lo = s + 0.5 - half_width;  // in dual-cell units, dual cell n is [n, n + 1)
+  const double hi = s + 0.5 + half_width;
+  const double f = std::floor(lo);
+  if (std::floor(hi) == f || hi == f + 1.0) return {int(f), {1.0, 0.0}};
+  const double w0 = (f + 1.0 - lo) / (hi - lo);
+  return {int(f), {w0, 1.0 - w0}};
+}
+
 // How many cells a filter of this width can touch along one axis.
 inline int box_filter_max_cells(double width, double h) {
   return width <= 0.0 ? 1 : int(std::ceil(width / h)) + 1;
