@@ -11,23 +11,27 @@
 
 namespace vb::analysis {
 
-// Four-connectivity (cells sharing an edge) is the default. On the paper's 2 mm cells a bubble
-// is only 3–5 cells across, and in a staggered pattern the bubbles of neighbouring rows sit
-// diagonally to each other; eight-connectivity would join two bubbles that merely touch at a
-// cell corner, i.e. through one depth-averaged cell pair, into one. Eight stays selectable.
+// The defaults are what the paper states (section 2.5): ε > 0.8 on the depth-averaged map, the
+// diameter of the circle of equal area, the spacing between neighbours in one row. Everything
+// else is an option that the paper does not state, off by default:
+//  - connectivity: the paper does not say; eight (cells touching at an edge or a corner) is
+//    the usual labelling default. Four joins only through edges: on 2 mm cells a bubble is 3–5
+//    cells across, and in a staggered pattern bubbles of neighbouring rows sit diagonally, so
+//    eight can join two bubbles that touch at one corner.
+//  - min_cells: smaller regions are not counted. 3 cells (d ≈ 3.9 mm, 8 particle diameters)
+//    drops the one- and two-cell specks that depth averaging leaves.
+//  - reject_touching_roi: a region with a cell in the first or last row or column of the region
+//    is cut by it (or by a side wall), so its area and centre are wrong.
+//  - roi: detection is restricted to a band of heights (by default the CC region of interest,
+//    z = 64–126 mm; the freeboard above the bed would otherwise read as one huge bubble).
 enum class Connectivity { four, eight };
 
 struct BubbleOptions {
   Region roi = paper_region_of_interest();
   double threshold = 0.8;  // a cell is bubble when ε > threshold (the paper: 0.8; also 0.7, 0.9)
-  Connectivity connectivity = Connectivity::four;
-  // Smaller regions are not counted. 3 cells (d ≈ 3.9 mm on 2 mm cells, 8 particle
-  // diameters) drops the one- and two-cell specks that depth averaging leaves, while keeping
-  // the small end of the paper's free-bubbling sizes (7.8 ± 2.9 mm).
-  int min_cells = 3;
-  // A region with a cell in the first or last row or column of the region of interest is cut
-  // by it (or by a side wall), so its area and centre are wrong: not counted.
-  bool reject_touching_roi = true;
+  Connectivity connectivity = Connectivity::eight;
+  int min_cells = 1;
+  bool reject_touching_roi = false;
   // Bubbles whose vertical centres lie within this of the lowest bubble of a row join that
   // row (rows are built bottom-up over bubbles sorted by z). Bounding the row's span rather
   // than the gap between neighbours keeps a tilted chain of bubbles from becoming one row.

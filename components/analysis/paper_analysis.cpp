@@ -14,6 +14,12 @@
 namespace vb::analysis {
 namespace {
 
+Connectivity connectivity_of(const std::string& s) {
+  if (s == "eight") return Connectivity::eight;
+  if (s == "four") return Connectivity::four;
+  throw ConfigError("bubble connectivity '" + s + "': the values this build knows: \"eight\", \"four\"");
+}
+
 // A sweep file's `analysis:` block (schemas/analysis.json, defaults applied) as options.
 AnalyzeOptions options_of(const std::string& run_dir, const nlohmann::json& an) {
   AnalyzeOptions a;
@@ -26,6 +32,9 @@ AnalyzeOptions options_of(const std::string& run_dir, const nlohmann::json& an) 
   a.cc.roi.z_max = an["z_max"].get<double>();
   a.bubbles.threshold = an["threshold"].get<double>();
   a.bubbles.roi = a.cc.roi;
+  a.bubbles.connectivity = connectivity_of(an["bubble_connectivity"].get<std::string>());
+  a.bubbles.min_cells = an["bubble_min_cells"].get<int>();
+  a.bubbles.reject_touching_roi = an["bubble_reject_touching"].get<bool>();
   return a;
 }
 
@@ -68,8 +77,17 @@ class PaperAnalysis final : public AnalysisProvider {
     cmd->add_option("--z-min", an->cc.roi.z_min, "region of interest bottom, m (default 0.064)");
     cmd->add_option("--z-max", an->cc.roi.z_max, "region of interest top, m (default 0.126)");
     cmd->add_option("--threshold", an->bubbles.threshold, "bubble void fraction threshold (default 0.8)");
-    return {cmd, [an](std::ostream& out) {
+    auto connectivity = std::make_shared<std::string>("eight");
+    cmd->add_option("--bubble-connectivity", *connectivity,
+                    "eight (edge or corner, default) or four (edges only); not stated by the paper")
+        ->check(CLI::IsMember({"eight", "four"}));
+    cmd->add_option("--bubble-min-cells", an->bubbles.min_cells, "smaller regions are not counted (default 1)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--bubble-reject-touching", an->bubbles.reject_touching_roi,
+                  "drop bubbles cut by the region's edge or a side wall (not stated by the paper)");
+    return {cmd, [an, connectivity](std::ostream& out) {
               an->bubbles.roi = an->cc.roi;
+              an->bubbles.connectivity = connectivity_of(*connectivity);
               return analyze_run(*an, out);
             }};
   }

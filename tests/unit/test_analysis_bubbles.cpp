@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -25,8 +26,14 @@ void disc(Field2D& f, double xc, double zc, double r, double eps = 0.97) {
       if (std::hypot(f.x_centre(i) - xc, f.z_centre(k) - zc) <= r) f(k, i) = eps;
 }
 
+// The rules these tests were written for: the paper's threshold and region of interest
+// (z = 64–126 mm), plus the stricter options (not stated by the paper, off by default):
+// four-connectivity, at least 3 cells, no bubble cut by the region's edge.
 BubbleOptions options() {
-  BubbleOptions o;  // the paper's threshold, region of interest z = 64–126 mm
+  BubbleOptions o;
+  o.connectivity = Connectivity::four;
+  o.min_cells = 3;
+  o.reject_touching_roi = true;
   return o;
 }
 
@@ -183,3 +190,39 @@ TEST(AnalysisBubbles, SequencePoolsFramesInsideTheWindow) {
   times.pop_back();
   EXPECT_THROW(analyse_bubble_sequence(frames, times, 2.0, 5.0, options()), std::invalid_argument);
 }
+
+namespace vb::analysis {
+namespace {
+
+// By default only the paper's rules apply (ε > 0.8, equal-area diameter, spacing in a row): a
+// one-cell speck, a bubble cut by the region's top edge and two cells that touch at a corner are
+// all bubbles (the corner pair one bubble of two cells). Each unstated rule, switched on, removes
+// what it is for. Reference: counting the cells by hand.
+TEST(AnalysisBubbles, DefaultsApplyOnlyThePapersRulesAndEachOtherRuleIsAnOption) {
+  Field2D f = Field2D::filled(100, 80, 0.0, 0.0, 0.002, 0.002, 0.45);
+  // Rows 32..62 hold the region of interest z = 64–126 mm (cell k centred at (k + 0.5) 2 mm).
+  f(40, 10) = 0.95;                      // a one-cell speck
+  f(50, 30) = 0.95, f(51, 31) = 0.95;    // two cells touching at a corner
+  for (int i = 60; i < 64; ++i) f(62, i) = f(61, i) = 0.95;  // 8 cells on the region's top row
+  const BubbleOptions paper;
+  const FrameBubbles d = detect_bubbles(f, paper);
+  ASSERT_EQ(d.bubbles.size(), 3u);
+  std::vector<std::size_t> cells;
+  for (const auto& b : d.bubbles) cells.push_back(b.cells);
+  std::sort(cells.begin(), cells.end());
+  EXPECT_EQ(cells, (std::vector<std::size_t>{1, 2, 8}));
+  EXPECT_NEAR(d.bubbles[0].diameter, std::sqrt(4.0 * 0.002 * 0.002 / std::numbers::pi), 1e-15);
+
+  BubbleOptions four = paper;
+  four.connectivity = Connectivity::four;
+  EXPECT_EQ(detect_bubbles(f, four).bubbles.size(), 4u);  // the corner pair splits
+  BubbleOptions big = paper;
+  big.min_cells = 3;
+  EXPECT_EQ(detect_bubbles(f, big).bubbles.size(), 1u);  // only the 8-cell one
+  BubbleOptions inside = paper;
+  inside.reject_touching_roi = true;
+  EXPECT_EQ(detect_bubbles(f, inside).bubbles.size(), 2u);  // the cut one goes
+}
+
+}  // namespace
+}  // namespace vb::analysis

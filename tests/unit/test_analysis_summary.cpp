@@ -73,7 +73,8 @@ TEST(AnalysisSummary, CorrelationAndBubbleResultsCarryTheirSettings) {
   EXPECT_NEAR(std::stod(kv.at("cc.mean")), 0.8, 1e-15);
   EXPECT_NEAR(std::stod(kv.at("cc.std_sample")), 0.1, 1e-15);
   EXPECT_EQ(kv.at("bubbles.threshold"), "0.8");
-  EXPECT_EQ(kv.at("bubbles.connectivity"), "4");
+  EXPECT_EQ(kv.at("bubbles.connectivity"), "8");  // the defaults: only what the paper states
+  EXPECT_EQ(kv.at("bubbles.min_cells"), "1");
   EXPECT_EQ(kv.at("bubbles.row_tolerance_m"), "auto");
   EXPECT_EQ(kv.at("bubbles.diameter.count"), "2");
   EXPECT_NEAR(std::stod(kv.at("bubbles.diameter.mean_m")), 0.008, 1e-15);
