@@ -1,0 +1,19 @@
+# Pours the slice's bed: 533,336 particles (half the paper's 1,066,671 for half its width;
+# normal, mean 0.5 mm, sd 0.03 mm, truncated to 0.4-0.6 mm) onto the plate at z = 47 mm; the
+# settled fill is about 60 mm.
+# Pour protocol: WITHOUT friction (mu = 0 during the pour; the runs use the paper's 0.35). The
+# paper pour's settings (mu = 0.35, e = 0.3) leave beds this deep (10 mm = 20 diameters) loose:
+# a 20 x 10 mm column with a 30 mm fill settled at eps = 0.42 and fluidized at about 0.25 m/s,
+# above the paper's 0.22 m/s; a frictionless pour gives eps = 0.39-0.40 and Umf = 0.22 m/s
+# (tests/verification/test_coupling_pipelines.cpp).
+# Output: results/slice_pour_bed/bed.h5 (read by scene.yaml).
+extend: ../paper/pour_bed.yaml
+run: {output_dir: results/slice_pour_bed}
+components:
+  box: {x: [0.0, 0.1]}
+  bed_particles:
+    generate: {lo: [0.0, 0.0, 0.0475], hi: [0.1, 0.01, 0.159], count: 533336}
+  dem:
+    domain: {lo: [0.0, 0.0, 0.0], hi: [0.1, 0.01, 0.3]}
+    materials:
+      glass: {friction: 0.0}
