@@ -26,6 +26,7 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG compression (components/analysis/image.cpp)
 # valijson is header-only; Debian ships its headers under /usr/include/valijson.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 
@@ -50,7 +51,7 @@ target_link_libraries(vibrobed_framework PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES
   MPI::MPI_CXX OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_library(vibrobed_components STATIC ${VIBROBED_COMPONENT_SOURCES})
-target_link_libraries(vibrobed_components PUBLIC vibrobed_framework)
+target_link_libraries(vibrobed_components PUBLIC vibrobed_framework ZLIB::ZLIB)
 
 # The SIMD pair kernels pick their instruction set with `#pragma GCC target`, which clang does not
 # extend to the intrinsics they inline: give clang the flag per file (the kernels are still chosen

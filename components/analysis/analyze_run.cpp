@@ -102,18 +102,18 @@ int analyze_run(const AnalyzeOptions& o, std::ostream& log) {
   }
 
   // A strip over one lag (two periods), like the paper's Figs. 3-7.
-  std::vector<GreyImage> strip;
+  std::vector<Field2D> strip;
+  std::vector<double> strip_times;
   const double t_from = std::max(o.cc.t_start, frames.times.front());
   for (int k = 0; k < o.strip_frames; ++k) {
     const double want = t_from + o.cc.lag * k / std::max(1, o.strip_frames);
     std::size_t best = 0;
     for (std::size_t i = 0; i < frames.times.size(); ++i)
       if (std::abs(frames.times[i] - want) < std::abs(frames.times[best] - want)) best = i;
-    GreyscaleOptions g;
-    g.upscale = 4;
-    strip.push_back(greyscale_image(frames.fields[best], g));
+    strip.push_back(frames.fields[best]);
+    strip_times.push_back(frames.times[best]);
   }
-  write_png(out / "strip.png", horizontal_strip(strip));
+  write_png(out / "strip.png", frame_figure(strip, strip_times));
 
   log << s.text();
   log << "wrote " << (out / "summary.txt").string() << ", analysis.h5, strip.png\n";

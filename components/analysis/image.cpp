@@ -1,13 +1,22 @@
 #include "components/analysis/image.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include "framework/sweep/svg_plot.hpp"
+
 namespace vb::analysis {
+
+std::uint8_t grey_level(double e, double eps_min) {
+  const double s = std::isnan(e) ? 0.0 : std::clamp((e - eps_min) / (1.0 - eps_min), 0.0, 1.0);
+  return std::uint8_t(std::lround(255.0 * s));
+}
 
 GreyImage greyscale_image(const Field2D& f, const GreyscaleOptions& o) {
   if (o.upscale < 1) throw std::invalid_argument("greyscale_image: upscale must be >= 1");
@@ -20,9 +29,7 @@ GreyImage greyscale_image(const Field2D& f, const GreyscaleOptions& o) {
   img.pixels.assign(std::size_t(img.width) * img.height, 0);
   for (int k = b.k_begin; k < b.k_end; ++k)
     for (int i = b.i_begin; i < b.i_end; ++i) {
-      const double e = f(k, i);
-      const double s = std::isnan(e) ? 0.0 : std::clamp((e - o.eps_min) / (1.0 - o.eps_min), 0.0, 1.0);
-      const auto v = std::uint8_t(std::lround(255.0 * s));
+      const auto v = grey_level(f(k, i), o.eps_min);
       // z up: the highest row of cells is the top row of the picture.
       const int row0 = (b.k_end - 1 - k) * o.upscale, col0 = (i - b.i_begin) * o.upscale;
       for (int r = row0; r < row0 + o.upscale; ++r)
@@ -31,131 +38,198 @@ GreyImage greyscale_image(const Field2D& f, const GreyscaleOptions& o) {
   return img;
 }
 
-GreyImage horizontal_strip(std::span<const GreyImage> frames, int separator_px,
-                           std::uint8_t separator_value) {
-  if (frames.empty()) throw std::invalid_argument("horizontal_strip: no frame");
-  if (separator_px < 0) throw std::invalid_argument("horizontal_strip: separator_px < 0");
-  GreyImage out;
-  out.height = frames[0].height;
+std::string time_label(double t) {
+  char buf[48];
+  // Rounded to 1e-9 s so 0.1 + 0.02 prints as 0.12, not 0.12000000000000001.
+  std::snprintf(buf, sizeof buf, "t = %.9g s", std::round(t * 1e9) / 1e9 + 0.0);
+  return buf;
+}
+
+namespace {
+
+std::string tick_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+int widest(const std::vector<double>& ticks, int scale) {
+  int w = 0;
+  for (double t : ticks) w = std::max(w, text_width(tick_label(t), scale));
+  return w;
+}
+
+// Ticks about every `spacing_px` pixels along an axis of `length_px` pixels over [lo, hi],
+// never closer than `min_px` (labels must not touch).
+std::vector<double> axis_ticks(double lo, double hi, int length_px, int spacing_px, int min_px) {
+  for (int target = std::max(1, length_px / std::max(1, spacing_px)); target >= 1; --target) {
+    const double step = sweep::nice_step(lo, hi, target);
+    if (step / (hi - lo) * length_px >= min_px || target == 1) return sweep::ticks_every(lo, hi, step);
+  }
+  return {};
+}
+
+// Value v on an axis of `n` pixels over [lo, hi]: the offset, in pixels, of the pixel on the
+// increasing side of v's position, -1 to n (the border pixels on either side).
+int axis_offset(double v, double lo, double hi, int n) {
+  return std::clamp(int(std::lround((v - lo) / (hi - lo) * n)), -1, n);
+}
+
+}  // namespace
+
+GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> times, const FrameFigureOptions& o,
+                       FrameFigureLayout* layout_out) {
+  if (frames.empty()) throw std::invalid_argument("frame_figure: no frame");
+  if (times.size() != frames.size())
+    throw std::invalid_argument("frame_figure: " + std::to_string(frames.size()) + " frames but " +
+                                std::to_string(times.size()) + " times");
+  if (o.upscale < 0) throw std::invalid_argument("frame_figure: upscale must be >= 0 (0: automatic)");
+  if (!(o.eps_min < 1.0)) throw std::invalid_argument("frame_figure: eps_min must be < 1");
+  for (std::size_t n = 1; n < frames.size(); ++n)
+    if (!frames[n].same_grid(frames[0]))
+      throw std::invalid_argument("frame_figure: frame " + std::to_string(n) + " is on another grid than frame 0");
+  const Field2D& f0 = frames[0];
+  const CellBox b = cells_in(f0, o.region);
+  if (b.empty()) throw std::invalid_argument("frame_figure: no cell in the region");
+
+  FrameFigureLayout L;
+  L.upscale = o.upscale > 0 ? o.upscale : std::clamp(400 / std::max(b.cols(), b.rows()), 1, 16);
+  L.plot_width = b.cols() * L.upscale;
+  L.plot_height = b.rows() * L.upscale;
+  const int s = L.text_scale = L.plot_height >= 100 ? 2 : 1;
+  const int pad = 4 * s, tick = 4 * s, cap = kCapHeight * s, line_h = text_height(s);
+  L.x_lo_mm = (f0.x0 + b.i_begin * f0.dx) * 1e3, L.x_hi_mm = (f0.x0 + b.i_end * f0.dx) * 1e3;
+  L.z_lo_mm = (f0.z0 + b.k_begin * f0.dz) * 1e3, L.z_hi_mm = (f0.z0 + b.k_end * f0.dz) * 1e3;
+  const int digits3 = text_width("000", s);
+  L.x_ticks_mm = axis_ticks(L.x_lo_mm, L.x_hi_mm, L.plot_width, 2 * digits3, digits3 + 2 * s);
+  L.z_ticks_mm = axis_ticks(L.z_lo_mm, L.z_hi_mm, L.plot_height, 4 * cap, 2 * cap);
+  L.bar_ticks = axis_ticks(o.eps_min, 1.0, L.plot_height, 4 * cap, 2 * cap);
+  const int x_label_w = widest(L.x_ticks_mm, s), z_label_w = widest(L.z_ticks_mm, s), bar_label_w = widest(L.bar_ticks, s);
+
+  // Labels that do not fit along a short axis are shortened rather than run off the picture.
+  const std::string z_title = text_width("z, mm", s) <= L.plot_height ? "z, mm" : "z";
+  const std::string bar_title = text_width("void fraction", s) <= L.plot_height ? "void fraction" : "eps";
+
+  // Horizontal: [pad | z title | pad | z labels | pad | tick | border] plots separated by gaps
+  // wide enough for two half labels [border | gap | pad | bar | tick | pad | labels | pad | title | pad].
+  const int gap = x_label_w + 3 * s + 2;
+  L.plot_left.push_back(pad + line_h + pad + z_label_w + pad + tick + 1);
+  for (std::size_t n = 1; n < frames.size(); ++n) L.plot_left.push_back(L.plot_left.back() + L.plot_width + gap);
+  L.bar_left = L.plot_left.back() + L.plot_width + 1 + std::max(3 * pad, x_label_w / 2 + pad);
+  L.bar_width = 10 * s;
+  const int width = L.bar_left + L.bar_width + 1 + tick + pad + bar_label_w + pad + line_h + pad;
+  // Vertical: [pad | time | pad | border] plot [border | tick | pad | x labels | pad | x title | pad].
+  L.plot_top = pad + line_h + pad + 1;
+  const int plot_bottom = L.plot_top + L.plot_height;  // first row below the cells (the border)
+  const int height = plot_bottom + 1 + tick + pad + line_h + pad + line_h + pad;
+
+  RgbImage img(width, height, kWhite);
   for (std::size_t n = 0; n < frames.size(); ++n) {
-    if (frames[n].height != out.height)
-      throw std::invalid_argument("horizontal_strip: frame " + std::to_string(n) + " is " +
-                                  std::to_string(frames[n].height) + " px high, frame 0 " +
-                                  std::to_string(out.height));
-    out.width += frames[n].width + (n ? separator_px : 0);
+    const int left = L.plot_left[n];
+    const Field2D& f = frames[n];
+    for (int k = b.k_begin; k < b.k_end; ++k)
+      for (int i = b.i_begin; i < b.i_end; ++i) {
+        const int x0 = left + (i - b.i_begin) * L.upscale, y0 = L.plot_top + (b.k_end - 1 - k) * L.upscale;
+        fill_rect(img, x0, y0, x0 + L.upscale, y0 + L.upscale, grey(grey_level(f(k, i), o.eps_min)));
+      }
+    stroke_rect(img, left - 1, L.plot_top - 1, left + L.plot_width + 1, plot_bottom + 1, kBlack);
+    draw_text(img, left + L.plot_width / 2, pad, time_label(times[n]), kBlack, s, Align::centre);
+    for (double v : L.x_ticks_mm) {
+      const int c = left + axis_offset(v, L.x_lo_mm, L.x_hi_mm, L.plot_width);
+      fill_rect(img, c, plot_bottom + 1, c + 1, plot_bottom + 1 + tick, kBlack);
+      draw_text(img, c, plot_bottom + 1 + tick + pad, tick_label(v), kBlack, s, Align::centre);
+    }
+    draw_text(img, left + L.plot_width / 2, plot_bottom + 1 + tick + pad + line_h + pad, "x, mm", kBlack, s, Align::centre);
   }
-  out.pixels.assign(std::size_t(out.width) * out.height, separator_value);
-  int col = 0;
-  for (const auto& fr : frames) {
-    for (int r = 0; r < out.height; ++r)
-      std::copy_n(fr.pixels.begin() + std::ptrdiff_t(r) * fr.width, fr.width,
-                  out.pixels.begin() + std::ptrdiff_t(r) * out.width + col);
-    col += fr.width + separator_px;
+  // z axis, left of the first frame: z grows upwards, so rows count up from the last cell row.
+  const int left0 = L.plot_left.front();
+  for (double v : L.z_ticks_mm) {
+    const int r = plot_bottom - 1 - axis_offset(v, L.z_lo_mm, L.z_hi_mm, L.plot_height);
+    fill_rect(img, left0 - 1 - tick, r, left0 - 1, r + 1, kBlack);
+    draw_text(img, left0 - 1 - tick - pad, r - cap / 2, tick_label(v), kBlack, s, Align::right);
   }
+  draw_text_up(img, pad, L.plot_top + L.plot_height / 2, z_title, kBlack, s, Align::centre);
+  // Colour bar: the same grey mapping as the cells, eps_min at the bottom, 1 at the top.
+  for (int r = 0; r < L.plot_height; ++r) {
+    const double eps = 1.0 - (r + 0.5) / L.plot_height * (1.0 - o.eps_min);
+    fill_rect(img, L.bar_left, L.plot_top + r, L.bar_left + L.bar_width, L.plot_top + r + 1, grey(grey_level(eps, o.eps_min)));
+  }
+  stroke_rect(img, L.bar_left - 1, L.plot_top - 1, L.bar_left + L.bar_width + 1, plot_bottom + 1, kBlack);
+  const int bar_right = L.bar_left + L.bar_width + 1;
+  for (double v : L.bar_ticks) {
+    const int r = plot_bottom - 1 - axis_offset(v, o.eps_min, 1.0, L.plot_height);
+    fill_rect(img, bar_right, r, bar_right + tick, r + 1, kBlack);
+    draw_text(img, bar_right + tick + pad, r - cap / 2, tick_label(v), kBlack, s, Align::left);
+  }
+  draw_text_up(img, bar_right + tick + pad + bar_label_w + pad, L.plot_top + L.plot_height / 2, bar_title, kBlack, s,
+               Align::centre);
+
+  GreyImage out;
+  out.width = img.width, out.height = img.height;
+  out.pixels.resize(std::size_t(img.width) * img.height);
+  for (std::size_t n = 0; n < out.pixels.size(); ++n) out.pixels[n] = img.pixels[3 * n];
+  if (layout_out) *layout_out = std::move(L);
   return out;
 }
 
 namespace {
 
-const std::array<std::uint32_t, 256>& crc_table() {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t n = 0; n < 256; ++n) {
-      std::uint32_t c = n;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[n] = c;
-    }
-    return t;
-  }();
-  return table;
-}
-
 void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) out.push_back(std::uint8_t(v >> s));
 }
 
-void chunk(std::vector<std::uint8_t>& out, const char type[5], std::span<const std::uint8_t> data) {
+void chunk(std::vector<std::uint8_t>& out, const char type[5], const std::vector<std::uint8_t>& data) {
   put32(out, std::uint32_t(data.size()));
   const std::size_t start = out.size();
   out.insert(out.end(), type, type + 4);
   out.insert(out.end(), data.begin(), data.end());
-  put32(out, crc32(std::span(out).subspan(start)));
+  put32(out, std::uint32_t(::crc32(0L, out.data() + start, uInt(out.size() - start))));
 }
 
-}  // namespace
-
-// PNG (ISO/IEC 15948) CRC-32, polynomial 0xEDB88320, pre- and post-conditioned.
-std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t crc) {
-  const auto& t = crc_table();
-  crc = ~crc;
-  for (auto b : bytes) crc = t[(crc ^ b) & 0xFFu] ^ (crc >> 8);
-  return ~crc;
-}
-
-// RFC 1950 Adler-32.
-std::uint32_t adler32(std::span<const std::uint8_t> bytes, std::uint32_t adler) {
-  std::uint32_t a = adler & 0xFFFFu, b = adler >> 16;
-  std::size_t n = 0;
-  while (n < bytes.size()) {
-    // 5552 is the largest run for which b cannot overflow 32 bits before the reduction.
-    const std::size_t end = std::min(bytes.size(), n + 5552);
-    for (; n < end; ++n) {
-      a += bytes[n];
-      b += a;
-    }
-    a %= 65521u;
-    b %= 65521u;
-  }
-  return (b << 16) | a;
-}
-
-std::vector<std::uint8_t> encode_png(const GreyImage& img) {
-  if (img.width < 1 || img.height < 1) throw std::invalid_argument("encode_png: empty image");
-  if (img.pixels.size() != std::size_t(img.width) * img.height)
-    throw std::invalid_argument("encode_png: pixel count does not match width × height");
+// PNG (ISO/IEC 15948): IHDR, one IDAT holding the zlib stream of the filtered scanlines, IEND.
+std::vector<std::uint8_t> encode(int width, int height, int channels, const std::vector<std::uint8_t>& pixels) {
+  if (width < 1 || height < 1) throw std::invalid_argument("encode_png: empty image");
+  const std::size_t row = std::size_t(width) * channels;
+  if (pixels.size() != row * height) throw std::invalid_argument("encode_png: pixel count does not match width × height");
 
   std::vector<std::uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   std::vector<std::uint8_t> ihdr;
-  put32(ihdr, std::uint32_t(img.width));
-  put32(ihdr, std::uint32_t(img.height));
-  ihdr.insert(ihdr.end(), {8, 0, 0, 0, 0});  // bit depth 8, greyscale, deflate, filter 0, no interlace
+  put32(ihdr, std::uint32_t(width));
+  put32(ihdr, std::uint32_t(height));
+  // bit depth 8; colour type 0 (grey) or 2 (RGB); deflate; filter method 0; no interlace
+  ihdr.insert(ihdr.end(), {8, std::uint8_t(channels == 3 ? 2 : 0), 0, 0, 0});
   chunk(out, "IHDR", ihdr);
 
-  // Scanlines, each led by filter type 0 (none).
+  // Scanlines, each led by filter type 0 (none): upscaled cells repeat whole rows and runs of
+  // pixels, which deflate's back-references already capture.
   std::vector<std::uint8_t> raw;
-  raw.reserve(std::size_t(img.width + 1) * img.height);
-  for (int r = 0; r < img.height; ++r) {
+  raw.reserve((row + 1) * height);
+  for (int r = 0; r < height; ++r) {
     raw.push_back(0);
-    raw.insert(raw.end(), img.pixels.begin() + std::ptrdiff_t(r) * img.width,
-               img.pixels.begin() + std::ptrdiff_t(r + 1) * img.width);
+    raw.insert(raw.end(), pixels.begin() + std::ptrdiff_t(r * row), pixels.begin() + std::ptrdiff_t((r + 1) * row));
   }
-  // zlib (RFC 1950): CMF 0x78 (deflate, 32 K window), FLG 0x01 (check bits: 0x7801 % 31 == 0),
-  // then deflate (RFC 1951) stored blocks of at most 65535 bytes, then Adler-32 of the raw data.
-  std::vector<std::uint8_t> z = {0x78, 0x01};
-  std::size_t pos = 0;
-  do {
-    const std::size_t len = std::min<std::size_t>(65535, raw.size() - pos);
-    const bool last = pos + len == raw.size();
-    z.push_back(last ? 1 : 0);  // BFINAL, BTYPE = 00
-    z.push_back(std::uint8_t(len));
-    z.push_back(std::uint8_t(len >> 8));
-    z.push_back(std::uint8_t(~len));
-    z.push_back(std::uint8_t(~len >> 8));
-    z.insert(z.end(), raw.begin() + std::ptrdiff_t(pos), raw.begin() + std::ptrdiff_t(pos + len));
-    pos += len;
-  } while (pos < raw.size());
-  put32(z, adler32(raw));
+  uLongf size = compressBound(uLong(raw.size()));
+  std::vector<std::uint8_t> z(size);
+  if (compress2(z.data(), &size, raw.data(), uLong(raw.size()), Z_DEFAULT_COMPRESSION) != Z_OK)
+    throw std::runtime_error("encode_png: zlib compress2 failed");
+  z.resize(size);
   chunk(out, "IDAT", z);
   chunk(out, "IEND", {});
   return out;
 }
 
-void write_png(const std::filesystem::path& path, const GreyImage& image) {
-  const auto bytes = encode_png(image);
+void write_bytes(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   if (!f) throw std::runtime_error("write_png: cannot open " + path.string());
   f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   if (!f) throw std::runtime_error("write_png: cannot write " + path.string());
 }
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const GreyImage& img) { return encode(img.width, img.height, 1, img.pixels); }
+std::vector<std::uint8_t> encode_png(const RgbImage& img) { return encode(img.width, img.height, 3, img.pixels); }
+void write_png(const std::filesystem::path& path, const GreyImage& image) { write_bytes(path, encode_png(image)); }
+void write_png(const std::filesystem::path& path, const RgbImage& image) { write_bytes(path, encode_png(image)); }
 
 }  // namespace vb::analysis

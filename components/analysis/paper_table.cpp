@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "components/analysis/plot_png.hpp"
 #include "framework/io/h5.hpp"
 
 namespace vb::analysis {
@@ -68,9 +69,13 @@ std::vector<sweep::LinePlot> bubble_plots(const std::vector<sweep::SweepRow>& ro
 }
 
 std::vector<std::string> write_paper_figures(const fs::path& dir, const std::vector<sweep::SweepRow>& rows) {
-  sweep::write_svg((dir / "fig8_cc.svg").string(), {cc_plot(rows)});
-  sweep::write_svg((dir / "fig9_bubbles.svg").string(), bubble_plots(rows));
-  return {"fig8_cc.svg", "fig9_bubbles.svg"};
+  const std::vector<sweep::LinePlot> fig8 = {cc_plot(rows)}, fig9 = bubble_plots(rows);
+  sweep::write_svg((dir / "fig8_cc.svg").string(), fig8);
+  sweep::write_svg((dir / "fig9_bubbles.svg").string(), fig9);
+  // The same figures as PNG, for viewers and documents that take no SVG.
+  write_plot_png(dir / "fig8_cc.png", fig8);
+  write_plot_png(dir / "fig9_bubbles.png", fig9);
+  return {"fig8_cc.svg", "fig9_bubbles.svg", "fig8_cc.png", "fig9_bubbles.png"};
 }
 
 }  // namespace vb::analysis

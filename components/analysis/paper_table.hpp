@@ -25,7 +25,7 @@ std::optional<std::map<std::string, double>> read_paper_results(const std::strin
 // amplitude left out of the against-amplitude plots.
 sweep::LinePlot cc_plot(const std::vector<sweep::SweepRow>& rows);
 std::vector<sweep::LinePlot> bubble_plots(const std::vector<sweep::SweepRow>& rows);
-// fig8_cc.svg and fig9_bubbles.svg in `dir`; returns their names.
+// fig8_cc.svg and fig9_bubbles.svg in `dir`, and the same as .png; returns their names.
 std::vector<std::string> write_paper_figures(const std::filesystem::path& dir, const std::vector<sweep::SweepRow>& rows);
 
 }  // namespace vb::analysis

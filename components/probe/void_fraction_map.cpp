@@ -2,10 +2,11 @@
 // photographs and analysis use (paper section 2.5). Every sample is a row of probes.h5
 // /<name>/void_fraction holding nz x nx values (z slowest), with the grid in the group's
 // attributes; optionally also a greyscale PNG per frame, bubbles bright like the experiment's
-// photographs. `vibrobed analyze` reads these frames.
+// photographs, with axes in mm, a colour bar and the frame's time. `vibrobed analyze` reads these frames.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <span>
 
 #include "components/analysis/field2d.hpp"
 #include "components/analysis/image.hpp"
@@ -52,10 +53,12 @@ class VoidFractionMap final : public Component {
     if (png_) {
       char file[64];
       std::snprintf(file, sizeof file, "%s_%06zu.png", name_.c_str(), frames_);
-      analysis::GreyscaleOptions o;
+      analysis::FrameFigureOptions o;
       o.eps_min = eps_min_;
       o.upscale = upscale_;
-      analysis::write_png(outputs_->dir() / "images" / file, analysis::greyscale_image(map, o));
+      const double t = s.t_end;
+      analysis::write_png(outputs_->dir() / "images" / file,
+                          analysis::frame_figure(std::span(&map, 1), std::span(&t, 1), o));
     }
     ++frames_;
   }

@@ -35,12 +35,19 @@ std::vector<double> ticks_every(double lo, double hi, double step) {
   return out;
 }
 
+const char* series_colour(std::size_t k) {
+  static const char* const colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  return colours[k % 8];
+}
+const char* series_marker(std::size_t k) {
+  static const char* const markers[] = {"circle", "square", "diamond", "triangle"};
+  return markers[k % 4];
+}
+
 namespace {
 
 // The right margin holds the legend, outside the data.
 constexpr double kMarginLeft = 62, kMarginRight = 100, kMarginTop = 30, kMarginBottom = 46;
-const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-const char* const kMarkers[] = {"circle", "square", "diamond", "triangle", "circle", "square", "diamond", "triangle"};
 
 // Data range of the plot along x (use_x) or y with error bars; NaN values skipped.
 void data_range(const LinePlot& p, bool use_x, double& lo, double& hi) {
@@ -136,8 +143,8 @@ std::string render_panel(const LinePlot& p, double left, double top, double widt
 
   for (std::size_t k = 0; k < p.series.size(); ++k) {
     const Series& s = p.series[k];
-    const char* colour = kColours[k % 8];
-    const std::string mk = kMarkers[k % 8];
+    const char* colour = series_colour(k);
+    const std::string mk = series_marker(k);
     o += "<g class=\"series\" data-name=\"" + escape(s.name) + "\">\n";
     std::string pts;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -169,9 +176,9 @@ std::string render_panel(const LinePlot& p, double left, double top, double widt
   // Legend, in the right margin.
   double y = y1 + 12;
   for (std::size_t k = 0; k < p.series.size(); ++k) {
-    const char* colour = kColours[k % 8];
+    const char* colour = series_colour(k);
     o += line(x1 + 8, y - 4, x1 + 28, y - 4, std::string("stroke=\"") + colour + "\" stroke-width=\"1.5\"");
-    o += marker(kMarkers[k % 8], x1 + 18, y - 4, colour);
+    o += marker(series_marker(k), x1 + 18, y - 4, colour);
     o += text(x1 + 34, y, p.series[k].name, "font-size=\"11\"");
     y += 15;
   }

@@ -3,6 +3,7 @@
 // labels, one polyline per series with markers and ± error bars, a legend. Enough for the
 // sweep's figures (CC against amplitude per method, the paper's Fig. 8; bubble diameter and
 // spacing per method, Fig. 9).
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <vector>
@@ -35,6 +36,11 @@ double nice_step(double lo, double hi, int target = 5);
 std::vector<double> nice_ticks(double lo, double hi, int target = 5);
 // The multiples of `step` in [lo, hi], rounded to 12 digits.
 std::vector<double> ticks_every(double lo, double hi, double step);
+
+// Series k's colour ("#rrggbb") and marker ("circle", "square", "diamond", "triangle"), shared
+// by every rendering of a plot (SVG here, PNG in components/analysis/plot_png.hpp).
+const char* series_colour(std::size_t k);
+const char* series_marker(std::size_t k);
 
 // The axes a panel of `width` x `height` pixels at (left, top) gets for `plot` (ranges resolved,
 // margins for labels taken off).

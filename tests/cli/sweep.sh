@@ -13,7 +13,7 @@ runs="method3_A3.0mm method3_A4.5mm method4_A3.0mm method4_A4.5mm"
 
 "$vb" sweep "$src/pipelines/mini/sweep.yaml" -o "$work/s" -j 2 "${short[@]}" >"$work/out.txt" 2>&1 \
   || { cat "$work/out.txt"; fail "sweep"; }
-for f in summary.txt sweep.csv sweep.h5 fig8_cc.svg fig9_bubbles.svg; do [ -s "$work/s/$f" ] || fail "no $f"; done
+for f in summary.txt sweep.csv sweep.h5 fig8_cc.svg fig9_bubbles.svg fig8_cc.png fig9_bubbles.png; do [ -s "$work/s/$f" ] || fail "no $f"; done
 for r in $runs; do
   grep -qE "^$r +method[34] +[34]\.[05]0 +[0-9.]+ .* ok$" "$work/s/summary.txt" || fail "summary row of $r: $(cat "$work/s/summary.txt")"
   grep -qE "^$r,method[34],0\.00(3|45),\"ok\",[0-9]" "$work/s/sweep.csv" || fail "CSV row of $r: $(cat "$work/s/sweep.csv")"
