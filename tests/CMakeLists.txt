@@ -55,3 +55,9 @@ endforeach()
 
 # The hard cases of issue 6 (label "hard").
 add_subdirectory(hard)
+
+# The Python package (python/vibrobed) on real outputs of the binary: tests/python/run_tests.sh
+# finds an interpreter with h5py, numpy and matplotlib (exit 77, skipped, where there is none).
+add_test(NAME python.vibrobed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_tests.sh
+  $<TARGET_FILE:vibrobed> ${CMAKE_SOURCE_DIR})
+set_tests_properties(python.vibrobed PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS python)
