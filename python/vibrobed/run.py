@@ -529,8 +529,10 @@ class Run:
                 self.fields[name] = FieldSeries(name, full, groups, times, names)
             elif kind == "particles":
                 self.particles[name] = ParticleSeries(name, full, groups, times)
-        if not self.probes and not self.fields and not self.particles:
-            raise FileNotFoundError(f"{self.path}: no probes.h5 and no snapshot files (is it a results directory?)")
+        # A run in its first moments has its pipeline.yaml and maybe no data yet: an empty run.
+        if not self.probes and not self.fields and not self.particles and self.pipeline_text is None:
+            raise FileNotFoundError(f"{self.path}: no probes.h5, pipeline.yaml or snapshot files "
+                                    "(is it a results directory?)")
         self.analysis = None
         analysis_h5 = os.path.join(self.path, "analysis", "analysis.h5")
         if os.path.exists(analysis_h5):

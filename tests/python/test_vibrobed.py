@@ -152,7 +152,8 @@ class RealRuns(unittest.TestCase):
                 if not os.path.exists(os.path.join(live, "fields.h5")):
                     continue
                 run = vibrobed.open_run(live)
-                if "monitor" not in run.probes or "fields" not in run.fields:
+                # Before its first sample a probe may have its group and not yet its columns.
+                if "height" not in run.probes.get("monitor", {}) or "fields" not in run.fields:
                     continue
                 monitor = run.probes["monitor"]
                 rows = len(monitor.time)
