@@ -59,14 +59,21 @@ int widest(const std::vector<double>& ticks, int scale) {
   return w;
 }
 
-// Ticks about every `spacing_px` pixels along an axis of `length_px` pixels over [lo, hi],
-// never closer than `min_px` (labels must not touch).
+// Round ticks (1, 2 or 5 x 10^k apart) along an axis of `length_px` pixels over [lo, hi]: about
+// one every `spacing_px` pixels, never closer than `min_px` (labels must not touch), and at
+// least two where that spacing allows, so the scale can be read.
 std::vector<double> axis_ticks(double lo, double hi, int length_px, int spacing_px, int min_px) {
-  for (int target = std::max(1, length_px / std::max(1, spacing_px)); target >= 1; --target) {
+  const double wanted = double(length_px) / std::max(1, spacing_px) + 1.0;  // ticks = intervals + 1
+  std::vector<double> best;
+  double best_score = INFINITY;
+  for (int target = 1; target <= 20; ++target) {
     const double step = sweep::nice_step(lo, hi, target);
-    if (step / (hi - lo) * length_px >= min_px || target == 1) return sweep::ticks_every(lo, hi, step);
+    if (step / (hi - lo) * length_px < min_px) break;  // smaller steps only get closer
+    auto ticks = sweep::ticks_every(lo, hi, step);
+    const double score = std::abs(double(ticks.size()) - wanted) + (ticks.size() < 2 ? 100.0 : 0.0);
+    if (score < best_score) best_score = score, best = std::move(ticks);
   }
-  return {};
+  return best.empty() ? sweep::ticks_every(lo, hi, sweep::nice_step(lo, hi, 1)) : best;
 }
 
 // Value v on an axis of `n` pixels over [lo, hi]: the offset, in pixels, of the pixel on the
@@ -106,9 +113,17 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
   L.bar_ticks = axis_ticks(o.eps_min, 1.0, L.plot_height, 4 * cap, 2 * cap);
   const int x_label_w = widest(L.x_ticks_mm, s), z_label_w = widest(L.z_ticks_mm, s), bar_label_w = widest(L.bar_ticks, s);
 
-  // Labels that do not fit along a short axis are shortened rather than run off the picture.
-  const std::string z_title = text_width("z, mm", s) <= L.plot_height ? "z, mm" : "z";
-  const std::string bar_title = text_width("void fraction", s) <= L.plot_height ? "void fraction" : "eps";
+  // A title longer than its axis is drawn smaller, or shortened, rather than run off the picture.
+  struct Title {
+    std::string text;
+    int scale;
+  };
+  auto fit = [&](const std::string& full, const std::string& brief) {
+    for (int k = s; k >= 1; --k)
+      if (text_width(full, k) <= L.plot_height) return Title{full, k};
+    return Title{brief, s};
+  };
+  const Title z_title = fit("z, mm", "z"), bar_title = fit("void fraction", "eps");
 
   // Horizontal: [pad | z title | pad | z labels | pad | tick | border] plots separated by gaps
   // wide enough for two half labels [border | gap | pad | bar | tick | pad | labels | pad | title | pad].
@@ -148,7 +163,8 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
     fill_rect(img, left0 - 1 - tick, r, left0 - 1, r + 1, kBlack);
     draw_text(img, left0 - 1 - tick - pad, r - cap / 2, tick_label(v), kBlack, s, Align::right);
   }
-  draw_text_up(img, pad, L.plot_top + L.plot_height / 2, z_title, kBlack, s, Align::centre);
+  draw_text_up(img, pad + (s - z_title.scale) * kCapHeight, L.plot_top + L.plot_height / 2, z_title.text, kBlack,
+               z_title.scale, Align::centre);
   // Colour bar: the same grey mapping as the cells, eps_min at the bottom, 1 at the top.
   for (int r = 0; r < L.plot_height; ++r) {
     const double eps = 1.0 - (r + 0.5) / L.plot_height * (1.0 - o.eps_min);
@@ -161,8 +177,8 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
     fill_rect(img, bar_right, r, bar_right + tick, r + 1, kBlack);
     draw_text(img, bar_right + tick + pad, r - cap / 2, tick_label(v), kBlack, s, Align::left);
   }
-  draw_text_up(img, bar_right + tick + pad + bar_label_w + pad, L.plot_top + L.plot_height / 2, bar_title, kBlack, s,
-               Align::centre);
+  draw_text_up(img, bar_right + tick + pad + bar_label_w + pad, L.plot_top + L.plot_height / 2, bar_title.text, kBlack,
+               bar_title.scale, Align::centre);
 
   GreyImage out;
   out.width = img.width, out.height = img.height;
