@@ -19,6 +19,8 @@ gtest_discover_tests(vibrobed_framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES TI
 # And no framework source includes a component header.
 add_test(NAME layers.framework_includes_no_component
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/framework_includes_no_component.sh ${CMAKE_SOURCE_DIR})
+# And nothing in the repository points to files outside it (a clone anywhere builds and passes).
+add_test(NAME layers.self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/self_contained.sh ${CMAKE_SOURCE_DIR})
 
 # Every other tests/unit/*.cpp and tests/verification/*.cpp file joins one GoogleTest binary
 # (tests/hard/*.cpp form their own, labelled "hard": tests/hard/CMakeLists.txt).

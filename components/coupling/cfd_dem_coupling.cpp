@@ -15,7 +15,7 @@
 // Either way the reaction is implicit in u_g, and the void fraction for the gas step over
 // [t_n, t_n+1] is deposited from the particles at t_n.
 // The distributor's particles take part like any other: they act on the gas only through void
-// fraction and drag (CASE.md); their forces are not used by the DEM, which never integrates them.
+// fraction and drag (docs/CASE.md); their forces are not used by the DEM, which never integrates them.
 #include "components/coupling/drag_coupling.hpp"
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_view.hpp"

@@ -1,6 +1,6 @@
 // motion/shaker: the scene's one vibration law, delta(t) = A sin(2 pi f t + phi). Walls, plate,
 // distributor, inlet and the moving frame's gravity all read it by this component's name, so
-// they cannot disagree (CASE.md, trap "sign of the gravity term").
+// they cannot disagree (docs/CASE.md, trap "sign of the gravity term").
 #include "framework/core/component.hpp"
 
 namespace vb {

@@ -130,7 +130,7 @@ class DemComponent final : public Component {
     if (p.n_owned == 0) throw ConfigError(where_ + ": groups: the particle groups hold no particles");
 
     // Only a DEM that a separating wall cuts off from its prescribed particles may drop them from
-    // the contact search (CASE.md: the plate above the distributor).
+    // the contact search (docs/CASE.md: the plate above the distributor).
     int separating = -1;
     int index = 0;
     for (const auto& wall_set : walls_in_) {

@@ -1,7 +1,7 @@
 // walls/box and walls/plate: the planes the particles see. Either may follow the scene's shaker:
 // the box's floor along its normal, the box's side walls tangentially (Method 4: the plane stays,
 // its surface slides vertically), the plate along its normal (Methods 3 and 4). The gas never
-// reads the plate (it is DEM-only, CASE.md "Plate").
+// reads the plate (it is DEM-only, docs/CASE.md "Plate").
 #include "framework/core/component.hpp"
 
 namespace vb {

@@ -1,8 +1,8 @@
 #pragma once
 // Prescribed motion laws. Every moving part of a scene (floor, plate, side walls, distributor
 // particles, the moving frame's gravity) is derived from one law, so they cannot disagree
-// (CASE.md, trap "sign of the gravity term"). A law is evaluated at the exact time of the
-// step that asks, never at the enclosing gas step (CASE.md, trap "coarse vibration phase").
+// (docs/CASE.md, trap "sign of the gravity term"). A law is evaluated at the exact time of the
+// step that asks, never at the enclosing gas step (docs/CASE.md, trap "coarse vibration phase").
 #include <cmath>
 #include <memory>
 #include <numbers>

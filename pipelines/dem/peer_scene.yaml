@@ -1,5 +1,6 @@
-# The DEM throughput scene (../shared/peer-scene/README.md) as a pipeline: 21,193 glass beads,
-# d = 0.5 mm, in a 20 x 10 mm box whose floor vibrates as z = 4.5 mm sin(2 pi 5 t).
+# The DEM throughput scene (docs/CASE.md, "The DEM throughput scene") as a pipeline: 21,193 glass
+# beads, d = 0.5 mm, settled in a 20 x 10 mm box whose floor vibrates as z = 4.5 mm sin(2 pi 5 t).
+# The packing is packings/peer_scene.h5; pour_peer_scene.yaml pours an equivalent one.
 # The timing table at the end reports particle-steps per second for comparison with
 # tests/bench/bench_dem_peer (the same scene without the framework around it).
 description: DEM throughput scene, floor vibrating at 5 Hz, 4.5 mm
@@ -21,7 +22,7 @@ components:
   bed:
     type: particles/group
     material: glass
-    file: ../../../shared/peer-scene/packing.csv
+    file: packings/peer_scene.h5
   dem:
     type: particles/dem
     dt: 1.0e-6

@@ -1,4 +1,4 @@
-# The reference case of Guo et al. (2024), complete (../../../shared/paper/CASE.md): bed
+# The reference case of Guo et al. (2024), complete (docs/CASE.md): bed
 # 200 x 10 x 160 mm on a 2 mm grid (100 x 5 x 80 cells), plenum 0-17 mm, virtual distributor
 # 17-47 mm (532,682 particles, d = 0.49 mm), plate at 47 mm, 1,066,671 bed particles (normal,
 # mean 0.5 mm, sd 0.03 mm, truncated to 0.4-0.6 mm, 60 mm fill), E = 1e6 Pa, nu = 0.22,

@@ -1,8 +1,8 @@
-// DEM throughput on the peer scene (/work/shared/peer-scene/README.md): 21,193 glass beads in a
+// DEM throughput on the peer scene (docs/CASE.md, "The DEM throughput scene"): 21,193 glass beads in a
 // 20 x 10 mm box with a floor vibrating at 4.5 mm, 5 Hz; dt = 1e-6 s; 5000 timed steps after a
 // short warm-up, for 1 and 2 threads. Prints one machine-readable line per thread count.
 //
-//   bench_dem_peer [packing.csv] [steps] [thread counts, comma separated]
+//   bench_dem_peer [packing (.h5 or .csv)] [steps] [thread counts, comma separated]
 // Environment overrides for experiments: DEM_SKIN (m), DEM_SORT (rebuilds between sorts),
 // DEM_SIMD (auto|sse2|avx2|avx512), DEM_WARMUP (steps, default 200).
 // particle_steps_per_s is the figure to report (wall clock of the stepping loop); cpu_s and
@@ -14,14 +14,12 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <numbers>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 
 #include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/packing/packing_file.hpp"
 
 using namespace vb;
 using namespace vb::dem;
@@ -37,20 +35,13 @@ double cpu_seconds() {
          1e-6 * double(u.ru_stime.tv_usec);
 }
 
-ParticleSet read_packing(const std::string& path, double density) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  std::getline(in, line);  // header x,y,z,d
+// The scene's packing (CSV or HDF5, through the same reader as the pipelines), as free particles.
+ParticleSet load_scene(const std::string& path, double density) {
+  const Packing p = vb::read_packing(path);
   ParticleSet ps;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    double x, y, z, d;
-    char c;
-    std::istringstream ls(line);
-    if (!(ls >> x >> c >> y >> c >> z >> c >> d)) throw std::runtime_error("bad line in " + path + ": " + line);
-    const double r = 0.5 * d;
-    ps.position.emplace_back(x, y, z);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = 0.5 * p.diameter[i];
+    ps.position.push_back(p.position[i]);
     ps.radius.push_back(r);
     ps.mass.push_back(density * 4.0 / 3.0 * std::numbers::pi * r * r * r);
   }
@@ -69,8 +60,8 @@ ParticleSet read_packing(const std::string& path, double density) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : VIBROBED_SOURCE_DIR "/../shared/peer-scene/packing.csv";
+int bench_main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : VIBROBED_SOURCE_DIR "/pipelines/dem/packings/peer_scene.h5";
   const long steps = argc > 2 ? std::stol(argv[2]) : 5000;
   std::string thread_list = argc > 3 ? argv[3] : "1,2";
   const long warmup = std::getenv("DEM_WARMUP") ? std::stol(std::getenv("DEM_WARMUP")) : 200;
@@ -83,7 +74,7 @@ int main(int argc, char** argv) {
   glass.restitution_normal = 0.9;
   glass.restitution_tangential = 0.9;
   glass.friction = 0.35;
-  const ParticleSet packing = read_packing(path, glass.density);
+  const ParticleSet packing = load_scene(path, glass.density);
 
   std::stringstream tl(thread_list);
   std::string item;
@@ -130,4 +121,14 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+}
+
+// A missing or bad packing file is reported, not left to std::terminate.
+int main(int argc, char** argv) {
+  try {
+    return bench_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_dem_peer: %s\n", e.what());
+    return 2;
+  }
 }

@@ -64,7 +64,7 @@ static double dem_substeps_seconds(std::size_t n, int threads, int measured) {
   st.domain_hi = {0.2, 0.01, 0.16};
   st.threads = threads;
   vb::dem::MaterialTable mats;
-  mats.add(vb::dem::Material{});  // CASE.md values
+  mats.add(vb::dem::Material{});  // docs/CASE.md values
   vb::dem::DemSolver dem(st, mats);
   dem.add_wall(vb::dem::Wall({0, 0, 0}, {0, 0, 1}, 0, "floor"));
   vb::dem::add_side_walls(dem, {0, 0, 0}, {nx * pitch, ny * pitch, 0.16});

@@ -1,5 +1,5 @@
 #pragma once
-// Shared set-up of the hard cases (tests/hard/README.md): the paper's glass beads (CASE.md:
+// Shared set-up of the hard cases (tests/hard/README.md): the paper's glass beads (docs/CASE.md:
 // d = 0.5 mm, rho = 2500 kg/m^3, E = 1 MPa, nu = 0.22, e_n = e_t = 0.9, mu = 0.35), small beds in
 // thin boxes, and the bed's energies.
 #include <cmath>
@@ -19,7 +19,7 @@ constexpr double kRho = 2500.0;
 
 inline dem::MaterialTable paper_glass() {
   dem::MaterialTable t;
-  t.add(dem::Material{});  // the defaults are the paper's glass (material.hpp, CASE.md)
+  t.add(dem::Material{});  // the defaults are the paper's glass (material.hpp, docs/CASE.md)
   return t;
 }
 

@@ -196,7 +196,7 @@ TEST(HardGas, VoidFractionAtThePackingFloor) {
   EXPECT_NEAR(sim / reference, 1.0, 0.05);
 }
 
-// 5c. A sudden jump of the inlet from 0 to 3 Umf = 0.66 m/s (Umf = 0.22 m/s, CASE.md) into a
+// 5c. A sudden jump of the inlet from 0 to 3 Umf = 0.66 m/s (Umf = 0.22 m/s, docs/CASE.md) into a
 // packed column (72 beads per cell, eps = 0.4109). The solver must take the jump (adapting its
 // step if it needs to) and settle on the fixed-bed pressure gradient of the new velocity.
 // Reference: Ergun (1952) at the measured U and eps; 5 %.

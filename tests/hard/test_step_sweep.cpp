@@ -1,7 +1,7 @@
 // Hard case 1 (issue 6): the DEM step swept from small up to and past the stability limit, for
 // head-on impacts particle-particle and particle-wall at 0.1 m/s with the paper's glass beads.
 //
-// Reference: the configured coefficient of restitution e_n = 0.9 (CASE.md). The damping is
+// Reference: the configured coefficient of restitution e_n = 0.9 (docs/CASE.md). The damping is
 // calibrated so that the continuous damped Hertz impact realises exactly this e (the impact ODE
 // of damping_calibration.hpp solved to |de| < 1e-9, Tsuji-form damping), so every deviation of
 // the measured rebound is the time integration's error. t_c is the elastic Hertz duration at the

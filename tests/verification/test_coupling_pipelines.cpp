@@ -229,7 +229,7 @@ std::vector<double> packing_diameters(const std::string& file) {
 //    its weight per area net of buoyancy, sum m g (1 - rho_g / rho_p) / A, from the particles of
 //    the packing file (the side walls are frictionless, so they carry none of it);
 //  - Umf = 0.22 m/s: the paper's measured and simulated value for these particles (Guo et al.
-//    2024, section 2.2; CASE.md "Materials"), found by the usual construction (Kunii & Levenspiel,
+//    2024, section 2.2; docs/CASE.md "Materials"), found by the usual construction (Kunii & Levenspiel,
 //    Fluidization Engineering, 2nd ed., ch. 3): the fixed-bed points fitted with Ergun's form
 //    dp = a U + b U^2, intersected with the plateau.
 // Each superficial velocity is one `vibrobed run` continuing the previous one's state (`--resume`

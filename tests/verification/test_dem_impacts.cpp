@@ -24,7 +24,7 @@ namespace {
 constexpr double kR = 0.25e-3, kRho = 2500.0, kE = 1e6, kNu = 0.22, kMu = 0.35;
 
 MaterialTable paper_materials(double mu = kMu) {
-  Material m;  // CASE.md: E = 1e6, nu = 0.22, e_n = e_t = 0.9, mu = 0.35, rho = 2500
+  Material m;  // docs/CASE.md: E = 1e6, nu = 0.22, e_n = e_t = 0.9, mu = 0.35, rho = 2500
   m.friction = mu;
   MaterialTable t;
   t.add(m);

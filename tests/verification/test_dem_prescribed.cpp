@@ -1,6 +1,6 @@
 // g. Prescribed particles and moving walls in the contact, against the law itself and against
 // forces computed by hand from Hertz theory (Johnson 1985, eq. 4.23) and the Tsuji-form damping
-// (viscous_damping.hpp). CASE.md traps: "prescribed motion that drifts" and "plate velocity in
+// (viscous_damping.hpp). docs/CASE.md traps: "prescribed motion that drifts" and "plate velocity in
 // the contact".
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Verification 6 of issue 4: minimum fluidization of the paper's particles, the paper's own number
-// (Guo et al. 2024, section 2.2 and Table 1; CASE.md "Materials": Umf = 0.22 m/s in experiment
+// (Guo et al. 2024, section 2.2 and Table 1; docs/CASE.md "Materials": Umf = 0.22 m/s in experiment
 // and simulation), through the real coupled CFD-DEM: the gas solver (gas/vans's GasSolver), the
 // DEM engine (particles/dem's DemSolver) and the coupling kernels (coupling/cfd_dem's
 // DragCoupling, DragAccumulator and compute_void_fraction), stepped as the pipeline steps them:
@@ -41,7 +41,7 @@
 //
 // The distributor part uses fixed particles, so it needs no DEM: a 30 mm layer (d = 0.49 mm) at
 // the case files' number density (532,682 particles in 200 x 10 x 30 mm), at the operating
-// point U = 0.30 m/s (CASE.md), compared with the paper's bed pressure drop, which the first
+// point U = 0.30 m/s (docs/CASE.md), compared with the paper's bed pressure drop, which the first
 // part shows to be the bed's weight per area.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -65,7 +65,7 @@ using namespace vb;
 
 namespace {
 
-constexpr double kRhoP = 2500.0;  // kg/m^3, CASE.md
+constexpr double kRhoP = 2500.0;  // kg/m^3, docs/CASE.md
 constexpr double kG = 9.81;
 constexpr double kCell = 2e-3;    // the paper's cell
 constexpr double kLx = 4e-3, kLy = 4e-3, kLz = 50e-3;
@@ -97,7 +97,7 @@ double layer_mean_pressure(const gas::GasSolver& s, int k) {
 
 // Material 0: the particles and the plate; material 1: the side walls (same moduli).
 dem::MaterialTable glass(double restitution, double friction, double side_wall_friction) {
-  dem::Material m;  // CASE.md: E = 1e6 Pa, nu = 0.22, rho = 2500
+  dem::Material m;  // docs/CASE.md: E = 1e6 Pa, nu = 0.22, rho = 2500
   m.restitution_normal = m.restitution_tangential = restitution;
   m.friction = friction;
   dem::MaterialTable t;
@@ -128,7 +128,7 @@ ParticleSet poured_bed() {
   GenerateRequest req;
   req.lo = {0, 0, kPlate};
   req.hi = {kLx, kLy, kPourTop - 1e-3};
-  req.size = {0.5e-3, 0.03e-3, 0.4e-3, 0.6e-3};  // CASE.md phase 1
+  req.size = {0.5e-3, 0.03e-3, 0.4e-3, 0.6e-3};  // docs/CASE.md phase 1
   req.count = 1950;
   req.seed = 21;
   const Packing pk = generate_loose_packing(req);
@@ -355,8 +355,8 @@ TEST(GasVerification, MinimumFluidizationOfThePapersBed) {
   EXPECT_LT(eps_bed, 0.44);
 }
 
-// The virtual distributor's pressure drop relative to the bed's (CASE.md "Geometry": "Its pressure
-// drop is about 50 % of the bed's"; the paper, section 2.2). The layer: 30 mm of fixed particles
+// The virtual distributor's pressure drop relative to the bed's (docs/CASE.md "Geometry": roughly half
+// of the bed's; the paper, section 2.2). The layer: 30 mm of fixed particles
 // of d = 0.49 mm at the case files' number density, 532,682 in 200 x 10 x 30 mm (solids 0.5469),
 // here exactly 71 per 2 mm cell (solids 0.5467) at random positions in a 2 x 2-cell column with
 // periodic sides (the paper's layer is 100 cells wide); the gas sees it through the centroid void

@@ -70,7 +70,7 @@ std::size_t wall_block(ParticleStore& s, NeighbourList& nl, const std::vector<Wa
     ++contacts;
     const VelSpin& v = s.vel[i];
     const Vec3 w_i{v.wx, v.wy, v.wz};
-    // The wall's own surface velocity enters the relative velocity (CASE.md, "plate velocity").
+    // The wall's own surface velocity enters the relative velocity (docs/CASE.md, "plate velocity").
     const Vec3 v_rel = Vec3{v.vx, v.vy, v.vz} - Vec3(ws.velocity) - p.r * cross(w_i, n);
     const PairCoefficients& cc = c.table[std::size_t(v.material) * c.n_materials + walls[w].material()];
     const ContactForce f = hertz_mindlin(n, p.r - d, p.r, s.mass[i], v_rel, nl.wall_history[k], cc, c.dt);

@@ -3,8 +3,8 @@
 // just a wall the gas ignores). A wall may translate along any axis under a motion law:
 // along its normal (floor or plate moving up and down) or along an in-plane direction (a side
 // wall sliding vertically, Method 4, where the plane stays put and only its surface moves).
-// The motion is evaluated at the exact time of each DEM step (CASE.md, "coarse vibration
-// phase"), and every contact uses the wall's own surface velocity (CASE.md, "plate velocity").
+// The motion is evaluated at the exact time of each DEM step (docs/CASE.md, "coarse vibration
+// phase"), and every contact uses the wall's own surface velocity (docs/CASE.md, "plate velocity").
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>

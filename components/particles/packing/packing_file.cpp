@@ -1,5 +1,6 @@
 #include "components/particles/packing/packing_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -7,6 +8,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <hdf5.h>
 
 #include "framework/core/errors.hpp"
 #include "framework/io/h5.hpp"
@@ -65,6 +68,29 @@ void check_values(const Packing& p, const std::string& name, const std::vector<s
       problems.add(where + ": d: diameter must be positive and finite, found " + std::to_string(p.diameter[i]));
     if (p.kind[i] > 1) problems.add(where + ": kind: expected 0 (free) or 1 (prescribed), found " + std::to_string(p.kind[i]));
   }
+}
+
+// A 1-D dataset compressed with shuffle + deflate: positions of a settled bed are close to each
+// other in every byte but the lowest, so shuffling first roughly thirds a packing's size (the peer
+// scene: 1.36 MB of CSV, 0.43 MB of HDF5). Readers need nothing special: HDF5 undoes the filters.
+// Without the deflate filter in the library the data are stored plain, which any reader reads too.
+void write_compressed(io::Hid loc, const char* name, io::Hid file_type, io::Hid mem_type, const void* data,
+                      std::size_t n) {
+  io::silence_hdf5_errors();
+  const hsize_t dims[1] = {hsize_t(n)};
+  io::H5Dataspace space(H5Screate_simple(1, dims, nullptr));
+  io::H5PropList dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  if (!space || !dcpl) io::throw_h5_error(loc, "create dataset", name);
+  if (n > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    // Chunks of at most 2^16 values (512 KiB of doubles) stay inside HDF5's default chunk cache.
+    const hsize_t chunk[1] = {std::min<hsize_t>(n, 65536)};
+    if (H5Pset_chunk(dcpl.id(), 1, chunk) < 0 || H5Pset_shuffle(dcpl.id()) < 0 || H5Pset_deflate(dcpl.id(), 6) < 0)
+      io::throw_h5_error(loc, "set compression of dataset", name);
+  }
+  io::H5Dataset ds(H5Dcreate2(loc, name, file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT));
+  if (!ds) io::throw_h5_error(loc, "create dataset", name);
+  if (n > 0 && H5Dwrite(ds.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    io::throw_h5_error(loc, "write dataset", name);
 }
 
 }  // namespace
@@ -188,11 +214,10 @@ void write_packing_h5(const std::string& path, const Packing& p) {
       z[i] = p.position[i].z();
       kind[i] = p.kind[i];
     }
-    io::write_double_dataset(f.id(), "x", x);
-    io::write_double_dataset(f.id(), "y", y);
-    io::write_double_dataset(f.id(), "z", z);
-    io::write_double_dataset(f.id(), "d", p.diameter);
-    io::write_int64_dataset(f.id(), "kind", kind);
+    const std::pair<const char*, const std::vector<double>*> columns[] = {{"x", &x}, {"y", &y}, {"z", &z}, {"d", &p.diameter}};
+    for (const auto& [name, v] : columns)
+      write_compressed(f.id(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v->data(), v->size());
+    write_compressed(f.id(), "kind", H5T_STD_I64LE, H5T_NATIVE_INT64, kind.data(), kind.size());
     io::write_string_attribute(f.id(), "units", "m");
   }
   std::filesystem::rename(tmp, path);

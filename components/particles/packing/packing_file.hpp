@@ -4,7 +4,8 @@
 //  - CSV with a header naming the columns x, y, z, d (metres) and an optional kind
 //    (0 = free, 1 = prescribed); other columns are ignored. Blank lines and lines starting with
 //    '#' are skipped.
-//  - HDF5 with 1-D datasets /x, /y, /z, /d and optionally /kind.
+//  - HDF5 with 1-D datasets /x, /y, /z, /d and optionally /kind, any numeric type, compressed or
+//    not (write_packing_h5 shuffles and deflates; HDF5 undoes any filter it has on reading).
 // Every problem (missing column, unreadable number, NaN, non-positive diameter) is reported as
 // file:line: column: message, all of them in one pass.
 #include <string>

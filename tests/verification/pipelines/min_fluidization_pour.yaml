@@ -1,6 +1,6 @@
 # Makes the packed bed of min_fluidization.yaml (bed.csv beside this file): the bed of
 # tests/verification/test_minimum_fluidization.cpp poured by the DEM. 1950 particles of the
-# paper's size distribution (normal, mean 0.5 mm, sd 0.03 mm, truncated to 0.4-0.6 mm; CASE.md)
+# paper's size distribution (normal, mean 0.5 mm, sd 0.03 mm, truncated to 0.4-0.6 mm; docs/CASE.md)
 # on a loose lattice up to 44 mm, poured for 0.12 s onto the plate at z = 4 mm of a 4 x 4 mm
 # column; the settled bed is cut at z = 16 mm (a cell face; particles with centres above are
 # left out), leaving about 1768 particles 12 mm deep. Frictionless and with restitution 0.3 (it
