@@ -10,6 +10,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# An installed binary keeps the run path to libraries outside the default search directories
+# (Debian's HDF5 and Open MPI link from /usr/lib/<arch>/hdf5/serial and .../openmpi/lib).
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 option(VIBROBED_BUILD_TESTS "Build the test suite" ON)
 option(VIBROBED_FUZZ "Build the libFuzzer targets (clang)" OFF)
@@ -29,9 +32,14 @@ find_package(CLI11 REQUIRED)
 # valijson is header-only; Debian ships its headers under /usr/include/valijson.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 
-# The schemas are read at run time; the build records where they live so an installed or
-# build-tree binary finds them without configuration.
+# The schemas are read at run time. A binary looks for them beside itself first
+# (<bin>/VIBROBED_SCHEMA_RELATIVE: where `cmake --install` puts them), then in the source tree
+# the build recorded (VIBROBED_SCHEMA_DIR), so installed and build-tree binaries both find them
+# without configuration; $VIBROBED_SCHEMA_DIR overrides both (framework/config/schema_validation.hpp).
+include(GNUInstallDirs)
 set(VIBROBED_SCHEMA_DIR "${CMAKE_SOURCE_DIR}/schemas")
+set(VIBROBED_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/vibrobed")
+file(RELATIVE_PATH VIBROBED_SCHEMA_RELATIVE "/${CMAKE_INSTALL_BINDIR}" "/${VIBROBED_INSTALL_DATADIR}/schemas")
 
 # One library per layer, so the linker enforces that the framework uses no component:
 # vibrobed_framework is framework/ (less the command's main), vibrobed_components is components/
@@ -60,8 +68,23 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set_source_files_properties(components/particles/dem/pair_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 endif()
 
+# Only the file that resolves the schema directory needs the install layout.
+set_source_files_properties(framework/config/schema_validation.cpp PROPERTIES
+  COMPILE_DEFINITIONS "VIBROBED_SCHEMA_RELATIVE=\"${VIBROBED_SCHEMA_RELATIVE}\"")
+
 add_executable(vibrobed framework/cli/main.cpp)
 target_link_libraries(vibrobed PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,vibrobed_components>")
+
+# `cmake --install build --prefix P`: P/bin/vibrobed, P/share/vibrobed/{schemas,pipelines} (the
+# pipelines with their packings, so an installed pipeline runs as it does in the source tree),
+# P/share/vibrobed/python/vibrobed (the Python package, when the tree has one: put
+# P/share/vibrobed/python on PYTHONPATH) and the case notes in P/share/doc/vibrobed.
+install(TARGETS vibrobed RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY schemas/ DESTINATION ${VIBROBED_INSTALL_DATADIR}/schemas)
+install(DIRECTORY pipelines/ DESTINATION ${VIBROBED_INSTALL_DATADIR}/pipelines)
+install(DIRECTORY python/vibrobed DESTINATION ${VIBROBED_INSTALL_DATADIR}/python OPTIONAL
+  PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
+install(FILES README.md docs/CASE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(VIBROBED_FUZZ)
   # Sanitize both libraries so the fuzzers see memory errors anywhere in the readers.

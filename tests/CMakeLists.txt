@@ -46,6 +46,11 @@ foreach(script ${VIBROBED_CLI_TESTS})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 
+# `cmake --install` into a temporary prefix, then the installed binary on installed pipelines.
+add_test(NAME install.prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_prefix.sh
+  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.prefix PROPERTIES TIMEOUT 300)
+
 # Benchmarks are built but never run by CTest: run them on demand (see README).
 file(GLOB VIBROBED_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${VIBROBED_BENCH_SOURCES})

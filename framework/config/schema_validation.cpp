@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -182,9 +183,27 @@ void check_unknown_keys(const nlohmann::json& value, const nlohmann::json& schem
 
 }  // namespace
 
+std::string resolve_schema_directory(const char* env, const std::string& executable, const std::string& relative,
+                                     const std::string& built_in) {
+  namespace fs = std::filesystem;
+  if (env && *env) return env;
+  if (!executable.empty() && !relative.empty()) {
+    const fs::path beside = (fs::path(executable).parent_path() / relative).lexically_normal();
+    std::error_code ec;
+    if (fs::is_regular_file(beside / "pipeline.json", ec)) return beside.string();
+  }
+  return built_in;
+}
+
 std::string schema_directory() {
-  if (const char* env = std::getenv("VIBROBED_SCHEMA_DIR")) return env;
-  return VIBROBED_SCHEMA_DIR;
+  // The executable's own path, from the kernel (not argv[0], which may be a bare name); read once.
+  static const std::string executable = [] {
+    std::error_code ec;
+    const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string() : p.string();
+  }();
+  return resolve_schema_directory(std::getenv("VIBROBED_SCHEMA_DIR"), executable, VIBROBED_SCHEMA_RELATIVE,
+                                  VIBROBED_SCHEMA_DIR);
 }
 
 const nlohmann::json& load_schema(const std::string& name) {

@@ -16,7 +16,17 @@ namespace vb {
 // other value replaces), so a variant holds only what differs; chains are followed, cycles are
 // errors.
 const nlohmann::json& load_schema(const std::string& name);
+
+// Where the schemas are read from, the first that applies:
+//  1. $VIBROBED_SCHEMA_DIR, when set and not empty (an explicit choice always wins);
+//  2. <directory of the running executable>/VIBROBED_SCHEMA_RELATIVE (../share/vibrobed/schemas
+//     with the default install directories), when it holds pipeline.json: an installed binary
+//     uses the schemas installed with it, wherever the prefix was put or moved to;
+//  3. the source tree's schemas/ as the build recorded it (build-tree binaries and tests).
 std::string schema_directory();
+// The rule above as a pure function of its inputs (tested without moving executables around).
+std::string resolve_schema_directory(const char* env, const std::string& executable, const std::string& relative,
+                                     const std::string& built_in);
 
 // Checks `value` (found at `base_path` of the pipeline) against `schema`; appends every error.
 void validate_against_schema(const nlohmann::json& value, const nlohmann::json& schema,
