@@ -19,6 +19,8 @@ gtest_discover_tests(vibrobed_framework_tests DISCOVERY_TIMEOUT 60 PROPERTIES TI
 # And no framework source includes a component header.
 add_test(NAME layers.framework_includes_no_component
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/framework_includes_no_component.sh ${CMAKE_SOURCE_DIR})
+# And nothing in the repository points to files outside it (a clone anywhere builds and passes).
+add_test(NAME layers.self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/self_contained.sh ${CMAKE_SOURCE_DIR})
 
 # Every other tests/unit/*.cpp and tests/verification/*.cpp file joins one GoogleTest binary
 # (tests/hard/*.cpp form their own, labelled "hard": tests/hard/CMakeLists.txt).
@@ -43,6 +45,11 @@ foreach(script ${VIBROBED_CLI_TESTS})
   # Exit code 77: the script could not run here (e.g. no working mpirun) and says why.
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+
+# `cmake --install` into a temporary prefix, then the installed binary on installed pipelines.
+add_test(NAME install.prefix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_prefix.sh
+  ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.prefix PROPERTIES TIMEOUT 300)
 
 # Benchmarks are built but never run by CTest: run them on demand (see README).
 file(GLOB VIBROBED_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
