@@ -39,7 +39,16 @@ Frames read_frames(const std::string& file, std::string& probe) {
   Frames out;
   out.times = io::read_double_dataset(f.id(), probe + "/time");
   const std::size_t per = std::size_t(nx) * std::size_t(nz);
-  for (std::size_t r = 0; r < out.times.size(); ++r) {
+  if (per == 0 || values.size() % per != 0)
+    throw ConfigError(file + ": " + probe + "/void_fraction does not hold frames of nx * nz = " +
+                      std::to_string(per) + " cells");
+  // A run still writing may be appending a frame: use the frames whose values and time are
+  // both there (the time is written last, and reads NaN until it is).
+  std::size_t rows = std::min(out.times.size(), values.size() / per);
+  for (std::size_t r = 0; r < rows; ++r)
+    if (std::isnan(out.times[r])) rows = r;
+  out.times.resize(rows);
+  for (std::size_t r = 0; r < rows; ++r) {
     Field2D fr = Field2D::filled(nx, nz, x0, z0, dx, dz);
     std::copy(values.begin() + std::ptrdiff_t(r * per), values.begin() + std::ptrdiff_t((r + 1) * per), fr.values.begin());
     out.fields.push_back(std::move(fr));
@@ -56,7 +65,8 @@ int analyze_run(const AnalyzeOptions& o, std::ostream& log) {
     return 2;
   }
   std::string probe = o.probe;
-  const Frames frames = read_frames(probes.string(), probe);
+  Frames frames;  // the run may still be writing probes.h5: a read that meets an append is made again
+  io::retry_hdf5_read([&] { frames = read_frames(probes.string(), probe); });
   if (frames.fields.empty()) {
     log << "error: " << probes.string() << ": " << probe << " has no frames yet\n";
     return 2;

@@ -12,6 +12,7 @@
 #include <optional>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 #include "framework/core/errors.hpp"
 #include "framework/io/h5.hpp"
@@ -490,9 +491,23 @@ int diff_files(const std::string& a, const std::string& b, const DiffOptions& op
     const ToleranceTable tols = options.tolerances_file.empty()
                                     ? ToleranceTable{cli, {}}
                                     : load_tolerances(options.tolerances_file, cli);
-    const H5File fa = open_input(a, "A");
-    const H5File fb = open_input(b, "B");
-    return compare_files(fa, fb, tols, report);
+    // Either file may be one a run is still writing: a comparison that meets an append is made
+    // again, and only the report of the one that went through is printed.
+    std::ostringstream lines;
+    int code = 2;
+    try {
+      retry_hdf5_read([&] {
+        lines.str("");
+        const H5File fa = open_input(a, "A");
+        const H5File fb = open_input(b, "B");
+        code = compare_files(fa, fb, tols, lines);
+      });
+    } catch (...) {
+      report << lines.str();
+      throw;
+    }
+    report << lines.str();
+    return code;
   } catch (const std::exception& e) {  // ConfigError, RunError, yaml-cpp, bad_alloc
     report << "diff: " << e.what() << "\n";
     return 2;

@@ -148,7 +148,9 @@ FieldSnapshotWriter::FieldSnapshotWriter(std::string dir, std::string basename, 
     if (!snapshots_.empty()) write_xmf();  // repair an .xmf lost with the crash, if any
     return;
   }
-  H5File::create(h5_path(), mode == Mode::overwrite).close();
+  // One root member per snapshot: room for 2048 of them (80 kB) keeps readers that open the
+  // file during the run (ParaView, h5py) from losing names when the root's index would split.
+  H5File::create(h5_path(), mode == Mode::overwrite, /*root_members=*/2048).close();
   // An .xmf from an earlier run would point into the file just replaced.
   fs::remove(xmf_path(), ec);
 }

@@ -3,8 +3,15 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
 #include <filesystem>
+#include <mutex>
 #include <numeric>
+#include <string_view>
+#include <thread>
 #include <type_traits>
 
 #include "framework/core/errors.hpp"
@@ -14,6 +21,26 @@ static_assert(std::is_same_v<hid_t, vb::io::Hid>, "h5.hpp assumes hid_t is int64
 namespace vb::io {
 namespace {
 
+// The stacks of the last few HDF5 errors, by the message thrown for each: a message may be
+// wrapped on its way up (the component and time are added), so the run driver finds the stack
+// by the text the wrapped message still contains.
+struct RecordedStack {
+  std::string message;
+  std::string stack;
+};
+std::mutex g_stacks_mutex;
+std::deque<RecordedStack> g_stacks;
+thread_local std::string t_pending_stack;  // taken by hdf5_error_detail, claimed by throw_hdf5
+
+[[noreturn]] void throw_hdf5(const std::string& message) {
+  {
+    std::lock_guard<std::mutex> lock(g_stacks_mutex);
+    g_stacks.push_back({message, std::exchange(t_pending_stack, {})});
+    if (g_stacks.size() > 8) g_stacks.pop_front();
+  }
+  throw RunError(message);
+}
+
 // The innermost entry of HDF5's error stack is the most specific ("No such file or
 // directory", "object 'x' doesn't exist"); the outer ones only repeat the API call.
 herr_t take_innermost(unsigned n, const H5E_error2_t* err, void* out) {
@@ -21,10 +48,27 @@ herr_t take_innermost(unsigned n, const H5E_error2_t* err, void* out) {
   return 0;
 }
 
+// HDF5's whole error stack as its own printer writes it (one entry per API level, with source
+// lines): too long for a message, kept for run.log.
+std::string hdf5_error_stack() {
+  char* buf = nullptr;
+  std::size_t size = 0;
+  FILE* mem = open_memstream(&buf, &size);
+  if (!mem) return {};
+  H5Eprint2(H5E_DEFAULT, mem);
+  std::fclose(mem);
+  std::string text(buf ? buf : "", size);
+  std::free(buf);
+  return text;
+}
+
+// What HDF5 said, as the one readable line of an error message; the whole stack is kept for
+// the throw_hdf5 that follows. Must run before any other HDF5 call, which clears the stack.
 std::string hdf5_error_detail() {
   std::string detail;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_innermost, &detail);
-  return detail;
+  t_pending_stack = hdf5_error_stack();
+  return readable_hdf5_message(detail);
 }
 
 void check(herr_t status, Hid loc, const std::string& action, const std::string& object) {
@@ -41,7 +85,7 @@ Hid checked(Hid id, Hid loc, const std::string& action, const std::string& objec
   std::string msg = "HDF5: cannot " + action + " attribute '" + attr + "' of '" +
                     object_path(obj) + "' in " + file_name(obj);
   if (!detail.empty()) msg += ": " + detail;
-  throw RunError(msg);
+  throw_hdf5(msg);
 }
 
 Hid checked_attr(Hid id, Hid obj, const std::string& action, const std::string& attr) {
@@ -190,6 +234,35 @@ void close_hid(H5Kind kind, Hid id) noexcept {
   }
 }
 
+namespace {
+// HDF5 registers H5close with atexit. When a file could not be flushed (a full disk), the failed
+// H5Fclose leaves a half-closed file behind, and H5close at exit then crashes on it (HDF5
+// 1.10.8: SIGSEGV in H5F__close_cb), turning a diagnosed error into exit 139. Every file is
+// closed by its owner before exit, so the library's own shutdown has nothing left to do.
+// H5dont_atexit only works before the library initialises, hence a static initialiser.
+const bool g_no_atexit = [] {
+  H5dont_atexit();
+  return true;
+}();
+
+// Files are opened and created without HDF5's advisory locks. With them, the writer's
+// exclusive lock makes every reader fail while a run writes (h5py: "unable to lock file,
+// errno = 11"), and a reader's shared lock makes the writer fail when it opens a file again
+// (field snapshots reopen theirs for every snapshot). Readers instead rely on the writers'
+// discipline: every time-series row and every field snapshot is flushed as it is written (see
+// "Reading results while a run writes" in README.md). HDF5_USE_FILE_LOCKING set by the user
+// still overrides this (HDF5 gives the variable precedence over the property).
+H5PropList file_access() {
+  H5PropList fapl(H5Pcreate(H5P_FILE_ACCESS));
+#if H5_VERSION_GE(1, 10, 7)
+  H5Pset_file_locking(fapl.id(), false, true);
+#else
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", /*overwrite=*/0);  // read at each open before 1.10.7
+#endif
+  return fapl;
+}
+}  // namespace
+
 void silence_hdf5_errors() {
   // The automatic printer is per thread in thread-safe HDF5 builds, so remember per thread.
   thread_local bool silenced = false;
@@ -199,13 +272,19 @@ void silence_hdf5_errors() {
   }
 }
 
-H5File H5File::create(const std::string& path, bool truncate) {
+H5File H5File::create(const std::string& path, bool truncate, unsigned root_members) {
   silence_hdf5_errors();
   if (!truncate && std::filesystem::exists(path))
     throw RunError("HDF5: cannot create file '" + path + "': it already exists");
   const unsigned flags = truncate ? H5F_ACC_TRUNC : H5F_ACC_EXCL;
-  const Hid id = H5Fcreate(path.c_str(), flags, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) throw RunError("HDF5: cannot create file '" + path + "': " + hdf5_error_detail());
+  H5PropList fcpl(H5Pcreate(H5P_FILE_CREATE));
+  // The root group keeps its members in symbol nodes of 2 * leaf_k names; a full node splits
+  // in two, and a reader that had opened the file before the split then fails to find names
+  // (HDF5: "component not found"). Room for every expected member avoids the split.
+  if (root_members > 0) H5Pset_sym_k(fcpl.id(), 16, std::clamp((root_members + 1) / 2, 4u, 32767u));
+  const H5PropList fapl = file_access();  // closed after the error is read: H5Pclose clears it
+  const Hid id = H5Fcreate(path.c_str(), flags, fcpl.id(), fapl.id());
+  if (id < 0) throw_hdf5("HDF5: cannot create file '" + path + "': " + hdf5_error_detail());
   return H5File(id, path);
 }
 
@@ -214,8 +293,9 @@ Hid open_file(const std::string& path, unsigned flags) {
   silence_hdf5_errors();
   if (!std::filesystem::exists(path))
     throw RunError("HDF5: cannot open file '" + path + "': no such file");
-  const Hid id = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
-  if (id < 0) throw RunError("HDF5: cannot open file '" + path + "': " + hdf5_error_detail());
+  const H5PropList fapl = file_access();  // closed after the error is read: H5Pclose clears it
+  const Hid id = H5Fopen(path.c_str(), flags, fapl.id());
+  if (id < 0) throw_hdf5("HDF5: cannot open file '" + path + "': " + hdf5_error_detail());
   return id;
 }
 }  // namespace
@@ -226,14 +306,14 @@ H5File H5File::open_rw(const std::string& path) { return H5File(open_file(path, 
 void H5File::flush() {
   silence_hdf5_errors();
   if (H5Fflush(id(), H5F_SCOPE_LOCAL) < 0)
-    throw RunError("HDF5: cannot flush file '" + path_ + "': " + hdf5_error_detail());
+    throw_hdf5("HDF5: cannot flush file '" + path_ + "': " + hdf5_error_detail());
 }
 
 void H5File::close() {
   if (!handle_) return;
   silence_hdf5_errors();
   if (H5Fclose(handle_.release()) < 0)
-    throw RunError("HDF5: cannot close file '" + path_ + "': " + hdf5_error_detail());
+    throw_hdf5("HDF5: cannot close file '" + path_ + "': " + hdf5_error_detail());
 }
 
 // ---- errors ---------------------------------------------------------------------------------
@@ -244,7 +324,53 @@ void throw_h5_error(Hid loc, const std::string& action, const std::string& objec
   std::string msg = "HDF5: cannot " + action + " '" + object_path(loc, object) + "'";
   if (loc >= 0) msg += " in " + file_name(loc);
   if (!detail.empty()) msg += ": " + detail;
-  throw RunError(msg);
+  throw_hdf5(msg);
+}
+
+std::string readable_hdf5_message(std::string desc) {
+  for (char& c : desc)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  // The operating system's reason, when HDF5 quotes one.
+  std::string reason;
+  if (const auto m = desc.find("error message = '"); m != std::string::npos) {
+    const auto b = m + 17, e = desc.find('\'', b);
+    if (e != std::string::npos) reason = desc.substr(b, e - b);
+  }
+  if (const auto n = desc.find("errno = "); !reason.empty() && n != std::string::npos) {
+    const auto b = n + 8, e = desc.find_first_not_of("0123456789", b);
+    if (e > b) reason += " (errno " + desc.substr(b, e == std::string::npos ? e : e - b) + ")";
+  }
+  // Drop the "key = value, ..." dump (time, file descriptor, buffer address, sizes) that
+  // follows the description proper.
+  std::string head = desc;
+  if (const auto eq = desc.find(" = "); eq != std::string::npos) {
+    const auto sep = desc.find_last_of(",:", eq);
+    head = sep == std::string::npos ? std::string() : desc.substr(0, sep);
+  }
+  while (!head.empty() && head.back() == ' ') head.pop_back();
+  while (!head.empty() && head.front() == ' ') head.erase(head.begin());
+  if (reason.empty()) return head;
+  return head.empty() ? reason : head + ": " + reason;
+}
+
+std::string hdf5_error_stack_for(const std::string& what) {
+  std::lock_guard<std::mutex> lock(g_stacks_mutex);
+  for (auto it = g_stacks.rbegin(); it != g_stacks.rend(); ++it)
+    if (!it->stack.empty() && what.find(it->message) != std::string::npos) return it->stack;
+  return {};
+}
+
+void retry_hdf5_read(const std::function<void()>& read) {
+  auto pause = std::chrono::milliseconds(50);
+  for (int attempt = 1;; ++attempt, pause *= 2) {
+    try {
+      read();
+      return;
+    } catch (const RunError& e) {
+      if (attempt == 5 || std::string_view(e.what()).substr(0, 5) != "HDF5:") throw;
+    }
+    std::this_thread::sleep_for(pause);
+  }
 }
 
 std::string object_path(Hid loc, const std::string& name) {

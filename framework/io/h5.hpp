@@ -5,6 +5,7 @@
 // hdf5.h is deliberately not included here: hid_t is int64_t since HDF5 1.10 (checked in
 // h5.cpp), so headers that only pass handles around stay cheap to compile.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <utility>
@@ -62,8 +63,13 @@ using H5Object = H5Handle<H5Kind::object>;  // anything opened with H5Oopen
 // An open HDF5 file. Remembers its path so error messages can name it.
 class H5File {
  public:
-  // Creates a new file; throws if `path` exists unless `truncate` is set.
-  static H5File create(const std::string& path, bool truncate = false);
+  // Files are opened and created without HDF5's file locks, so readers can open what a run is
+  // writing, and a reader never makes the writer fail (README: "Reading results while a run
+  // writes").
+  // Creates a new file; throws if `path` exists unless `truncate` is set. `root_members`: how
+  // many members the root group is expected to get while the file is read (0: a few), so the
+  // index of its names has room for them and never reorganises under a reader.
+  static H5File create(const std::string& path, bool truncate = false, unsigned root_members = 0);
   static H5File open_read(const std::string& path);
   static H5File open_rw(const std::string& path);
 
@@ -90,6 +96,24 @@ void silence_hdf5_errors();
 // Throws RunError "HDF5: cannot <action> '<object>' in <file>: <innermost HDF5 message>".
 // `loc` is any identifier inside the file (or -1); `object` is relative to it.
 [[noreturn]] void throw_h5_error(Hid loc, const std::string& action, const std::string& object);
+
+// HDF5's innermost error description made one readable line: newlines removed, the dump of
+// "key = value" details (time, descriptor, buffer address, sizes) dropped, and the operating
+// system's reason kept: "file write failed: time = ..., errno = 28, error message = 'No space
+// left on device', ..." becomes "file write failed: No space left on device (errno 28)".
+std::string readable_hdf5_message(std::string desc);
+
+// HDF5's whole error stack (as H5Eprint writes it) behind the latest error thrown by this layer
+// whose message `what` contains (a wrapped message still contains the original), or "" if none.
+// The last few errors are kept; the message stays one line and run.log gets the stack.
+std::string hdf5_error_stack_for(const std::string& what);
+
+// Runs `read`, which must open what it reads itself, and runs it again (up to 5 times in
+// 0.75 s) when it fails with an HDF5 error. A file that a run is writing is read without locks
+// (see H5File), and a read that overlaps an append can meet metadata newer than what it read
+// first ("addr overflow", "truncated file"); read again, it sees the next complete state. A
+// file that is really broken still fails, with the last error.
+void retry_hdf5_read(const std::function<void()>& read);
 
 // Full path of `name` below `loc` (e.g. "/probes/pressure"), and the file's name, for messages.
 std::string object_path(Hid loc, const std::string& name = "");

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "framework/core/errors.hpp"
 
@@ -28,6 +29,10 @@ H5Dataset create_extendible(Hid group, const std::string& name, std::size_t widt
   H5Dataspace space(H5Screate_simple(rank, dims, maxdims));
   H5PropList dcpl(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(dcpl.id(), rank, chunk);
+  // A row that is not (yet) written reads NaN rather than 0: a reader that opens the file while
+  // a row is being appended, or after a full disk cut one short, can tell it from data.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  H5Pset_fill_value(dcpl.id(), H5T_NATIVE_DOUBLE, &nan);
   const Hid id =
       H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT);
   if (id < 0) throw_h5_error(group, "create dataset", name);
@@ -136,8 +141,9 @@ void TimeSeriesWriter::append(double time, const std::vector<double>& values) {
 
 void TimeSeriesWriter::truncate_after(double time) {
   const std::vector<double> times = read_double_dataset(group_.id(), kTime);
+  // A NaN time marks a row that was never completed (the run died while appending it).
   const auto keep = std::size_t(
-      std::find_if(times.begin(), times.end(), [&](double t) { return t > time; }) - times.begin());
+      std::find_if(times.begin(), times.end(), [&](double t) { return !(t <= time); }) - times.begin());
   if (keep == rows_) return;
   resize_all(keep);
   rows_ = keep;

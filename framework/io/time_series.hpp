@@ -1,7 +1,9 @@
 #pragma once
 // Row-by-row time series in HDF5: group /<group> holds an extendible 1-D `time` dataset and one
 // extendible dataset per column (1-D, or (rows, width) for a multi-valued column), each with a
-// `units` attribute. Every append is flushed, so a run that dies keeps all rows written so far.
+// `units` attribute. Every append is flushed, so a run that dies keeps all rows written so far
+// and a reader that opens the file during the run sees every row appended before it opened; the
+// time of a row is written after its columns, and a value not yet written reads NaN.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -34,7 +36,7 @@ class TimeSeriesWriter {
   // of declaration (row_width() numbers in all).
   void append(double time, const std::vector<double>& values);
 
-  // Drops every row whose time is later than `time` (restart from an earlier checkpoint).
+  // Drops every row whose time is later than `time` or NaN (restart from an earlier checkpoint).
   void truncate_after(double time);
 
   std::size_t rows() const { return rows_; }

@@ -16,6 +16,7 @@
 #include "framework/config/pipeline_file.hpp"
 #include "framework/io/checkpoint_io.hpp"
 #include "framework/io/diff.hpp"
+#include "framework/io/h5.hpp"
 #include "framework/scheduler/output_files.hpp"
 #include "framework/scheduler/simulation.hpp"
 
@@ -26,7 +27,9 @@ namespace {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
-// Progress and summary lines go both to the terminal and to <results>/run.log.
+// Progress and summary lines go both to the terminal (a) and to <results>/run.log (b). The log
+// is best effort: when it cannot be written (a full disk) the terminal must still get every line,
+// above all the one that says why the run stopped.
 class TeeBuf : public std::streambuf {
  public:
   TeeBuf(std::streambuf* a, std::streambuf* b) : a_(a), b_(b) {}
@@ -34,10 +37,13 @@ class TeeBuf : public std::streambuf {
  protected:
   int overflow(int c) override {
     if (c == EOF) return !EOF;
-    const int r1 = a_->sputc(char(c)), r2 = b_->sputc(char(c));
-    return (r1 == EOF || r2 == EOF) ? EOF : c;
+    b_->sputc(char(c));
+    return a_->sputc(char(c));
   }
-  int sync() override { return (a_->pubsync() == 0 && b_->pubsync() == 0) ? 0 : -1; }
+  int sync() override {
+    b_->pubsync();
+    return a_->pubsync();
+  }
 
  private:
   std::streambuf *a_, *b_;
@@ -155,9 +161,26 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   if (restarting) out << "restarting from " << checkpoint << " at t = " << sim.time() << " s\n";
   out << sim.schedule().describe() << std::flush;
 
+  // The terminal gets one line per error; run.log also gets HDF5's whole error stack behind it.
+  auto log_hdf5_stack = [&log](const std::string& what) {
+    const std::string stack = io::hdf5_error_stack_for(what);
+    if (!stack.empty()) log << "HDF5 error stack of the error above:\n" << stack << std::flush;
+  };
+  // Errors outside the stepping loop (set-up with outputs, the final checkpoint, closing files)
+  // reach the command line's handler, which prints them; run.log records them on the way.
+  auto log_escaping = [&](const std::exception& e) {
+    log << "error: " << e.what() << "\n";
+    log_hdf5_stack(e.what());
+  };
+
   OutputFiles outputs(dir, yaml);
-  sim.setup(&outputs);
-  if (restarting) sim.load_state(state);
+  try {
+    sim.setup(&outputs);
+    if (restarting) sim.load_state(state);
+  } catch (const std::exception& e) {
+    log_escaping(e);
+    throw;
+  }
 
   const fs::path ckpt_dir = dir / "checkpoints";
   fs::create_directories(ckpt_dir);
@@ -189,6 +212,7 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
     sim.run(&out, hooks);
   } catch (const RunError& e) {
     out << "run stopped at t = " << sim.time() << " s: " << e.what() << "\n";
+    log_hdf5_stack(e.what());
     code = 2;
     if (last_good_tick >= 0) {
       const fs::path path = ckpt_dir / failure_checkpoint_name(last_good_tick);
@@ -200,6 +224,7 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
             << " (add --set KEY=VALUE to change what the message above points at)\n";
       } catch (const std::exception& w) {
         out << "could not write the failure checkpoint " << path.string() << ": " << w.what() << "\n";
+        log_hdf5_stack(w.what());
       }
     } else {
       out << "no failure checkpoint: run.failure_snapshot_every is 0\n";
@@ -207,16 +232,22 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  if (g_signal) {
-    write_checkpoint();
-    out << "stopped by signal " << g_signal << " at t = " << sim.time() << " s; outputs so far and a checkpoint are in "
-        << dir.string() << " (continue with: vibrobed run --resume " << dir.string() << ")\n";
-    code = 128 + g_signal;
-  } else if (code == 0 && (list_checkpoints(dir.string()).empty() ||
-                           list_checkpoints(dir.string()).back() != (ckpt_dir / checkpoint_name(sim.tick())).string())) {
-    write_checkpoint();  // the final state, so a finished run can be extended with --resume
+  try {
+    if (g_signal) {
+      write_checkpoint();
+      out << "stopped by signal " << g_signal << " at t = " << sim.time()
+          << " s; outputs so far and a checkpoint are in " << dir.string()
+          << " (continue with: vibrobed run --resume " << dir.string() << ")\n";
+      code = 128 + g_signal;
+    } else if (code == 0 && (list_checkpoints(dir.string()).empty() ||
+                             list_checkpoints(dir.string()).back() != (ckpt_dir / checkpoint_name(sim.tick())).string())) {
+      write_checkpoint();  // the final state, so a finished run can be extended with --resume
+    }
+    sim.finish();
+  } catch (const std::exception& e) {
+    log_escaping(e);
+    throw;
   }
-  sim.finish();
   out << sim.timing_table() << std::flush;
   return code;
 }

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -60,6 +61,108 @@ TEST_F(IoH5, OpenMissingOrInvalidFileNamesPath) {
   std::ofstream(text) << "not hdf5\n";
   const std::string msg = error_of([&] { H5File::open_rw(text); });
   EXPECT_NE(msg.find(text), std::string::npos) << msg;
+}
+
+// What HDF5 1.10.8 reports for a full disk and a locked file (its H5FD_sec2 messages), and a
+// message without details, made one readable line each.
+TEST(IoH5Errors, ReadableMessageKeepsTheReasonAndDropsTheDump) {
+  EXPECT_EQ(readable_hdf5_message(
+                "file write failed: time = Thu Dec 17 09:33:18 2026\n, filename = 'r/probes.h5', "
+                "file descriptor = 5, errno = 28, error message = 'No space left on device', buf = "
+                "0x55be33a04928, total write size = 96, bytes this sub-write = 96, bytes actually "
+                "written = 18446744073709551615, offset = 0"),
+            "file write failed: No space left on device (errno 28)");
+  EXPECT_EQ(readable_hdf5_message("unable to lock file, errno = 11, error message = 'Resource "
+                                  "temporarily unavailable'"),
+            "unable to lock file: Resource temporarily unavailable (errno 11)");
+  EXPECT_EQ(readable_hdf5_message("unable to open file: name = 'x.h5', tent_flags = 0"),
+            "unable to open file");
+  EXPECT_EQ(readable_hdf5_message("object 'nothing' doesn't exist"), "object 'nothing' doesn't exist");
+}
+
+// The message stays one line; the whole stack is found again by any message that quotes it.
+TEST_F(IoH5, ErrorStackIsKeptForTheLog) {
+  const std::string text = tmp.file("text.h5");
+  std::ofstream(text) << "not hdf5\n";
+  const std::string msg = error_of([&] { H5File::open_read(text); });
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  const std::string stack = hdf5_error_stack_for("run stopped at t = 1 s: " + msg + " (wrapped)");
+  EXPECT_NE(stack.find("H5Fopen"), std::string::npos) << stack;
+  EXPECT_NE(stack.find("#000"), std::string::npos) << stack;
+  EXPECT_GT(std::count(stack.begin(), stack.end(), '\n'), 3) << stack;
+  EXPECT_EQ(hdf5_error_stack_for("an error that is not HDF5's"), "");
+}
+
+TEST(IoH5Errors, RetryRepeatsOnlyHdf5Errors) {
+  int calls = 0;
+  EXPECT_NO_THROW(retry_hdf5_read([&] {
+    if (++calls < 3) throw vb::RunError("HDF5: cannot read dataset '/s/time' in x.h5: addr overflow");
+  }));
+  EXPECT_EQ(calls, 3);
+  calls = 0;
+  EXPECT_THROW(retry_hdf5_read([&] {
+    ++calls;
+    throw vb::RunError("HDF5: cannot open file 'x.h5': truncated file");
+  }), vb::RunError);
+  EXPECT_EQ(calls, 5);
+  calls = 0;
+  EXPECT_THROW(retry_hdf5_read([&] {
+    ++calls;
+    throw vb::RunError("x.h5: group 'map' holds no void_fraction frames");
+  }), vb::RunError);
+  EXPECT_EQ(calls, 1);
+}
+
+// Live reading across processes. The reader is plain HDF5 with its default settings, file
+// locks included, as h5py and ParaView open files: it opens the file a writer of this layer
+// holds open, sees every row appended so far, and while it holds two files open the writer
+// keeps appending to one and reopens the other for writing (a field snapshot's pattern).
+TEST_F(IoH5, AReaderWithLocksOpensWhatIsWrittenAndNeverBlocksTheWriter) {
+  const std::string series = tmp.file("series.h5"), held = tmp.file("held.h5");
+  H5File::create(held).close();
+  int to_parent[2], to_child[2];
+  ASSERT_EQ(pipe(to_parent), 0);
+  ASSERT_EQ(pipe(to_child), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // the writer
+    char c = 0;
+    try {
+      H5File f = H5File::create(series);
+      TimeSeriesWriter w(f, "s");
+      w.add_column("a", "m");
+      for (int r = 0; r < 3; ++r) w.append(r, {10.0 * r});
+      if (write(to_parent[1], "A", 1) != 1 || read(to_child[0], &c, 1) != 1) _exit(4);
+      for (int r = 3; r < 5; ++r) w.append(r, {10.0 * r});
+      H5File h = H5File::open_rw(held);
+      write_double_dataset(h.id(), "written_while_held", std::vector<double>{1, 2});
+      h.close();
+      f.close();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "writer: %s\n", e.what());
+      _exit(3);
+    }
+    _exit(write(to_parent[1], "C", 1) == 1 ? 0 : 5);
+  }
+  char c = 0;
+  ASSERT_EQ(read(to_parent[0], &c, 1), 1);
+  const hid_t fs = H5Fopen(series.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t fh = H5Fopen(held.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(fs, 0);
+  ASSERT_GE(fh, 0);
+  EXPECT_EQ(read_double_dataset(fs, "/s/time"), (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(read_double_dataset(fs, "/s/a"), (std::vector<double>{0, 10, 20}));
+  ASSERT_EQ(write(to_child[1], "B", 1), 1);
+  const bool done = read(to_parent[0], &c, 1) == 1 && c == 'C';
+  int status = 0;
+  waitpid(pid, &status, 0);
+  H5Fclose(fs);
+  H5Fclose(fh);
+  ASSERT_TRUE(done && WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the writer failed";
+  H5File f = H5File::open_read(series);
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/time"), (std::vector<double>{0, 1, 2, 3, 4}));
+  H5File h = H5File::open_read(held);
+  EXPECT_EQ(read_double_dataset(h.id(), "written_while_held"), (std::vector<double>{1, 2}));
 }
 
 TEST_F(IoH5, AttributesRoundTrip) {
@@ -279,6 +382,37 @@ TEST_F(IoTimeSeries, TruncateAfterDropsLaterRows) {
   w.append(3.0, {30, -30});
   EXPECT_EQ(read_double_dataset(f.id(), "/s/time"), (std::vector<double>{0, 1, 2, 3}));
   EXPECT_EQ(read_double_dataset(f.id(), "/s/a"), (std::vector<double>{0, 0, 1, -1, 2, -2, 30, -30}));
+}
+
+// A row a reader meets half-appended, or one a full disk cut short, reads NaN rather than a
+// plausible 0, and a restart drops it.
+TEST_F(IoTimeSeries, UnwrittenValuesReadNaNAndRestartDropsThem) {
+  const std::string path = tmp.file("ts.h5");
+  {
+    H5File f = H5File::create(path);
+    TimeSeriesWriter w(f, "s");
+    w.add_column("a", "m");
+    w.append(0.0, {1});
+    w.append(1.0, {2});
+    // As if the writer stopped after extending `time` for a third row and before writing it.
+    H5Dataset t = open_dataset(f.id(), "/s/time");
+    H5Dataset a = open_dataset(f.id(), "/s/a");
+    const hsize_t three = 3;
+    ASSERT_GE(H5Dset_extent(t.id(), &three), 0);
+    ASSERT_GE(H5Dset_extent(a.id(), &three), 0);
+  }
+  {
+    H5File f = H5File::open_read(path);
+    const auto t = read_double_dataset(f.id(), "/s/time"), a = read_double_dataset(f.id(), "/s/a");
+    ASSERT_EQ(t.size(), 3u);
+    EXPECT_TRUE(std::isnan(t[2]) && std::isnan(a[2]));
+  }
+  H5File f = H5File::open_rw(path);
+  TimeSeriesWriter w = TimeSeriesWriter::reopen(f, "s");
+  w.truncate_after(1e9);
+  EXPECT_EQ(w.rows(), 2u);
+  w.append(2.0, {3});
+  EXPECT_EQ(read_double_dataset(f.id(), "/s/a"), (std::vector<double>{1, 2, 3}));
 }
 
 TEST_F(IoTimeSeries, MisuseIsReported) {
