@@ -45,11 +45,12 @@ ParticleGroupComponent::ParticleGroupComponent(const std::string& name, const Co
     file_ = cfg.resolve_path("file");
     file_key_ = cfg.location("file").str() + ": " + cfg.key_path("file");
     if (!std::filesystem::exists(file_)) {
-      // A packing another pipeline makes (the pours of the full case): `vibrobed check` builds
-      // everything else with the declared stand-in, so the pipeline is checked before the pour.
+      // A packing another pipeline makes (the pours of the full case): `vibrobed check` and
+      // `vibrobed graph` build everything else with the declared stand-in, so the pipeline is
+      // checked (and its graph drawn) before the pour.
       if (!(check_mode() && cfg.has("stand_in")))
         cfg.fail("file", "particle file '" + file_ + "' not found" +
-                             (cfg.has("stand_in") ? std::string(" (its stand_in is used only by vibrobed check)") : ""));
+                             (cfg.has("stand_in") ? std::string(" (its stand_in is used only by vibrobed check and graph)") : ""));
       request_ = parse_generate(cfg.child("stand_in"));
       spdlog::warn("{}: particle file '{}' does not exist yet; checked with its stand_in ({} particles)", file_key_,
                    file_, request_.count);

@@ -1,6 +1,7 @@
 #include "framework/cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -43,6 +44,18 @@ int check(const PipelineArgs& a) {
 }
 
 int graph(const PipelineArgs& a, bool dot) {
+  // The graph is the pipeline's, whatever the packings: like `vibrobed check`, build packings
+  // still to be poured from their stand-ins. The warning that says so goes to stderr, so that
+  // `vibrobed graph --dot FILE | dot -Tsvg` gets DOT only.
+  set_check_mode(true);
+  auto previous = spdlog::default_logger();
+  auto to_stderr = std::make_shared<spdlog::logger>("vibrobed", std::make_shared<spdlog::sinks::stderr_sink_mt>());
+  to_stderr->set_pattern("[%l] %v");
+  spdlog::set_default_logger(to_stderr);
+  struct Restore {
+    std::shared_ptr<spdlog::logger> p;
+    ~Restore() { spdlog::set_default_logger(p); }
+  } restore{previous};
   Simulation sim(resolve_pipeline(a.file, a.sets));
   std::cout << (dot ? sim.schedule().dot() : sim.schedule().describe());
   return 0;

@@ -36,8 +36,9 @@ struct StepInfo {
   std::int64_t tick_begin = 0;  // scheduler tick at t_begin
 };
 
-// True while `vibrobed check` (or `sweep --check`) builds a pipeline: inputs that another pipeline
-// produces (a poured packing) may then be replaced by their declared stand-ins.
+// True while `vibrobed check`, `vibrobed graph` (or `sweep --check`) builds a pipeline: inputs
+// that another pipeline produces (a poured packing) may then be replaced by their declared
+// stand-ins.
 bool check_mode();
 void set_check_mode(bool on);
 

@@ -21,6 +21,34 @@ TEST(PackingFile, CsvWithHeaderAnyColumnOrderAndKind) {
   EXPECT_EQ(p.kind[1], 1);
 }
 
+// As a spreadsheet saves "CSV UTF-8" on Windows: a byte-order mark and CRLF line ends. It reads
+// as the same file without them; UTF-16 is refused with a message that says what to do.
+TEST(PackingFile, CsvWithByteOrderMarkAndCrlf) {
+  const auto p = parse_packing_csv("\xEF\xBB\xBFx,y,z,d\r\n1,2,3,5e-4\r\n4,5,6,4e-4\r\n", "bom.csv");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p.position[0], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(p.position[1], Eigen::Vector3d(4, 5, 6));
+  EXPECT_EQ(p.diameter[0], 5e-4);
+  EXPECT_EQ(p.diameter[1], 4e-4);
+  // Only at the very start: a mark inside a header cell is still a wrong column name.
+  EXPECT_NE(error_of([] { parse_packing_csv("x,y,\xEF\xBB\xBFz,d\n1,2,3,5e-4\n", "mid.csv"); })
+                .find("mid.csv:1: header has no column 'z'"),
+            std::string::npos);
+  const std::string utf16("\xFF\xFEx\0,\0y\0", 9);
+  EXPECT_NE(error_of([&] { parse_packing_csv(utf16, "u16.csv"); }).find("u16.csv:1: the file is UTF-16 text"),
+            std::string::npos);
+}
+
+TEST(PackingFile, ReadsAByteOrderMarkedFile) {
+  const test_support::TempDir tmp;
+  const std::string path = tmp.file("bom.csv");
+  std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBF# poured bed\nx,y,z,d,kind\n0.001,0.002,0.003,5e-4,1\n";
+  const auto p = read_packing(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.position[0], Eigen::Vector3d(0.001, 0.002, 0.003));
+  EXPECT_EQ(p.kind[0], 1);
+}
+
 TEST(PackingFile, EveryBadRowNamedWithLineAndColumn) {
   const auto msg = error_of([] { parse_packing_csv("x,y,z,d\n1,2,3,-1\n1,abc,3,0.1\n1,2,3\n1,2,nan,1e-3\n", "bad.csv"); });
   EXPECT_NE(msg.find("4 problems in particle file bad.csv"), std::string::npos) << msg;

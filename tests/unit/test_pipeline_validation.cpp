@@ -178,7 +178,7 @@ TEST(PipelineValidation, PaperMethodsCheckWithStandInPackings) {
     if (!std::filesystem::exists(std::string(VIBROBED_SOURCE_DIR) + "/results/paper_pour_bed/bed.h5")) {
       const auto msg = test_support::error_of([&] { Simulation sim(resolve_pipeline(file)); });
       EXPECT_NE(msg.find("components.bed.file: particle file"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("not found (its stand_in is used only by vibrobed check)"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("not found (its stand_in is used only by vibrobed check and graph)"), std::string::npos) << msg;
     }
     const CheckMode check;
     EXPECT_NO_THROW({

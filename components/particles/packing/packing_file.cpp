@@ -70,7 +70,12 @@ void check_values(const Packing& p, const std::string& name, const std::vector<s
 }  // namespace
 
 Packing parse_packing_csv(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
+  // Spreadsheets saving "CSV UTF-8" (Excel, LibreOffice) start the file with a byte-order mark,
+  // which would otherwise become part of the first column's name ("header has no column 'x'").
+  const bool utf8_bom = text.rfind("\xEF\xBB\xBF", 0) == 0;
+  if (text.rfind("\xFF\xFE", 0) == 0 || text.rfind("\xFE\xFF", 0) == 0)
+    throw ConfigError(name + ":1: the file is UTF-16 text; save it as UTF-8 or ASCII CSV");
+  std::istringstream in(utf8_bom ? text.substr(3) : text);
   std::string line;
   std::size_t line_no = 0;
   std::map<std::string, std::size_t> column;
