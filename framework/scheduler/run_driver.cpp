@@ -1,12 +1,16 @@
 #include "framework/scheduler/run_driver.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
 #include <omp.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <spdlog/sinks/ostream_sink.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -48,6 +52,38 @@ class TeeBuf : public std::streambuf {
  private:
   std::streambuf *a_, *b_;
 };
+
+// Two runs writing into one results directory would corrupt each other's files, and HDF5's own
+// locks are off so that readers can open what a run writes (framework/io/h5.cpp). A run holds
+// an exclusive flock on its run.log from start to end instead; another run (a second --resume,
+// an --overwrite) refuses the directory while it is held. Readers never take it.
+class RunDirLock {
+ public:
+  explicit RunDirLock(const fs::path& log) {
+    fd_ = ::open(log.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      busy_ = errno == EWOULDBLOCK;
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~RunDirLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  RunDirLock(const RunDirLock&) = delete;
+  RunDirLock& operator=(const RunDirLock&) = delete;
+  bool busy() const { return busy_; }
+
+ private:
+  int fd_ = -1;
+  bool busy_ = false;
+};
+
+void refuse_if_in_use(const fs::path& dir) {
+  const fs::path log = dir / "run.log";
+  if (fs::exists(log) && RunDirLock(log).busy())
+    throw ConfigError("results directory '" + dir.string() + "' is being written by another vibrobed run (its run.log is locked); wait for it to end or choose another with -o DIR");
+}
 
 }  // namespace
 
@@ -126,6 +162,7 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   const std::string yaml = to_yaml(sim.pipeline().value);
   io::CheckpointData state;
   if (restarting) {
+    refuse_if_in_use(dir);
     state = io::read_checkpoint(checkpoint);
     sim.restart_at(Simulation::checkpoint_tick(state));
     fs::create_directories(dir);
@@ -135,12 +172,15 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
         throw ConfigError("results directory '" + dir.string() +
                           "' already exists; choose another with -o DIR, pass --overwrite to replace it, or "
                           "--resume it");
+      refuse_if_in_use(dir);
       fs::remove_all(dir);
     }
     fs::create_directories(dir);
     std::ofstream(dir / "pipeline.yaml") << "# resolved pipeline of " << file << " (extends and --set applied)\n" << yaml;
   }
 
+  const RunDirLock dir_lock(dir / "run.log");  // held until the run returns
+  if (dir_lock.busy()) refuse_if_in_use(dir);
   std::ofstream log(dir / "run.log", restarting ? std::ios::app : std::ios::trunc);
   TeeBuf tee(std::cout.rdbuf(), log.rdbuf());
   std::ostream out(&tee);

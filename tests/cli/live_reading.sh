@@ -40,7 +40,12 @@ frames=$(sed -n 's/^frames: //p' "$work/live/analysis/summary.txt" 2>/dev/null)
 # which diff reports with exit 1; exit 2 would mean it could not read them.
 "$vb" diff "$work/ref/probes.h5" "$work/live/probes.h5" --rtol 0 --atol 0 >"$work/diff_live.txt" 2>&1
 diff_rc=$?
+# Without HDF5's locks a run guards its directory itself: a second run into it is refused.
+"$vb" run "$pipe" -o "$work/live" --overwrite >"$work/second.txt" 2>&1
+second_rc=$?
 kill -0 "$writer" 2>/dev/null || fail "the run ended before analyze and diff had read it (machine too slow for this test's 4 s run?)"
+[ $second_rc = 2 ] && grep -q "is being written by another vibrobed run" "$work/second.txt" ||
+  { cat "$work/second.txt"; fail "a second run into the live directory: exit $second_rc (2 and a refusal expected)"; }
 [ "$frames" -lt 201 ] || fail "analyze saw all $frames frames: it did not read during the run"
 [ $diff_rc = 1 ] || { cat "$work/diff_live.txt"; fail "vibrobed diff on the live file exited $diff_rc (1 expected)"; }
 grep -q "/laws/time" "$work/diff_live.txt" || { cat "$work/diff_live.txt"; fail "diff did not report the shorter /laws/time"; }
