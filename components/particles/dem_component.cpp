@@ -9,6 +9,8 @@
 //   <writes>.wall_contacts.<set>.floor_contacts / floor_velocity_z: the same for its horizontal
 //     walls (floor, top, plate) with their normal velocity (Methods 3-4: the plate).
 // The velocities are those the last DEM step put into the contact forces; NaN with no contact.
+// <writes>.contacts (particle_counts, only when something reads it): the particles and walls each
+// particle touches, in particle order (probe/particle_snapshot's contact count).
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -29,7 +31,8 @@ class DemComponent final : public Component {
       : name_(name), dt_(cfg.number("dt")), gravity_(input<VectorLawPtr>(cfg.string("gravity"))),
         wall_sets_(cfg.strings("walls")), output_(cfg.string("writes")), where_(cfg.location().str() + ": " + cfg.path()),
         particles_(output<ParticleSet>(output_)), kinetic_energy_(output<double>(output_ + ".kinetic_energy")),
-        bed_height_(output<double>(output_ + ".bed_height")), outside_(output<double>(output_ + ".outside")) {
+        bed_height_(output<double>(output_ + ".bed_height")), outside_(output<double>(output_ + ".outside")),
+        contacts_(output<ParticleCounts>(output_ + ".contacts")) {
     for (const auto& g : cfg.strings("groups")) groups_.push_back(input<ParticleGroup>(g));
     for (const auto& w : wall_sets_) walls_in_.push_back(input<WallSet>(w));
     for (const auto& set : wall_sets_)
@@ -174,6 +177,7 @@ class DemComponent final : public Component {
     for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
     wall_contacts_read_ = false;
     for (const auto& out : wall_contacts_) wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval(out) > 0;
+    contacts_read_ = ctx.read_interval(contacts_) > 0;
     publish();
   }
 
@@ -222,6 +226,7 @@ class DemComponent final : public Component {
     *bed_height_ = top;
     *outside_ = double(solver_->count_outside_domain());
     if (wall_contacts_read_) publish_wall_contacts();
+    if (contacts_read_) solver_->count_contacts(contacts_->count);
   }
 
   // The free particles touching each wall now, with the wall state the last step's contact forces
@@ -270,6 +275,7 @@ class DemComponent final : public Component {
   std::string output_, where_, separating_wall_;
   Output<ParticleSet> particles_;
   Output<double> kinetic_energy_, bed_height_, outside_;
+  Output<ParticleCounts> contacts_;
   std::vector<Output<double>> wall_contacts_;
   Input<ParticleForces> fluid_forces_;
   std::vector<std::string> material_names_;
@@ -284,6 +290,7 @@ class DemComponent final : public Component {
   std::vector<dem::Wall> walls_;
   std::vector<std::size_t> wall_set_of_;  // index into wall_sets_ of each wall
   bool wall_contacts_read_ = false;
+  bool contacts_read_ = false;
   std::unique_ptr<dem::DemSolver> solver_;
   std::int64_t publish_ticks_ = 0;
 };

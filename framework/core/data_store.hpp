@@ -27,6 +27,7 @@ template <> struct DataTypeName<MotionLawPtr> { static constexpr const char* val
 template <> struct DataTypeName<VectorLawPtr> { static constexpr const char* value = "vector_law"; };
 template <> struct DataTypeName<ParticleSet> { static constexpr const char* value = "particles"; };
 template <> struct DataTypeName<ParticleForces> { static constexpr const char* value = "particle_forces"; };
+template <> struct DataTypeName<ParticleCounts> { static constexpr const char* value = "particle_counts"; };
 template <> struct DataTypeName<WallSet> { static constexpr const char* value = "walls"; };
 template <> struct DataTypeName<ParticleGroup> { static constexpr const char* value = "particle_group"; };
 template <> struct DataTypeName<GridField> { static constexpr const char* value = "grid_field"; };

@@ -36,4 +36,11 @@ struct ParticleForces {
   std::vector<Eigen::Vector3d> force;  // N
 };
 
+// A count per particle, in ParticleSet order: particles/dem's `<writes>.contacts`, the particles
+// and walls each one touches (published only where something reads it, as counting costs a pass
+// over the neighbour lists).
+struct ParticleCounts {
+  std::vector<std::uint16_t> count;
+};
+
 }  // namespace vb

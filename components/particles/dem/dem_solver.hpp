@@ -113,6 +113,11 @@ class DemSolver {
   // ParticleSet order. Prescribed particles get their law's state and zero force (their contact
   // forces are not accumulated).
   void copy_to(ParticleSet& particles) const;
+  // The contacts of each particle now, in ParticleSet order (resized to the particle count): the
+  // particles and walls it touches by the force loop's own tests, so over all particles the sum
+  // is 2 x stats().pair_contacts + stats().wall_contacts. Saturates at 65535. A pass over the
+  // neighbour lists, a fraction of a step's contact work (particles/dem does it only when read).
+  void count_contacts(std::vector<std::uint16_t>& out) const;
 
   // Rebuilds the neighbour lists now (optionally with a spatial sort); the physics is unchanged.
   void force_rebuild(bool sort);
