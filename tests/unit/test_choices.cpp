@@ -6,6 +6,7 @@
 
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "framework/config/choices.hpp"
 #include "framework/config/pipeline_file.hpp"
@@ -29,8 +30,19 @@ const std::map<std::string, json> kRequired = {
     {"gas/vans", json{{"dt", 0.001}, {"inlet", "inlet"},
                       {"grid", {{"lo", {0.0, 0.0, 0.0}}, {"hi", {1.0, 1.0, 1.0}}, {"cells", {2, 2, 2}}}}}},
     {"probe/packing_writer", json{{"file", "bed.csv"}, {"every", 1.0}}},
+    {"probe/particle_snapshot", json{{"every", 1.0}}},
+    {"probe/scalar_series", json{{"every", 1.0}, {"quantities", {{"q", {{"particles", "particles"}, {"reduce", "count"}}}}}}},
     {"test/fault_injector", json{{"dt", 0.001}, {"at", 0.0}}},
     {"test/node", json::object()},
+};
+
+// Keys a value of a choice needs beside it, merged into the mapping that holds the choice:
+// {component type, key path, value ("*": every value)} -> keys.
+const std::map<std::tuple<std::string, std::string, std::string>, json> kAlongside = {
+    {{"probe/scalar_series", "quantities.*.reduce", "centre_of_mass"}, json{{"component", "z"}}},
+    {{"probe/scalar_series", "quantities.*.reduce", "mean_velocity"}, json{{"component", "z"}}},
+    {{"probe/scalar_series", "quantities.*.reduce", "height_percentile"}, json{{"percentile", 50.0}}},
+    {{"probe/scalar_series", "quantities.*.component", "*"}, json{{"reduce", "centre_of_mass"}}},
 };
 
 std::vector<std::string> split(const std::string& path) {
@@ -127,12 +139,28 @@ TEST(Choices, EverySchemaEnumHasATable) {
 }
 
 // The component `type` built from its required keys, with `key` set to `value` in the pipeline
-// text; schema defaults are filled in but the schema is not checked.
-void build_with(const std::string& type, const std::string& key, const std::string& value, ResolvedPipeline& p) {
+// text (a "*" segment is the first key kRequired gives that mapping); schema defaults are filled
+// in but the schema is not checked. `path` receives the full key path of the value.
+void build_with(const std::string& type, const std::string& key, const std::string& value, ResolvedPipeline& p,
+                std::string& path) {
   json spec = kRequired.at(type);
   spec["type"] = type;
   json* node = &spec;
-  for (const auto& seg : split(key)) node = &(*node)[seg];
+  path = "components.c";
+  const auto segs = split(key);
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    std::string seg = segs[i];
+    if (seg == "*") {
+      if (!node->is_object() || node->empty()) throw std::logic_error("kRequired of " + type + " gives no entry for " + key);
+      seg = node->begin().key();
+    }
+    if (i + 1 == segs.size()) {
+      for (const std::string& v : {value, std::string("*")})
+        if (auto it = kAlongside.find({type, key, v}); it != kAlongside.end()) node->merge_patch(it->second);
+    }
+    node = &(*node)[seg];
+    path += "." + seg;
+  }
   *node = value;
   p = resolve_pipeline_text(to_yaml(json{{"components", {{"c", spec}}}}), "choices.yaml");
   json& built = p.value["components"]["c"];
@@ -145,15 +173,16 @@ TEST(Choices, EveryKnownValueIsAcceptedAndAnUnknownOneIsALocatedError) {
   for (const auto& t : ChoiceRegistry::instance().tables()) {
     ASSERT_TRUE(kRequired.count(t.component)) << "add the required keys of '" << t.component << "' to kRequired";
     for (const auto& key : t.keys) {
-      ASSERT_EQ(key.find_first_of("[*"), std::string::npos) << "extend build_with to lists and maps for " << key;
+      ASSERT_EQ(key.find('['), std::string::npos) << "extend build_with to lists for " << key;
       for (const auto& name : t.names) {
         ResolvedPipeline p;
-        EXPECT_EQ(test_support::error_of([&] { build_with(t.component, key, name, p); }), "<no error>")
+        std::string path;
+        EXPECT_EQ(test_support::error_of([&] { build_with(t.component, key, name, p, path); }), "<no error>")
             << t.component << " " << key << ": " << name;
       }
       ResolvedPipeline p;
-      const std::string error = test_support::error_of([&] { build_with(t.component, key, "not_a_choice", p); });
-      const std::string path = "components.c." + key;
+      std::string path;
+      const std::string error = test_support::error_of([&] { build_with(t.component, key, "not_a_choice", p, path); });
       ASSERT_TRUE(p.marks.entries().count(path)) << path;
       const SourceLocation at = p.marks.find(path);
       EXPECT_EQ(at.file, "choices.yaml");
