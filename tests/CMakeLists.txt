@@ -55,3 +55,15 @@ endforeach()
 
 # The hard cases of issue 6 (label "hard").
 add_subdirectory(hard)
+
+# A reader of XDMF files built on the XDMF 3 library, which ParaView's Xdmf3 readers are built on
+# (tests/cli/particle_xdmf_library.sh); built where libxdmf-dev is installed (packages.txt).
+find_path(XDMF3_INCLUDE_DIR XdmfReader.hpp)
+find_library(XDMF3_LIBRARY Xdmf PATH_SUFFIXES xdmf/serial)
+find_library(XDMF3_CORE_LIBRARY XdmfCore PATH_SUFFIXES xdmf/serial)
+find_package(LibXml2 QUIET)
+if(XDMF3_INCLUDE_DIR AND XDMF3_LIBRARY AND XDMF3_CORE_LIBRARY AND LibXml2_FOUND)
+  add_executable(xdmf_read tools/xdmf_read.cpp)
+  target_include_directories(xdmf_read PRIVATE ${XDMF3_INCLUDE_DIR})
+  target_link_libraries(xdmf_read PRIVATE ${XDMF3_LIBRARY} ${XDMF3_CORE_LIBRARY} LibXml2::LibXml2)
+endif()

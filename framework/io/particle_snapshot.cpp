@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kPrefix = "snapshot_";
+// The point list 0 .. count-1 of the Polyvertex topology. XDMF 3 counts a topology's elements from
+// its connectivity array, so without one ParaView's Xdmf3 readers would see points but no cells.
+constexpr const char* kVertices = "vertices";
 
 std::string group_name(std::size_t index) {
   char buf[32];
@@ -61,7 +64,7 @@ void check_frame(const ParticleFrame& f, const std::string& where) {
     throw RunError(where + ": the first column must be 'position' (3 floats per particle)");
   for (std::size_t c = 0; c < f.columns.size(); ++c) {
     const ParticleColumn& col = f.columns[c];
-    if (!valid_name(col.name)) throw RunError(where + ": invalid column name '" + col.name + "'");
+    if (!valid_name(col.name) || col.name == kVertices) throw RunError(where + ": invalid column name '" + col.name + "'");
     if (col.width != 1 && col.width != 3) throw RunError(where + ": column '" + col.name + "' has width " + std::to_string(col.width) + "; 1 or 3");
     const std::size_t have = col.integer ? col.whole.size() : col.real.size();
     if (have != f.count * std::size_t(col.width))
@@ -142,6 +145,9 @@ void ParticleSnapshotWriter::write(const ParticleFrame& f) {
       write_string_attribute(ds.id(), "units", c.units);
       snap.columns.push_back({c.name, c.units, c.width, c.integer});
     }
+    std::vector<std::int64_t> vertices(f.count);
+    for (std::size_t i = 0; i < f.count; ++i) vertices[i] = std::int64_t(i);
+    write_int64_dataset(g.id(), kVertices, vertices);
     write_double_attribute(g.id(), "count", double(f.count));  // last: the group is complete
   }
   file.flush();
@@ -173,6 +179,7 @@ void ParticleSnapshotWriter::load_existing(double keep_until) {
       }
       if (keep) {
         for (const std::string& col : list_members(g.id())) {
+          if (col == kVertices) continue;
           H5Dataset ds = open_dataset(g.id(), col);
           const Dims shape = dataset_shape(ds.id());
           const std::string units = has_attribute(ds.id(), "units") ? read_string_attribute(ds.id(), "units") : "";
@@ -288,14 +295,16 @@ void ParticleSnapshotWriter::write_xmf() const {
     }
     auto item = [&](const ColumnInfo& c) {
       std::ostringstream d;
-      d << "<DataItem Dimensions=\"" << s.count << (c.width > 1 ? " " + std::to_string(c.width) : "")
-        << "\" NumberType=\"" << (c.integer ? "Int" : "Float") << "\" Precision=\"8\" Format=\"HDF\">"
+      d << "<DataItem Dimensions=\"" << s.count;
+      if (c.width > 1) d << ' ' << c.width;
+      d << "\" NumberType=\"" << (c.integer ? "Int" : "Float") << "\" Precision=\"8\" Format=\"HDF\">"
         << xml_escape(h5_name + ":/" + s.group + "/" + c.name) << "</DataItem>";
       return d.str();
     };
     x << "      <Grid Name=\"" << s.group << "\" GridType=\"Uniform\">\n"
       << "        <Time Value=\"" << num(s.time) << "\"/>\n"
-      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.count << "\" NodesPerElement=\"1\"/>\n";
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.count << "\" NodesPerElement=\"1\">\n"
+      << "          " << item({kVertices, "", 1, true}) << "\n        </Topology>\n";
     for (const ColumnInfo& c : s.columns) {
       if (c.name == "position") {
         x << "        <Geometry GeometryType=\"XYZ\">\n          " << item(c) << "\n        </Geometry>\n";

@@ -1,7 +1,8 @@
 #pragma once
 // Particle snapshots: <dir>/<basename>.h5 holds one group per snapshot (/snapshot_000000, ...)
-// with attributes `time`, `step` and `count` and one dataset per column, shape (count) or
-// (count, 3), each with a `units` attribute; <dir>/<basename>.xmf is an XDMF 3 temporal
+// with attributes `time`, `step` and `count`, one dataset per column, shape (count) or
+// (count, 3), each with a `units` attribute, and `vertices` (0 .. count-1, the Polyvertex point
+// list); <dir>/<basename>.xmf is an XDMF 3 temporal
 // collection of Polyvertex grids over them (ParaView's XDMF readers open it directly); optionally
 // <dir>/<basename>.dump holds the same frames as LAMMPS-style dump text (OVITO reads it).
 //

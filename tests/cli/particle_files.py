@@ -38,10 +38,13 @@ def check_xdmf(h5_path, xmf_path, live=False):
             if topo.get("TopologyType") != "Polyvertex" or topo.get("NodesPerElement") != "1":
                 raise Problem(f"{name}: topology is not Polyvertex with one node per element")
             n = int(topo.get("NumberOfElements"))
+            # XDMF 3 counts the elements from the connectivity, so it must be there: 0 .. n-1.
+            if topo.find("DataItem") is None:
+                raise Problem(f"{name}: the Polyvertex topology has no connectivity")
             geometry = grid.find("Geometry")
             if geometry is None or geometry.get("GeometryType") != "XYZ":
                 raise Problem(f"{name}: no XYZ geometry")
-            items = [("geometry", geometry.find("DataItem"))]
+            items = [("topology", topo.find("DataItem")), ("geometry", geometry.find("DataItem"))]
             for a in grid.findall("Attribute"):
                 if a.get("Center") != "Node":
                     raise Problem(f"{name}: attribute {a.get('Name')} is not node-centred")
@@ -63,6 +66,8 @@ def check_xdmf(h5_path, xmf_path, live=False):
                 dims = tuple(int(d) for d in item.get("Dimensions").split())
                 if ds.shape != dims or dims[0] != n:
                     raise Problem(f"{name}/{label}: {path} has shape {ds.shape}, the .xmf says {dims} of {n} points")
+                if label == "topology" and not np.array_equal(ds[:], np.arange(n)):
+                    raise Problem(f"{name}: the connectivity {path} is not 0 .. {n - 1}")
                 want = {"Int": "i", "Float": "f"}[item.get("NumberType")]
                 if ds.dtype.kind != want or ds.dtype.itemsize != int(item.get("Precision")):
                     raise Problem(f"{name}/{label}: {path} is {ds.dtype}, the .xmf says {item.get('NumberType')}"

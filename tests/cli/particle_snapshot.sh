@@ -46,7 +46,8 @@ units = {"position": "m", "velocity": "m/s", "diameter": "m", "kind": "1", "id":
          "angular_velocity": "rad/s", "contacts": "1"}
 for k in names:
     g = full[k]
-    assert {c: g[c].attrs["units"] for c in g} == units, dict(g.attrs)
+    assert {c: g[c].attrs["units"] for c in g if c != "vertices"} == units, dict(g.attrs)
+    assert list(g["vertices"][:]) == list(range(int(g.attrs["count"]))), k
     assert g["position"].shape == (1600, 3) and g["contacts"].dtype.kind == "i", k
 assert full[names[-1]]["contacts"][:].sum() > 0, "no contacts counted in the settled bed"
 
