@@ -93,8 +93,18 @@ def read_dump(path, live=False):
     the newest complete frame's values are read (the others' columns are None), to keep up."""
     with open(path) as f:
         text = f.read()
-    if live:  # only whole lines, and below only whole frames
+    if live:
+        # Only whole lines; and only the last frame or two are parsed (the writer appends whole
+        # frames in order, so the ones before them are complete), to keep up with the writer.
         text = text[:text.rfind("\n") + 1]
+        frames = text.count("ITEM: TIME\n")
+        if frames > 2:
+            second_last = text.rfind("ITEM: TIME\n", 0, text.rfind("ITEM: TIME\n"))
+            return [None] * (frames - 2) + read_dump_text(path, text[second_last:], live=True)
+    return read_dump_text(path, text, live)
+
+
+def read_dump_text(path, text, live):
     lines = text.split("\n")
 
     def expect(cond, i, what):

@@ -78,7 +78,7 @@ print(f"snapshot files: {len(names)} snapshots of 1600 particles, low {[int(low[
 PY
 
 # 2. Read while the run writes.
-"$vb" run "$pipe" -o "$work/live" --set run.end_time=0.06 --set components.snap.every=0.001 >"$work/live.log" 2>&1 &
+"$vb" run "$pipe" -o "$work/live" --set run.end_time=0.1 --set components.snap.every=0.001 >"$work/live.log" 2>&1 &
 pid=$!
 HDF5_USE_FILE_LOCKING=FALSE "$py" - "$work/live" "$pid" <<'PY' || { kill $pid 2>/dev/null; fail "live reading (see above)"; }
 import os, sys, time
@@ -104,12 +104,12 @@ while running():
     time.sleep(0.02)
 print(f"live reading: saw {sorted(seen)} snapshots in the .xmf and {sorted(dumps)} frames in the dump "
       f"while the run wrote ({retries} reads retried)")
-sys.exit(0 if len([n for n in seen if 0 < n < 61]) >= 2 and len([n for n in dumps if 0 < n < 61]) >= 2 else 1)
+sys.exit(0 if len([n for n in seen if 0 < n < 101]) >= 2 and len([n for n in dumps if 0 < n < 101]) >= 2 else 1)
 PY
 wait $pid || { cat "$work/live.log"; fail "the run that was read while it wrote failed"; }
 "$py" -c "
 from particle_files import check_xdmf
-assert len(check_xdmf('$work/live/particles.h5', '$work/live/particles.xmf')) == 61" || fail "the live run's final files"
+assert len(check_xdmf('$work/live/particles.h5', '$work/live/particles.xmf')) == 101" || fail "the live run's final files"
 
 # 3. Resume from a checkpoint before the last snapshots, with debris of a crash left behind.
 run "$vb" run "$pipe" -o "$work/split" --set run.checkpoint.every=0.02 --set run.checkpoint.keep=10
