@@ -99,7 +99,9 @@ while running():
             seen.add(len(check_xdmf(f"{run}/particles.h5", f"{run}/particles.xmf", live=True)))
         if os.path.exists(f"{run}/particles.dump"):
             dumps.add(len(read_dump(f"{run}/particles.dump", live=True)))
-    except (OSError, KeyError, Problem) as e:   # caught between two writes of the .h5: try again
+    # Caught in the middle of the writer's update of the .h5 (h5py: OSError, RuntimeError "addr
+    # overflow", ...), which the writer holds open only while it writes a snapshot: try again.
+    except (OSError, KeyError, RuntimeError, ValueError, Problem):
         retries += 1
     time.sleep(0.02)
 print(f"live reading: saw {sorted(seen)} snapshots in the .xmf and {sorted(dumps)} frames in the dump "
