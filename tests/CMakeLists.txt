@@ -68,3 +68,15 @@ add_subdirectory(hard)
 add_test(NAME python.vibrobed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_tests.sh
   $<TARGET_FILE:vibrobed> ${CMAKE_SOURCE_DIR})
 set_tests_properties(python.vibrobed PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS python)
+
+# A reader of XDMF files built on the XDMF 3 library, which ParaView's Xdmf3 readers are built on
+# (tests/cli/particle_xdmf_library.sh); built where libxdmf-dev is installed (packages.txt).
+find_path(XDMF3_INCLUDE_DIR XdmfReader.hpp)
+find_library(XDMF3_LIBRARY Xdmf PATH_SUFFIXES xdmf/serial)
+find_library(XDMF3_CORE_LIBRARY XdmfCore PATH_SUFFIXES xdmf/serial)
+find_package(LibXml2 QUIET)
+if(XDMF3_INCLUDE_DIR AND XDMF3_LIBRARY AND XDMF3_CORE_LIBRARY AND LibXml2_FOUND)
+  add_executable(xdmf_read tools/xdmf_read.cpp)
+  target_include_directories(xdmf_read PRIVATE ${XDMF3_INCLUDE_DIR})
+  target_link_libraries(xdmf_read PRIVATE ${XDMF3_LIBRARY} ${XDMF3_CORE_LIBRARY} LibXml2::LibXml2)
+endif()
