@@ -23,7 +23,8 @@ class FieldSnapshot final : public Component {
     outputs_ = ctx.outputs;
     writer_ = std::make_unique<io::FieldSnapshotWriter>(
         ctx.outputs->dir().string(), file_,
-        ctx.restarting ? io::FieldSnapshotWriter::Mode::append : io::FieldSnapshotWriter::Mode::create);
+        ctx.restarting ? io::FieldSnapshotWriter::Mode::append : io::FieldSnapshotWriter::Mode::create,
+        ctx.restart_time);  // on a restart, snapshots after the checkpoint are dropped first
   }
   void advance(const StepInfo& s) override {
     if (!writer_) return;

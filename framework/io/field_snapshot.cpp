@@ -1,5 +1,7 @@
 #include "framework/io/field_snapshot.hpp"
 
+#include <hdf5.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -136,7 +138,7 @@ std::string render_attribute(const std::string& h5_name, const std::string& grou
 
 }  // namespace
 
-FieldSnapshotWriter::FieldSnapshotWriter(std::string dir, std::string basename, Mode mode)
+FieldSnapshotWriter::FieldSnapshotWriter(std::string dir, std::string basename, Mode mode, double keep_until)
     : dir_(std::move(dir)), basename_(std::move(basename)) {
   if (basename_.empty() || basename_.find('/') != std::string::npos)
     throw RunError("field snapshots: invalid basename '" + basename_ + "'");
@@ -144,7 +146,7 @@ FieldSnapshotWriter::FieldSnapshotWriter(std::string dir, std::string basename, 
   fs::create_directories(dir_, ec);
   if (ec) throw RunError("field snapshots: cannot create directory '" + dir_ + "': " + ec.message());
   if (mode == Mode::append) {
-    load_existing();
+    load_existing(keep_until);
     if (!snapshots_.empty()) write_xmf();  // repair an .xmf lost with the crash, if any
     return;
   }
@@ -195,16 +197,25 @@ void FieldSnapshotWriter::write(double time, const std::vector<FieldRef>& fields
   write_xmf();
 }
 
-void FieldSnapshotWriter::load_existing() {
-  H5File file = H5File::open_read(h5_path());
+void FieldSnapshotWriter::load_existing(double keep_until) {
+  H5File file = H5File::open_rw(h5_path());
   H5Group root = open_group(file.id(), "/");
   std::vector<std::string> names;
   for (const std::string& name : list_members(root.id()))
     if (name.rfind(kPrefix, 0) == 0) names.push_back(name);
   std::sort(names.begin(), names.end());  // zero-padded, so name order is snapshot order
   for (const std::string& name : names) {
+    const double time = [&] {
+      H5Group g = open_group(file.id(), name);
+      return read_double_attribute(g.id(), "time");
+    }();
+    if (time > keep_until + 1e-9 * std::max(1.0, std::abs(keep_until))) {
+      silence_hdf5_errors();
+      if (H5Ldelete(file.id(), name.c_str(), H5P_DEFAULT) < 0) throw_h5_error(file.id(), "delete", name);
+      continue;
+    }
     H5Group g = open_group(file.id(), name);
-    Snapshot snap{name, read_double_attribute(g.id(), "time"), GridSpec{}, {}};
+    Snapshot snap{name, time, GridSpec{}, {}};
     const auto origin = read_doubles_attribute(g.id(), "origin");
     const auto spacing = read_doubles_attribute(g.id(), "spacing");
     const auto cells = read_doubles_attribute(g.id(), "cells");
@@ -227,6 +238,7 @@ void FieldSnapshotWriter::load_existing() {
     snapshots_.push_back(std::move(snap));
     next_index_ = std::stoul(name.substr(std::strlen(kPrefix))) + 1;
   }
+  file.flush();
 }
 
 void FieldSnapshotWriter::write_xmf() const {

@@ -5,6 +5,7 @@
 // XDMF 3 temporal collection over them that ParaView opens directly. The .xmf is rewritten
 // atomically after every snapshot, so it always describes complete snapshots only.
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,11 @@ class FieldSnapshotWriter {
     append,     // keep the snapshots already in the file and add after them (restart)
   };
 
-  FieldSnapshotWriter(std::string dir, std::string basename, Mode mode = Mode::create);
+  // In append mode, snapshots after `keep_until` (the checkpoint a run resumes from) are dropped
+  // from the file first: a run that died after its last checkpoint wrote them, and the resumed
+  // run writes them again.
+  FieldSnapshotWriter(std::string dir, std::string basename, Mode mode = Mode::create,
+                      double keep_until = std::numeric_limits<double>::infinity());
 
   // Writes one snapshot of `fields`, which must all live on the same grid, then rewrites the
   // .xmf. The .h5 is opened and closed around each snapshot so other programs (ParaView) can
@@ -50,7 +55,7 @@ class FieldSnapshotWriter {
     std::vector<FieldInfo> fields;
   };
 
-  void load_existing();
+  void load_existing(double keep_until);
   void write_xmf() const;
 
   std::string dir_;

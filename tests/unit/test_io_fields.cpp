@@ -222,6 +222,29 @@ TEST_F(IoFields, ModesCreateOverwriteAppend) {
   EXPECT_FALSE(link_exists(f.id(), "/snapshot_000000"));
 }
 
+// A run that died after its last checkpoint (t = 1) had written snapshots at t = 1.5 and 2; the
+// resumed run writes them again, so appending from t = 1 drops them first: no time twice.
+TEST_F(IoFields, AppendDropsSnapshotsAfterTheRestartTime) {
+  const GridSpec g = small_grid();
+  const GridField p = scalar_field(g);
+  {
+    FieldSnapshotWriter w(tmp.dir(), "out");
+    for (double t : {0.0, 0.5, 1.0, 1.5, 2.0}) w.write(t, {{"p", &p}});
+  }
+  FieldSnapshotWriter w(tmp.dir(), "out", FieldSnapshotWriter::Mode::append, 1.0);
+  EXPECT_EQ(w.count(), 3u);
+  w.write(1.5, {{"p", &p}});
+  const std::string x = slurp(w.xmf_path());
+  EXPECT_EQ(xml_problem(x), "") << x;
+  std::size_t times = 0;
+  for (std::size_t at = x.find("<Time Value=\"1.5\"/>"); at != std::string::npos; at = x.find("<Time Value=\"1.5\"/>", at + 1)) ++times;
+  EXPECT_EQ(times, 1u) << x;
+  EXPECT_FALSE(contains(x, "<Time Value=\"2\"/>")) << x;
+  H5File f = H5File::open_read(w.h5_path());
+  EXPECT_TRUE(link_exists(f.id(), "/snapshot_000003"));   // the new t = 1.5
+  EXPECT_FALSE(link_exists(f.id(), "/snapshot_000004"));  // the old t = 2 is gone
+}
+
 TEST_F(IoFields, RejectsInconsistentInput) {
   const GridSpec g = small_grid();
   GridSpec other = g;
