@@ -29,11 +29,7 @@ class FieldSnapshot final : public Component {
   void advance(const StepInfo& s) override {
     if (!writer_) return;
     writer_->write(s.t_end, refs_);
-    if (!stamped_) {  // provenance: the resolved pipeline travels inside the file
-      auto f = io::H5File::open_rw(writer_->h5_path());
-      outputs_->stamp(f);
-      stamped_ = true;
-    }
+    outputs_->stamp_once(writer_->h5_path());  // provenance: the resolved pipeline travels inside the file
   }
 
  private:
@@ -43,7 +39,6 @@ class FieldSnapshot final : public Component {
   std::vector<io::FieldRef> refs_;
   std::unique_ptr<io::FieldSnapshotWriter> writer_;
   OutputFiles* outputs_ = nullptr;
-  bool stamped_ = false;
 };
 
 }  // namespace

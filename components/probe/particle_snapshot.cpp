@@ -55,11 +55,7 @@ class ParticleSnapshot final : public Component {
   void advance(const StepInfo& s) override {
     if (!writer_) return;
     writer_->write(frame(s));
-    if (!stamped_) {  // provenance: the resolved pipeline travels inside the file
-      auto f = io::H5File::open_rw(writer_->h5_path());
-      outputs_->stamp(f);
-      stamped_ = true;
-    }
+    outputs_->stamp_once(writer_->h5_path());  // provenance: the resolved pipeline travels inside the file
   }
 
  private:
@@ -122,7 +118,6 @@ class ParticleSnapshot final : public Component {
   std::vector<std::size_t> selection_;
   std::unique_ptr<io::ParticleSnapshotWriter> writer_;
   OutputFiles* outputs_ = nullptr;
-  bool stamped_ = false;
 };
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "framework/core/errors.hpp"
+#include "framework/core/format.hpp"
 #include "framework/io/h5.hpp"
 
 namespace vb::io {
@@ -26,26 +27,7 @@ std::string group_name(std::size_t index) {
 }
 
 // Shortest text that reads back to the same double, so the .xmf times match the .h5 exactly.
-std::string num(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string num(double v) { return format_number(v); }
 
 const char* attribute_type(int components) {
   switch (components) {

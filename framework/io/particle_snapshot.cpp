@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "framework/core/errors.hpp"
+#include "framework/core/format.hpp"
 #include "framework/io/h5.hpp"
 
 namespace vb::io {
@@ -35,26 +36,7 @@ void put(std::string& out, double v) {
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, end);
 }
-std::string num(double v) {
-  std::string s;
-  put(s, v);
-  return s;
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string num(double v) { return format_number(v); }
 
 bool valid_name(const std::string& n) { return !n.empty() && n != "." && n.find('/') == std::string::npos; }
 

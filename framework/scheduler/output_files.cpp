@@ -20,6 +20,12 @@ io::H5File& OutputFiles::probes() {
   return *probes_;
 }
 
+void OutputFiles::stamp_once(const std::string& h5_path) {
+  if (!stamped_.insert(h5_path).second) return;
+  io::H5File file = io::H5File::open_rw(h5_path);
+  stamp(file);
+}
+
 void OutputFiles::stamp(io::H5File& file) const {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char when[64];

@@ -3,6 +3,7 @@
 // carries the resolved pipeline (provenance travels with the data, as WarpX does).
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "framework/io/h5.hpp"
@@ -26,13 +27,17 @@ class OutputFiles {
     w->truncate_after(restart_time);
     return w;
   }
-  // Stamps a file a component created itself with the pipeline, version and creation time.
-  void stamp(io::H5File& file) const;
+  // Stamps a file a component created itself (by path) with the pipeline, version and creation
+  // time, once per run: later calls for the same file do nothing.
+  void stamp_once(const std::string& h5_path);
 
  private:
+  void stamp(io::H5File& file) const;
+
   std::filesystem::path dir_;
   std::string pipeline_yaml_;
   std::unique_ptr<io::H5File> probes_;
+  std::set<std::string> stamped_;
 };
 
 }  // namespace vb

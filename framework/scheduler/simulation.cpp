@@ -156,14 +156,19 @@ void Simulation::bind_ports() {
       p->bound = p->slot_of(data_, slot);
     }
   }
+  // The copies lagged reads are served from, taken at the start of each of the reader's steps.
+  snapshot_copies_.clear();
+  for (const auto& e : schedule_.edges) {
+    if (!e.snapshot) continue;
+    for (const auto& p : schedule_.components[e.writer].component->ports())
+      if (p->output && p->name == e.data)
+        snapshot_copies_.push_back({schedule_.period_ticks[e.reader], e.data, schedule_.snapshot_slot(e), p->copy});
+  }
 }
 
 void Simulation::take_snapshots(std::int64_t tick) {
-  for (const auto& e : schedule_.edges) {
-    if (!e.snapshot || tick % schedule_.period_ticks[e.reader] != 0) continue;
-    for (const auto& p : schedule_.components[e.writer].component->ports())
-      if (p->output && p->name == e.data) p->copy(data_, e.data, schedule_.snapshot_slot(e));
-  }
+  for (const auto& c : snapshot_copies_)
+    if (tick % c.every_ticks == 0) c.copy(data_, c.from, c.to);
 }
 
 void Simulation::setup(OutputFiles* outputs) {

@@ -78,6 +78,12 @@ class Simulation {
   DataStore data_;
   std::vector<ComponentTiming> timing_;
   std::vector<std::size_t> solver_order_, observer_order_;
+  struct SnapshotCopy {
+    std::int64_t every_ticks;
+    std::string from, to;
+    std::function<void(DataStore&, const std::string&, const std::string&)> copy;
+  };
+  std::vector<SnapshotCopy> snapshot_copies_;  // bind_ports(), from the schedule's snapshot edges
   std::int64_t tick_ = 0, end_tick_ = 0;
   double end_time_ = 0.0;
   double wall_seconds_ = 0.0;

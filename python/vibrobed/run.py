@@ -380,12 +380,12 @@ class FieldSnapshot(Mapping):
         return len(self.arrays)
 
 
-class FieldSeries(Sequence):
-    """The snapshots of one probe/field_snapshot output (<name>.h5 beside <name>.xmf): `times`,
-    `fields` (the names in the first snapshot); series[i] reads snapshot i (a FieldSnapshot)."""
+class _SnapshotSeries(Sequence):
+    """Snapshots stored one group each in an HDF5 file: series[i] opens the file, reads group i
+    (retrying a read that meets the writer mid-snapshot) and returns what `_make` builds."""
 
-    def __init__(self, name, path, groups, times, fields):
-        self.name, self.path, self.groups, self.times, self.fields = name, path, groups, times, fields
+    def __init__(self, name, path, groups, times):
+        self.name, self.path, self.groups, self.times = name, path, groups, times
 
     def __len__(self):
         return len(self.groups)
@@ -396,10 +396,23 @@ class FieldSeries(Sequence):
     def _read(self, group):
         with _open_h5(self.path) as f:
             g = f[group]
-            arrays = {k: np.asarray(v[...]) for k, v in g.items() if isinstance(v, h5py.Dataset)}
-            units = {k: _text(v.attrs["units"]) for k, v in g.items() if isinstance(v, h5py.Dataset) and "units" in v.attrs}
-            return FieldSnapshot(_group_time(g), arrays, units, np.asarray(g.attrs.get("origin")),
-                                 np.asarray(g.attrs.get("spacing")), np.asarray(g.attrs.get("cells")).astype(int))
+            datasets = {k: v for k, v in g.items() if isinstance(v, h5py.Dataset)}
+            arrays = {k: np.asarray(v[...]) for k, v in datasets.items()}
+            units = {k: _text(v.attrs["units"]) for k, v in datasets.items() if "units" in v.attrs}
+            return self._make(g, arrays, units)
+
+
+class FieldSeries(_SnapshotSeries):
+    """The snapshots of one probe/field_snapshot output (<name>.h5 beside <name>.xmf): `times`,
+    `fields` (the names in the first snapshot); series[i] reads snapshot i (a FieldSnapshot)."""
+
+    def __init__(self, name, path, groups, times, fields):
+        super().__init__(name, path, groups, times)
+        self.fields = fields
+
+    def _make(self, g, arrays, units):
+        return FieldSnapshot(_group_time(g), arrays, units, np.asarray(g.attrs.get("origin")),
+                             np.asarray(g.attrs.get("spacing")), np.asarray(g.attrs.get("cells")).astype(int))
 
     def __repr__(self):
         return f"<FieldSeries {self.name}: {len(self)} snapshots of {', '.join(self.fields)}>"
@@ -426,25 +439,12 @@ class ParticleSnapshot:
         return f"<ParticleSnapshot t = {self.time:g} s: {len(self)} particles>"
 
 
-class ParticleSeries(Sequence):
+class ParticleSeries(_SnapshotSeries):
     """The snapshots of one probe/particle_snapshot output (<name>.h5): `times`; series[i]
     reads snapshot i (a ParticleSnapshot)."""
 
-    def __init__(self, name, path, groups, times):
-        self.name, self.path, self.groups, self.times = name, path, groups, times
-
-    def __len__(self):
-        return len(self.groups)
-
-    def __getitem__(self, index):
-        return _retry(lambda: self._read(self.groups[index]))
-
-    def _read(self, group):
-        with _open_h5(self.path) as f:
-            g = f[group]
-            arrays = {k: np.asarray(v[...]) for k, v in g.items() if isinstance(v, h5py.Dataset)}
-            units = {k: _text(v.attrs["units"]) for k, v in g.items() if isinstance(v, h5py.Dataset) and "units" in v.attrs}
-            return ParticleSnapshot(_group_time(g), arrays, units)
+    def _make(self, g, arrays, units):
+        return ParticleSnapshot(_group_time(g), arrays, units)
 
     def __repr__(self):
         return f"<ParticleSeries {self.name}: {len(self)} snapshots>"

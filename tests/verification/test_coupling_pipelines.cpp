@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "framework/io/h5.hpp"
+#include "tests/verification/umf_fit.hpp"
 
 namespace vb {
 namespace {
@@ -301,29 +302,17 @@ TEST(CouplingPipeline, MinimumFluidization) {
   }
 
   // Plateau: the points at 1.4 Umf and beyond (U >= 0.30, the paper's operating point), each
-  // within 5 % of the weight.
-  double plateau = 0.0;
-  int np = 0;
-  for (const Level& l : levels)
-    if (l.U >= 0.30 - 1e-12) {
-      EXPECT_NEAR(l.dp / weight, 1.0, 0.05) << "U = " << l.U;
-      plateau += l.dp, ++np;
-    }
-  plateau /= np;
-  // Umf: the fixed-bed branch (the points below 90 % of the weight) fitted by least squares with
-  // dp = a U + b U^2, intersected with the plateau: a Umf + b Umf^2 = plateau.
-  double s22 = 0, s23 = 0, s33 = 0, s2p = 0, s3p = 0;
-  int fixed_points = 0;
+  // within 5 % of the weight; Umf from the fixed-bed branch (umf_fit.hpp).
+  std::vector<double> us, dps;
   for (const Level& l : levels) {
-    if (l.dp > 0.90 * weight) break;
-    const double u = l.U;
-    s22 += u * u, s23 += u * u * u, s33 += u * u * u * u, s2p += u * l.dp, s3p += u * u * l.dp;
-    ++fixed_points;
+    us.push_back(l.U), dps.push_back(l.dp);
+    if (l.U >= 0.30 - 1e-12) EXPECT_NEAR(l.dp / weight, 1.0, 0.05) << "U = " << l.U;
   }
-  ASSERT_GE(fixed_points, 2);
-  const double det = s22 * s33 - s23 * s23;
-  const double a = (s2p * s33 - s3p * s23) / det, b = (s22 * s3p - s23 * s2p) / det;
-  const double umf = b != 0.0 ? (-a + std::sqrt(a * a + 4 * b * plateau)) / (2 * b) : plateau / a;
+  const vb::testing::UmfFit fit = vb::testing::fit_umf(us, dps, weight);
+  ASSERT_GT(fit.plateau_points, 0);
+  ASSERT_GE(fit.fixed_points, 2);
+  const double plateau = fit.plateau, a = fit.a, b = fit.b, umf = fit.umf;
+  const int fixed_points = fit.fixed_points;
   // For comparison only: Ergun's Umf at the bulk voidage and the Sauter mean diameter.
   const double d32 = d3 / d2;
   auto ergun = [&](double u) {

@@ -60,6 +60,7 @@
 #include "components/particles/packing/generate.hpp"
 #include "components/particles/dem/dem_solver.hpp"
 #include "components/particles/dem/scene.hpp"
+#include "tests/verification/umf_fit.hpp"
 
 using namespace vb;
 
@@ -309,31 +310,18 @@ TEST(GasVerification, MinimumFluidizationOfThePapersBed) {
   for (const Step& s : blank) std::printf("[ figures  ] U = %.3f m/s: distributor cell alone %.2f Pa\n", s.U, s.dp);
 
   // Plateau: the points at 1.4 Umf and beyond (U >= 0.30, the paper's operating point), each
-  // within 5 % of the weight.
-  double plateau = 0.0;
-  int np = 0;
-  for (const Step& s : curve)
-    if (s.U >= 0.30 - 1e-12) {
-      EXPECT_NEAR(s.dp / weight, 1.0, 0.05) << "U = " << s.U;
-      plateau += s.dp, ++np;
-    }
-  plateau /= np;
-  // Umf by the usual construction (Kunii & Levenspiel, Fluidization Engineering, 2nd ed., ch. 3):
-  // the fixed-bed branch, here the points below 90 % of the weight, fitted by least squares with
-  // Ergun's form dp = a U + b U^2 (viscous plus inertial, through the origin), intersected with
-  // the plateau: a Umf + b Umf^2 = plateau.
-  double s22 = 0, s23 = 0, s33 = 0, s2p = 0, s3p = 0;
-  int fixed = 0;
+  // within 5 % of the weight; Umf by the usual construction (umf_fit.hpp: Kunii & Levenspiel,
+  // the fixed-bed branch fitted with Ergun's form and intersected with the plateau).
+  std::vector<double> us, dps;
   for (const Step& s : curve) {
-    if (s.dp > 0.90 * weight) break;
-    const double u = s.U;
-    s22 += u * u, s23 += u * u * u, s33 += u * u * u * u, s2p += u * s.dp, s3p += u * u * s.dp;
-    ++fixed;
+    us.push_back(s.U), dps.push_back(s.dp);
+    if (s.U >= 0.30 - 1e-12) EXPECT_NEAR(s.dp / weight, 1.0, 0.05) << "U = " << s.U;
   }
-  ASSERT_GE(fixed, 2);
-  const double det = s22 * s33 - s23 * s23;
-  const double a = (s2p * s33 - s3p * s23) / det, b = (s22 * s3p - s23 * s2p) / det;
-  const double umf = b != 0.0 ? (-a + std::sqrt(a * a + 4 * b * plateau)) / (2 * b) : plateau / a;
+  const vb::testing::UmfFit fit = vb::testing::fit_umf(us, dps, weight);
+  ASSERT_GT(fit.plateau_points, 0);
+  ASSERT_GE(fit.fixed_points, 2);
+  const double plateau = fit.plateau, a = fit.a, b = fit.b, umf = fit.umf;
+  const int fixed = fit.fixed_points;
   // For comparison: Ergun's Umf at the measured voidage and the Sauter mean of the particles.
   double d2 = 0, d3 = 0;
   for (std::size_t i = 0; i < bed0.n_owned; ++i) {
