@@ -1,10 +1,13 @@
 # Minimum fluidization of the slice's bed (issue 11): no vibration, the bed pressure drop
 # (pressure_drop.bed, z = 47-158 mm) against the inlet velocity. One run per velocity, each
-# continuing the last (a ramp, as in the Umf verification test):
-#   vibrobed run pipelines/slice/umf.yaml -o results/slice_umf --set components.inlet.superficial_velocity=0.05
-#   vibrobed run --resume results/slice_umf --set components.inlet.superficial_velocity=0.10 --set run.end_time=0.6
-#   ... up to 0.35 m/s; the mean of pressure_drop.bed over the last half of each hold, over the
-#   bed's weight per area, gives the curve (plateau = 1, Umf where the Ergun branch meets it).
+# continuing the last (`vibrobed run --resume` with the next velocity), as the velocity steps up in
+# an experiment; python/vibrobed/umf.py drives it and draws the curve:
+#   PYTHONPATH=python python3 -m vibrobed.umf ramp pipelines/slice/umf.yaml -o results/slice_umf
+#   PYTHONPATH=python python3 -m vibrobed.umf curve results/slice_umf --plot umf.png
+# Levels: U = 0.05, 0.10, 0.15, 0.20 m/s held 10 ms (a fixed bed only needs the gas to settle),
+# 0.25, 0.30, 0.35 m/s held 60 ms (the lifted bed must dilate); each averaged over its last half
+# (45 ms of the long holds). The mean over the bed's weight per area gives the curve (plateau = 1,
+# Umf where Ergun's fixed-bed branch meets the plateau).
 extend: [scene.yaml, ../methods/method3.yaml]
 run: {end_time: 0.3, output_dir: results/slice_umf, checkpoint: {every: 0.1, keep: 2}}
 components:
