@@ -20,7 +20,7 @@ struct ComponentTiming {
 };
 
 struct RunHooks {
-  std::function<bool()> stop_requested;  // polled every 256 ticks
+  std::function<bool()> stop_requested;  // polled every tick
   std::int64_t checkpoint_ticks = 0;     // call `checkpoint` every this many ticks (0: never)
   std::function<void()> checkpoint;
   // The last good state for a failure checkpoint: `snapshot` is called once the initial state
