@@ -20,11 +20,12 @@ DragCoupling::DragCoupling(const BoundaryLayout& layout) : layout_(layout) {
       auto& tab = images_[c][d];
       tab.resize(std::size_t(nodes + 2 * H));
       for (int n = -H; n < nodes + H; ++n) {
-        Image im{n, 1.0, 0.0};
+        Image im{n, 1.0, 0.0, false};
         if (n < layout_.core_lo(c, d) || n > layout_.core_hi(c, d)) {
           const NodeImage r = layout_.face_image(c, d, n);
-          im = {r.image, r.sign, r.wall_factor};
+          im = {r.image, r.sign, r.wall_factor, false};
         }
+        im.active = im.node >= layout_.active_lo(c, d) && im.node <= layout_.active_hi(c, d);
         tab[std::size_t(n + H)] = im;
       }
     }
@@ -109,26 +110,30 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
   if (s.near_walls == NearWallInterpolation::nearest_interior)
     for (int c = 0; c < 3; ++c)
       for (int d = 0; d < 2; ++d) interior_only[c][d] = d != c && layout_.kind(d) == AxisKind::no_slip;
+  const StencilMaker make(g, interior_only, s.interpolation_filter_width);
+  const double* const u[3] = {gas.velocity[0].values.data(), gas.velocity[1].values.data(), gas.velocity[2].values.data()};
+  const double* const dp[3] = {gas.pressure_gradient[0].values.data(), gas.pressure_gradient[1].values.data(),
+                               gas.pressure_gradient[2].values.data()};
+  const double* const eps_v = gas.void_fraction.values.data();
+  const double* const rho_v = gas.density.values.data();
+  const LatticeStrides stride[4] = {make.strides(0), make.strides(1), make.strides(2), make.strides(3)};
   CouplingTotals tot;
+  ParticleStencils st;
   for (std::size_t p = begin; p < end; ++p) {
     const Eigen::Vector3d& x = particles.position[p];
     const Eigen::Vector3d& up = particles.velocity[p];
     const double r = particles.radius[p];
     const double vp = four_thirds_pi * r * r * r;
 
-    TrilinearWeights w[3];
-    FlatStencil fst[3];
+    make(x, st);
+    const Stencil8* const fst = st.face;
     Eigen::Vector3d ug, gp;
     for (int c = 0; c < 3; ++c) {
-      w[c] = lattice_weights(g, c, x, interior_only[c], s.interpolation_filter_width);
-      fst[c] = flat_stencil(gas.velocity[c], w[c]);
-      ug[c] = apply_stencil(gas.velocity[c].values.data(), fst[c]);
-      gp[c] = apply_stencil(gas.pressure_gradient[c].values.data(), fst[c]);
+      ug[c] = apply_stencil(u[c], fst[c], stride[c]);
+      gp[c] = apply_stencil(dp[c], fst[c], stride[c]);
     }
-    const FlatStencil cst =
-        flat_stencil(gas.void_fraction, lattice_weights(g, -1, x, {false, false, false}, s.interpolation_filter_width));
-    const double eps = apply_stencil(gas.void_fraction.values.data(), cst);
-    const double rho = apply_stencil(gas.density.values.data(), cst);
+    const double eps = apply_stencil(eps_v, st.cell, stride[3]);
+    const double rho = apply_stencil(rho_v, st.cell, stride[3]);
     const Eigen::Vector3d slip = ug - up;
     const double beta = drag_beta(s.law, eps, rho, 2.0 * r, slip.norm(), props.viscosity);
     const double bv = beta * vp;
@@ -146,36 +151,39 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
       double* S = exchange->source[c].values.data();
       const double kk = weight * bv * inv_vf;
       const double ss = kk * up[c];
-      const auto& f0 = w[c].first;
+      const auto& f0 = st.face_first[std::size_t(c)];
       if (f0[0] >= lo[c][0] && f0[0] <= hi[c][0] && f0[1] >= lo[c][1] && f0[1] <= hi[c][1] &&
           f0[2] >= lo[c][2] && f0[2] <= hi[c][2]) {
+        const std::ptrdiff_t off[8] = {0, 1, stride[c].y, stride[c].y + 1, stride[c].z, stride[c].z + 1,
+                                       stride[c].z + stride[c].y, stride[c].z + stride[c].y + 1};
+        double* const k0 = K + fst[c].base;
+        double* const s0 = S + fst[c].base;
         for (int q = 0; q < 8; ++q) {
-          const std::size_t n =
-              std::size_t(std::ptrdiff_t(fst[c].base) + fst[c].offset[std::size_t(q)]);
-          K[n] += kk * fst[c].weight[std::size_t(q)];
-          S[n] += ss * fst[c].weight[std::size_t(q)];
+          k0[off[q]] += kk * fst[c].weight[q];
+          s0[off[q]] += ss * fst[c].weight[q];
         }
         continue;
       }
+      // Near a boundary: each axis's two stencil nodes and their images (separable), composed
+      // per node in the order of the halo fill (z outermost).
       GridField& Kf = exchange->coefficient[c];
       GridField& Sf = exchange->source[c];
+      const Image* im[3];
+      for (int d = 0; d < 3; ++d) im[d] = &images_[c][d][std::size_t(f0[d] + H)];
       for (int kc = 0; kc < 2; ++kc)
         for (int jb = 0; jb < 2; ++jb)
           for (int ia = 0; ia < 2; ++ia) {
-            const double ww = w[c].weight(ia, jb, kc);
+            const double ww = fst[c].weight[ia + 2 * jb + 4 * kc];
             if (ww == 0.0) continue;
-            const int n[3] = {f0[0] + ia, f0[1] + jb, f0[2] + kc};
-            // Compose the images in the order of the halo fill (z outermost).
+            const Image* node[3] = {&im[0][ia], &im[1][jb], &im[2][kc]};
             double sign = 1.0, wf = 0.0;
-            int m[3];
             for (int d = 2; d >= 0; --d) {
-              const Image& im = images_[c][d][std::size_t(n[d] + H)];
-              m[d] = im.node;
-              wf += sign * im.wall_factor;
-              sign *= im.sign;
+              wf += sign * node[d]->wall_factor;
+              sign *= node[d]->sign;
             }
+            const int m[3] = {node[0]->node, node[1]->node, node[2]->node};
             const double constant = wf * wall_velocity_z;
-            if (layout_.is_active(c, m[0], m[1], m[2])) {
+            if (node[0]->active && node[1]->active && node[2]->active) {
               Kf(m[0], m[1], m[2]) += weight * ww * sign * bv * inv_vf;
               Sf(m[0], m[1], m[2]) += weight * ww * bv * (up[c] - constant) * inv_vf;
             } else {

@@ -106,6 +106,7 @@ class DragCoupling {
     int node;
     double sign;
     double wall_factor;
+    bool active;  // the image is a momentum unknown along this axis (BoundaryLayout::is_active)
   };
   // Per lattice c and axis d, the image of every node from -halo to nodes + halo - 1.
   std::array<std::array<std::vector<Image>, 3>, 3> images_;

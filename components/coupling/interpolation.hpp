@@ -5,6 +5,7 @@
 // values (GasSolver keeps them filled), so a particle next to a no-slip wall sees the velocity
 // going to zero at the wall. Trilinear interpolation reproduces linear fields exactly.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <span>
 
@@ -61,6 +62,114 @@ inline double apply_stencil(const double* v, const FlatStencil& s) {
   for (std::size_t q = 0; q < 8; ++q) r += s.weight[q] * v[std::ptrdiff_t(s.base) + s.offset[q]];
   return r;
 }
+
+// The four stencils of one particle (the three face lattices, then the cell centres), bitwise
+// what lattice_weights() and flat_stencil() give, but with the per-axis work done once: along
+// axis d the face lattice d is node-aligned and the other three are centre-aligned, so a
+// particle needs two lattice coordinates per axis, not four, and three to six 1-D weight pairs
+// instead of twelve. What only the grid and the settings decide (clamps, strides) is computed
+// once, at construction; a stencil is its first node's index and its eight weights, the offsets
+// being the lattice's (LatticeStrides).
+struct Stencil8 {
+  std::size_t base;
+  double weight[8];  // (i, j, k) = (q & 1, q >> 1 & 1, q >> 2), the order of FlatStencil
+};
+
+struct LatticeStrides {
+  std::ptrdiff_t y, z;  // index steps of j and k (i steps by 1)
+};
+
+struct ParticleStencils {
+  Stencil8 face[3];
+  int face_first[3][3];  // the stencil's first node (i, j, k) on face lattice c
+  Stencil8 cell;
+};
+
+// sum_q w_q v[base + offset_q] in the order of apply_stencil(), so bitwise the same.
+inline double apply_stencil(const double* v, const Stencil8& s, LatticeStrides d) {
+  const double* p = v + s.base;
+  double r = 0.0;
+  r += s.weight[0] * p[0];
+  r += s.weight[1] * p[1];
+  r += s.weight[2] * p[d.y];
+  r += s.weight[3] * p[d.y + 1];
+  r += s.weight[4] * p[d.z];
+  r += s.weight[5] * p[d.z + 1];
+  r += s.weight[6] * p[d.z + d.y];
+  r += s.weight[7] * p[d.z + d.y + 1];
+  return r;
+}
+
+class StencilMaker {
+ public:
+  // interior_only[c]: the axes along which face lattice c stops at its interior nodes (see
+  // lattice_weights); it must be false along c and the same for both lattices centred along an
+  // axis (as DragSettings::near_walls makes it). The cell lattice never stops early.
+  // filter_width as in lattice_weights.
+  StencilMaker(const StaggeredGrid& g, const std::array<std::array<bool, 3>, 3>& interior_only,
+               double filter_width);
+
+  // Strides of the face lattice c (0..2) or of the cells (3).
+  LatticeStrides strides(int lattice) const { return {lattice_[lattice].sx, lattice_[lattice].sx * lattice_[lattice].sy}; }
+
+  void operator()(const Eigen::Vector3d& x, ParticleStencils& out) const {
+    // Per axis: 0 node-aligned (face lattice d), 1 centre-aligned for the face lattices,
+    // 2 centre-aligned for the cells (differs from 1 only where 1 stops at interior nodes).
+    Axis1 w[3][3];
+    for (int d = 0; d < 3; ++d) {
+      const double s = (x[d] - origin_[d]) / spacing_[d];
+      const Axis& a = axis_[d];
+      w[d][0] = axis_weights(s - 0.0, a.v[0]);
+      w[d][1] = axis_weights(s - 0.5, a.v[1]);
+      w[d][2] = a.same_centre ? w[d][1] : axis_weights(s - 0.5, a.v[2]);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const Axis1& wx = w[0][c == 0 ? 0 : 1];
+      const Axis1& wy = w[1][c == 1 ? 0 : 1];
+      const Axis1& wz = w[2][c == 2 ? 0 : 1];
+      out.face_first[c][0] = wx.first;
+      out.face_first[c][1] = wy.first;
+      out.face_first[c][2] = wz.first;
+      fill(lattice_[c], wx, wy, wz, out.face[c]);
+    }
+    fill(lattice_[3], w[0][2], w[1][2], w[2][2], out.cell);
+  }
+
+ private:
+  struct Axis1 {  // LinearWeights without its initialisers (filled for every particle)
+    int first;
+    double w0, w1;
+  };
+  struct Variant {
+    double lo, hi;       // clamp of the lattice coordinate
+    double half_width;   // square filter, lattice units; 0: trilinear
+    int last_first;      // square filter: the highest first node of the two-node stencil
+  };
+  struct Axis {
+    Variant v[3];
+    bool same_centre;
+  };
+  struct Lattice {
+    std::ptrdiff_t halo, sx, sy;  // field layout: index = ((k+h) sy + (j+h)) sx + (i+h)
+  };
+  static Axis1 axis_weights(double s, const Variant& v) {
+    s = std::clamp(s, v.lo, v.hi);
+    const LinearWeights l = v.half_width <= 0.0 ? linear_weights(s) : square_filter_weights(s, v.half_width);
+    if (v.half_width > 0.0 && l.first > v.last_first) return {v.last_first, l.w[1], l.w[0]};  // all weight on the upper node
+    return {l.first, l.w[0], l.w[1]};
+  }
+  static void fill(const Lattice& l, const Axis1& wx, const Axis1& wy, const Axis1& wz, Stencil8& s) {
+    s.base = std::size_t(((wz.first + l.halo) * l.sy + (wy.first + l.halo)) * l.sx + wx.first + l.halo);
+    const double xy[4] = {wx.w0 * wy.w0, wx.w1 * wy.w0, wx.w0 * wy.w1, wx.w1 * wy.w1};
+    for (int q = 0; q < 4; ++q) {
+      s.weight[q] = xy[q] * wz.w0;
+      s.weight[q + 4] = xy[q] * wz.w1;
+    }
+  }
+  Eigen::Vector3d origin_, spacing_;
+  Axis axis_[3];
+  Lattice lattice_[4];
+};
 
 GasSample sample_gas(const StaggeredGrid& g, const GasFields& f, const Eigen::Vector3d& x);
 // All particles, with `threads` OpenMP threads (0: automatic, coupling/threads.hpp).

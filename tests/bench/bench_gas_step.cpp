@@ -25,6 +25,12 @@
 // coupling, the extra interpolation pass, the gas step), which a loaded machine inflates less.
 // coupling_s = void fraction + drag coupling (interpolation, drag law, reaction deposit);
 // interp_ns_per_particle is a separate pass that only samples the gas (sample_gas).
+// coupling_ns_per_particle = deposit + force, coupling_s per particle (what the coupling component
+// runs per gas step: the force pass does its own interpolation). The *_cpu_ns_per_particle keys
+// are the same stages in process CPU time (all threads), steadier than wall time on a loaded
+// machine. particle_order and interpolation: see COUPLING_ORDER and COUPLING_INTERPOLATION.
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +48,12 @@
 
 using namespace vb::gas;
 using Clock = std::chrono::steady_clock;
+
+static double process_cpu_s() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 static double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -76,6 +88,24 @@ static double dem_substeps_seconds(std::size_t n, int threads, int measured) {
   return since(t0) * 100.0 / measured;
 }
 
+// COUPLING_ORDER=cell_sorted: the particles in the order of their gas cells (z slowest) instead of
+// random; COUPLING_INTERPOLATION=square_filter: the paper case's 0.5 mm square-filter weights
+// instead of trilinear ones.
+static bool coupling_order_sorted() {
+  const char* e = std::getenv("COUPLING_ORDER");
+  return e && std::strcmp(e, "cell_sorted") == 0;
+}
+static bool coupling_square_filter() {
+  const char* e = std::getenv("COUPLING_INTERPOLATION");
+  return e && std::strcmp(e, "square_filter") == 0;
+}
+static void sort_by_cell(std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& h) {
+  auto key = [&](const Eigen::Vector3d& p) {
+    return std::array<int, 3>{int(p.z() / h.z()), int(p.y() / h.y()), int(p.x() / h.x())};
+  };
+  std::stable_sort(x.begin(), x.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+}
+
 static void run_config(const GasConfig& base, long np, int steps, bool upwind, int threads) {
   GasConfig c = base;
   GasSolver gas(c);
@@ -87,11 +117,13 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
   std::vector<Eigen::Vector3d> v(n_particles, Eigen::Vector3d::Zero());
   std::vector<double> r(n_particles, 2.5e-4);
   for (auto& p : x) p = Eigen::Vector3d(0.2 * u(rng), 0.01 * u(rng), 17e-3 + 11e-3 * u(rng));
+  if (coupling_order_sorted()) sort_by_cell(x, c.grid.spacing);
 
   VoidFractionSettings vf;
   vf.threads = threads;
   DragSettings ds;
   ds.threads = threads;
+  ds.interpolation_filter_width = coupling_square_filter() ? 0.5e-3 : 0.0;
   vb::GridField solid;
   compute_void_fraction(gas.layout(), vf, x, r, solid, gas.void_fraction());
   gas.initialise(0.0);
@@ -100,6 +132,7 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
   std::vector<GasSample> samples(n_particles);
 
   const int warm = 3;
+  double cpu_dep = 0, cpu_force = 0, cpu_interp = 0;  // process CPU seconds (all threads)
   double t_dep = 0, t_force = 0, t_interp = 0, t_asm = 0, t_sol = 0, t_oth = 0, t_step = 0;
   long iters = 0, piters = 0, miters = 0;
   double t = 0.0;
@@ -108,20 +141,26 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
   for (int n = 0; n < warm + steps; ++n, t += dt) {
     if (n == warm) cpu0 = std::clock();
     auto t0 = Clock::now();
+    double c0 = process_cpu_s();
     compute_void_fraction(gas.layout(), vf, x, r, solid, gas.void_fraction());
-    const double dep = since(t0);
+    const double dep = since(t0), dep_cpu = process_cpu_s() - c0;
     t0 = Clock::now();
+    c0 = process_cpu_s();
     gas.exchange().clear();
     coupling.apply(gas.fields(), c.gas, 0.0, ds, pv, f, &gas.exchange());
-    const double frc = since(t0);
+    const double frc = since(t0), frc_cpu = process_cpu_s() - c0;
     t0 = Clock::now();
+    c0 = process_cpu_s();
     sample_gas(gas.grid(), gas.fields(), x, samples, threads);
-    const double itp = since(t0);
+    const double itp = since(t0), itp_cpu = process_cpu_s() - c0;
     t0 = Clock::now();
     const StepReport rep = gas.step(t, dt);
     const double stp = since(t0);
     if (n < warm) continue;
     t_dep += dep;
+    cpu_dep += dep_cpu;
+    cpu_force += frc_cpu;
+    cpu_interp += itp_cpu;
     t_force += frc;
     t_interp += itp;
     t_asm += rep.timings.assemble_s;
@@ -143,11 +182,15 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
       "dem_dt=1e-06 dem_measured_steps=%d dem_substeps_s=%.4e dem_over_gas_step=%.2f "
       "deposit_ns_per_particle=%.1f interp_ns_per_particle=%.1f force_ns_per_particle=%.1f "
       "outer_iterations=%.2f pressure_krylov_iterations=%.1f momentum_krylov_iterations=%.1f "
-      "cpu_per_step_s=%.4e\n",
+      "cpu_per_step_s=%.4e particle_order=%s interpolation=%s coupling_ns_per_particle=%.1f "
+      "deposit_cpu_ns_per_particle=%.1f interp_cpu_ns_per_particle=%.1f force_cpu_ns_per_particle=%.1f\n",
       threads, gas.grid().cells().owned_count(), np, steps, upwind ? "upwind" : "smart", dt, t_asm / s,
       t_sol / s, t_oth / s, t_step / s, coupling_s, t_step / s + coupling_s, dem_measured, dem_s,
       dem_s / (t_step / s + coupling_s), 1e9 * t_dep / s / double(np), 1e9 * t_interp / s / double(np),
-      1e9 * t_force / s / double(np), iters / s, piters / s, miters / s, cpu_per_step);
+      1e9 * t_force / s / double(np), iters / s, piters / s, miters / s, cpu_per_step,
+      coupling_order_sorted() ? "cell_sorted" : "random", coupling_square_filter() ? "square_filter" : "trilinear",
+      1e9 * (t_dep + t_force) / s / double(np), 1e9 * cpu_dep / s / double(np), 1e9 * cpu_interp / s / double(np),
+      1e9 * cpu_force / s / double(np));
   std::fflush(stdout);
 }
 

@@ -2,7 +2,9 @@
 // weights, TVD limiters. Each expected value comes from an independent source named beside it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "components/coupling/kernels/drag.hpp"
@@ -234,3 +236,57 @@ TEST(GasKernels, SquareFilterWeightsAreTheFilterFractions) {
 
 }  // namespace
 }  // namespace vb::gas
+
+TEST(GasKernels, PositivePowerMatchesStdPow) {
+  // The drag laws' powers as exp(y ln x) (kernels/drag.hpp) against std::pow over the ranges the
+  // coupling meets: eps in [0.3, 1] (the floor is 0.37) and Re in [0, 1e3].
+  double worst = 0.0;
+  auto rel = [&](double a, double b) { worst = std::max(worst, std::fabs(a - b) / std::fabs(b)); };
+  for (int i = 0; i <= 20000; ++i) {
+    const double eps = 0.3 + 0.7 * i / 20000.0;
+    rel(positive_power(eps, -2.65), std::pow(eps, -2.65));
+    for (double y : {-2.7, -2.4, -2.05, 0.35}) rel(positive_power(eps, y), std::pow(eps, y));  // Di Felice's 1 - chi
+    const double re = 1e3 * std::pow(i / 20000.0, 3.0);  // dense near 0
+    if (re > 0.0) {
+      rel(positive_power(re, 0.687), std::pow(re, 0.687));
+      rel(positive_power(re, -0.343), std::pow(re, -0.343));
+      rel(positive_power(re, 1.9), std::pow(re, 1.9));  // Beetstra's Re^a, a up to 1.9 at phi = 0.7
+    }
+  }
+  std::printf("[gas] exp(y ln x) against std::pow: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_EQ(positive_power(0.0, 0.687), 0.0);
+  EXPECT_EQ(schiller_naumann_cd_re(0.0), 24.0);
+}
+
+TEST(GasKernels, DragLawsMatchTheirStdPowForms) {
+  // Each law against its formula written with std::pow (the form before exp(y ln x)): the same
+  // to round-off over eps in [0.3, 1], Re in [0, 1e3].
+  const double rho = 1.2;
+  double worst = 0.0;
+  for (int i = 0; i <= 140; ++i)
+    for (int j = 0; j <= 100; ++j) {
+      const double eps = 0.3 + 0.7 * i / 140.0;
+      const double slip = (j == 0 ? 0.0 : 1e3 * std::pow(j / 100.0, 3.0)) * mu / (rho * eps * d);
+      const double re = particle_reynolds(eps, rho, d, slip, mu);  // as the laws compute it
+      const double sn = re > 1000.0 ? 0.44 * re : 24.0 * (1.0 + 0.15 * std::pow(re, 0.687));
+      const double wen_yu = 0.75 * sn * mu * std::pow(eps, -2.65) / (d * d);
+      const double sre = std::sqrt(re), lg = re > 0.0 ? std::log10(re) : -300.0;
+      const double chi = 3.7 - 0.65 * std::exp(-0.5 * (1.5 - lg) * (1.5 - lg));
+      const double di_felice = 0.75 * (0.63 * sre + 4.8) * (0.63 * sre + 4.8) * mu * std::pow(eps, 1.0 - chi) / (d * d);
+      const double phi = 1.0 - eps;
+      double f = 10.0 * phi / (eps * eps) + eps * eps * (1.0 + 1.5 * std::sqrt(phi));
+      if (re > 0.0) {
+        const double ra = std::pow(re, 0.5 * (1.0 + 4.0 * phi));
+        f += 0.413 * re / (24.0 * eps * eps) * (1.0 / eps + 3.0 * phi * eps + 8.4 * std::pow(re, -0.343)) * ra /
+             (ra + std::pow(10.0, 3.0 * phi));
+      }
+      const double beetstra = 18.0 * mu * eps * f / (d * d);
+      for (auto [a, b] : {std::pair{beta_wen_yu(eps, rho, d, slip, mu), wen_yu},
+                          std::pair{beta_di_felice(eps, rho, d, slip, mu), di_felice},
+                          std::pair{beta_beetstra(eps, rho, d, slip, mu), beetstra}})
+        worst = std::max(worst, std::fabs(a - b) / b);
+    }
+  std::printf("[gas] drag laws against their std::pow forms: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 1e-14);
+}

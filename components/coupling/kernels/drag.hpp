@@ -10,6 +10,7 @@
 // C_D alone), so a particle at rest in a gas at rest gives the Stokes-like limit, not 0/0.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace vb::gas {
 
@@ -19,6 +20,13 @@ enum class DragLaw {
   di_felice,  // Di Felice (1994), Int. J. Multiphase Flow 20:153
   beetstra,   // Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53:489 (lattice-Boltzmann fit)
 };
+
+// x^y for x > 0 as exp(y ln x): a third cheaper than std::pow here (glibc's pow carries extra
+// precision through its logarithm), and within a few ulp of it where the drag laws use it: the
+// relative error is about |y ln x| * 2^-52 + 1 ulp: at most 1e-14 for the powers the laws take
+// over eps in [0.3, 1] and Re in [0, 1e3] (GasKernels.PositivePowerMatchesStdPow).
+// x = 0 gives 0 for y > 0 and +inf for y < 0, as std::pow.
+inline double positive_power(double x, double y) { return std::exp(y * std::log(x)); }
 
 // Particle Reynolds number, paper eq. 11: Re = rho eps d |u_g - u_p| / mu.
 inline double particle_reynolds(double eps, double density, double diameter, double slip,
@@ -30,7 +38,7 @@ inline double particle_reynolds(double eps, double density, double diameter, dou
 // that it stays finite at Re = 0 (C_D Re -> 24).
 inline double schiller_naumann_cd_re(double re) {
   if (re > 1000.0) return 0.44 * re;
-  return 24.0 * (1.0 + 0.15 * std::pow(re, 0.687));
+  return 24.0 * (1.0 + 0.15 * (re > 0.0 ? positive_power(re, 0.687) : 0.0));
 }
 
 // Dilute branch of paper eq. 9: beta = 3/4 C_D rho |slip| eps^-1.65 / d, with C_D from eq. 10 at
@@ -38,7 +46,7 @@ inline double schiller_naumann_cd_re(double re) {
 inline double beta_wen_yu(double eps, double density, double diameter, double slip,
                           double viscosity) {
   const double re = particle_reynolds(eps, density, diameter, slip, viscosity);
-  return 0.75 * schiller_naumann_cd_re(re) * viscosity * std::pow(eps, -2.65) /
+  return 0.75 * schiller_naumann_cd_re(re) * viscosity * positive_power(eps, -2.65) /
          (diameter * diameter);
 }
 
@@ -68,7 +76,7 @@ inline double beta_di_felice(double eps, double density, double diameter, double
   const double cd_re = (0.63 * sre + 4.8) * (0.63 * sre + 4.8);
   const double lg = re > 0.0 ? std::log10(re) : -300.0;
   const double chi = 3.7 - 0.65 * std::exp(-0.5 * (1.5 - lg) * (1.5 - lg));
-  return 0.75 * cd_re * viscosity * std::pow(eps, 1.0 - chi) / (diameter * diameter);
+  return 0.75 * cd_re * viscosity * positive_power(eps, 1.0 - chi) / (diameter * diameter);
 }
 
 // Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53:489, eq. 12 (monodisperse arrays, fitted
@@ -89,10 +97,11 @@ inline double beta_beetstra(double eps, double density, double diameter, double 
   double f = 10.0 * phi / (eps * eps) + eps * eps * (1.0 + 1.5 * std::sqrt(phi));
   if (re > 0.0) {
     const double a = 0.5 * (1.0 + 4.0 * phi);
-    const double ra = std::pow(re, a);
+    const double ln_re = std::log(re);  // shared by Re^a and Re^-0.343
+    const double ra = std::exp(a * ln_re);
     f += 0.413 * re / (24.0 * eps * eps) *
-         (1.0 / eps + 3.0 * phi * eps + 8.4 * std::pow(re, -0.343)) * ra /
-         (ra + std::pow(10.0, 3.0 * phi));
+         (1.0 / eps + 3.0 * phi * eps + 8.4 * std::exp(-0.343 * ln_re)) * ra /
+         (ra + std::exp(3.0 * std::numbers::ln10 * phi));
   }
   return 18.0 * viscosity * eps * f / (diameter * diameter);
 }
