@@ -79,23 +79,26 @@ void deposit_range(const BoundaryLayout& layout, VoidFractionMethod method, doub
   }
   const Eigen::Vector3d o = g.cells().origin;
   constexpr double four_thirds_pi = 4.0 / 3.0 * std::numbers::pi;
+  const std::ptrdiff_t h = solid_volume.grid.halo, sx = solid_volume.stride(0),
+                       sxy = sx * std::ptrdiff_t(solid_volume.stride(1));
+  double* const out = solid_volume.values.data();
   double fr[3][16];
   int first[3], count[3];
+  std::ptrdiff_t at[3][16];  // each axis's cells, folded, as index steps
   for (std::size_t p = begin; p < end; ++p) {
     const double r = radius[p];
     const double vol = four_thirds_pi * r * r * r;
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 3; ++a) {
       count[a] =
           box_filter_fractions(position[p][a] - o[a], width, g.h(a), first[a], fr[a], maxc[a]);
+      const std::ptrdiff_t step = a == 0 ? 1 : a == 1 ? sx : sxy;
+      for (int m = 0; m < count[a]; ++m) at[a][m] = (fold_cell(first[a] + m, g.n(a), periodic[a]) + h) * step;
+    }
     for (int c = 0; c < count[2]; ++c) {
-      const int k = fold_cell(first[2] + c, g.n(2), periodic[2]);
       for (int b = 0; b < count[1]; ++b) {
-        const int j = fold_cell(first[1] + b, g.n(1), periodic[1]);
         const double wzy = vol * fr[2][c] * fr[1][b];
-        for (int a = 0; a < count[0]; ++a) {
-          const int i = fold_cell(first[0] + a, g.n(0), periodic[0]);
-          solid_volume(i, j, k) += wzy * fr[0][a];
-        }
+        double* const row = out + at[2][c] + at[1][b];
+        for (int a = 0; a < count[0]; ++a) row[at[0][a]] += wzy * fr[0][a];
       }
     }
   }

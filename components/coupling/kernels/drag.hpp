@@ -21,7 +21,7 @@ enum class DragLaw {
   beetstra,   // Beetstra, van der Hoef & Kuipers (2007), AIChE J. 53:489 (lattice-Boltzmann fit)
 };
 
-// x^y for x > 0 as exp(y ln x): a third cheaper than std::pow here (glibc's pow carries extra
+// x^y for x > 0 as exp(y ln x): about a quarter cheaper than std::pow here (glibc's pow carries extra
 // precision through its logarithm), and within a few ulp of it where the drag laws use it: the
 // relative error is about |y ln x| * 2^-52 + 1 ulp: at most 1e-14 for the powers the laws take
 // over eps in [0.3, 1] and Re in [0, 1e3] (GasKernels.PositivePowerMatchesStdPow).
