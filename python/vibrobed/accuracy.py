@@ -8,7 +8,7 @@ its probes with the reference run's over t >= T:
 
 - the probe series that matter for the paper's questions, where the run has them: the bed and
   distributor pressure drops (probe pressure_drop, spans bed and distributor), the plenum
-  pressure (points, bottom), the bed height (monitors, bed_height). Each gets
+  pressure (points, bottom.pressure - top.pressure), the bed height (monitors, bed_height). Each gets
   * rms: the rms of the difference at the reference's sampling times over the reference's rms
     fluctuation about its mean (1 = as far apart as two uncorrelated records of the same flow);
   * mean: |mean - mean_ref| / |mean_ref|; sd: |sd - sd_ref| / sd_ref;
@@ -34,8 +34,10 @@ import numpy as np
 
 from .run import open_run
 
-SERIES = [("bed_dp", "pressure_drop", "bed"), ("distributor_dp", "pressure_drop", "distributor"),
-          ("plenum_p", "points", "bottom"), ("bed_height", "monitors", "bed_height")]
+# (key, probe, column, column subtracted): the plenum pressure is taken against the freeboard's
+# top (gauge), so that its relative error is not divided by the atmosphere.
+SERIES = [("bed_dp", "pressure_drop", "bed", None), ("distributor_dp", "pressure_drop", "distributor", None),
+          ("plenum_p", "points", "bottom.pressure", "top.pressure"), ("bed_height", "monitors", "bed_height", None)]
 
 _TIMING = re.compile(r"^(\S+)\s+(\S+/\S+)\s+(\d+)\s+([0-9.eE+-]+)\s")
 _LOOP = re.compile(r"stepping loop ([0-9.eE+-]+) s")
@@ -62,13 +64,13 @@ def wall_times(run_dir):
     return out
 
 
-def _column(run, probe, column):
+def _column(run, probe, column, minus=None):
     p = run.probes.get(probe)
-    if p is None or column not in p.columns:
+    if p is None or column not in p.columns or (minus is not None and minus not in p.columns):
         return None
     v = np.asarray(p[column], dtype=float)
-    if v.ndim > 1:  # a point monitor's column may hold several quantities: the first is pressure
-        v = v[:, 0]
+    if minus is not None:
+        v = v - np.asarray(p[minus], dtype=float)
     return np.asarray(p.time, dtype=float), v
 
 
@@ -127,8 +129,8 @@ def compare(sweep_dir, reference, t_start=0.0, frames="frames"):
         w = wall_times(d)
         row = {"run": name, "wall_s": w.get("loop", float("nan")), "dem_s": w.get("dem", float("nan")),
                "coupling_s": w.get("coupling", float("nan")), "gas_s": w.get("gas", float("nan"))}
-        for key, probe, column in SERIES:
-            a, b = _column(run, probe, column), _column(ref, probe, column)
+        for key, probe, column, minus in SERIES:
+            a, b = _column(run, probe, column, minus), _column(ref, probe, column, minus)
             e = series_errors(a[0], a[1], b[0], b[1], t_start) if a is not None and b is not None else None
             for stat in ("rms", "mean", "sd"):
                 row[f"{key}_{stat}"] = e[stat] if e else float("nan")
