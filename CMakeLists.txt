@@ -30,6 +30,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # PNG compression (components/analysis/image.cpp)
+# hypre (Debian libhypre-dev, built on Open MPI): the gas's structured-grid pressure solve
+# (components/gas/hypre_pfmg.cpp). Debian ships neither a CMake package nor a pkg-config file.
+find_path(HYPRE_INCLUDE_DIR HYPRE_struct_ls.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
 # valijson is header-only; Debian ships its headers under /usr/include/valijson.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 
@@ -59,7 +63,8 @@ target_link_libraries(vibrobed_framework PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES
   MPI::MPI_CXX OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_library(vibrobed_components STATIC ${VIBROBED_COMPONENT_SOURCES})
-target_link_libraries(vibrobed_components PUBLIC vibrobed_framework ZLIB::ZLIB)
+target_link_libraries(vibrobed_components PUBLIC vibrobed_framework ZLIB::ZLIB ${HYPRE_LIBRARY})
+target_include_directories(vibrobed_components PRIVATE ${HYPRE_INCLUDE_DIR})
 
 # The SIMD pair kernels pick their instruction set with `#pragma GCC target`, which clang does not
 # extend to the intrinsics they inline: give clang the flag per file (the kernels are still chosen

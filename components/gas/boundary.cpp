@@ -121,13 +121,15 @@ void for_halo_along(int d, const int lo[3], const int hi[3], const int core_lo[3
       a1[e] = core_hi[e];
     }
   }
-  for (int k = (d == 2 ? lo[2] : a0[2]); k <= (d == 2 ? hi[2] : a1[2]); ++k)
-    for (int j = (d == 1 ? lo[1] : a0[1]); j <= (d == 1 ? hi[1] : a1[1]); ++j)
-      for (int i = (d == 0 ? lo[0] : a0[0]); i <= (d == 0 ? hi[0] : a1[0]); ++i) {
-        const int n[3] = {i, j, k};
-        if (n[d] >= core_lo[d] && n[d] <= core_hi[d]) continue;
-        f(i, j, k);
-      }
+  // The two ghost slabs along d. A node's image lies in the core along d, so no node of this
+  // pass reads another one of it and the order of the visits does not matter.
+  for (int side = 0; side < 2; ++side) {
+    a0[d] = side == 0 ? lo[d] : core_hi[d] + 1;
+    a1[d] = side == 0 ? core_lo[d] - 1 : hi[d];
+    for (int k = a0[2]; k <= a1[2]; ++k)
+      for (int j = a0[1]; j <= a1[1]; ++j)
+        for (int i = a0[0]; i <= a1[0]; ++i) f(i, j, k);
+  }
 }
 
 }  // namespace
@@ -165,15 +167,19 @@ void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const Boun
     chi[d] = b.core_hi(c, d);
   }
   // Fixed core nodes first: wall-normal velocity and the inlet.
-  for (int d = 0; d < 3; ++d) {
-    if (d != c) continue;
-    for (int k = clo[2]; k <= chi[2]; ++k)
-      for (int j = clo[1]; j <= chi[1]; ++j)
-        for (int i = clo[0]; i <= chi[0]; ++i) {
+  // (They lie on the first and last plane of the core along c.)
+  for (int plane : {clo[c], chi[c]}) {
+    int a0[3] = {clo[0], clo[1], clo[2]}, a1[3] = {chi[0], chi[1], chi[2]};
+    a0[c] = a1[c] = plane;
+    if (!b.is_fixed(c, c, plane) && !b.is_inlet(c, c, plane)) continue;
+    for (int k = a0[2]; k <= a1[2]; ++k)
+      for (int j = a0[1]; j <= a1[1]; ++j)
+        for (int i = a0[0]; i <= a1[0]; ++i) {
           const int n[3] = {i, j, k};
-          if (b.is_fixed(c, d, n[d])) u(i, j, k) = 0.0;
-          if (b.is_inlet(c, d, n[d])) u(i, j, k) = v.inlet_superficial_velocity / eps(i, j, 0);
+          if (b.is_fixed(c, c, n[c])) u(i, j, k) = 0.0;
+          if (b.is_inlet(c, c, n[c])) u(i, j, k) = v.inlet_superficial_velocity / eps(i, j, 0);
         }
+    if (clo[c] == chi[c]) break;
   }
   (void)g;
   for (int d = 0; d < 3; ++d) {
@@ -199,20 +205,25 @@ void fill_gradient_halo(const BoundaryLayout& b, int c, GridField& f) {
   const int N = b.grid().n(c);
   const bool periodic = b.kind(c) == AxisKind::periodic;
   if (!periodic) {
-    for (int k = clo[2]; k <= chi[2]; ++k)
-      for (int j = clo[1]; j <= chi[1]; ++j)
-        for (int i = clo[0]; i <= chi[0]; ++i) {
-          int n[3] = {i, j, k};
-          const bool fixed = b.is_fixed(c, c, n[c]) || b.is_inlet(c, c, n[c]);
-          if (!fixed) continue;
-          const int from = n[c] == 0 ? 1 : N - 1;
-          if (from < b.active_lo(c, c) || from > b.active_hi(c, c)) {
-            f(i, j, k) = 0.0;
-            continue;
+    for (int plane : {clo[c], chi[c]}) {
+      int a0[3] = {clo[0], clo[1], clo[2]}, a1[3] = {chi[0], chi[1], chi[2]};
+      a0[c] = a1[c] = plane;
+      for (int k = a0[2]; k <= a1[2]; ++k)
+        for (int j = a0[1]; j <= a1[1]; ++j)
+          for (int i = a0[0]; i <= a1[0]; ++i) {
+            int n[3] = {i, j, k};
+            const bool fixed = b.is_fixed(c, c, n[c]) || b.is_inlet(c, c, n[c]);
+            if (!fixed) continue;
+            const int from = n[c] == 0 ? 1 : N - 1;
+            if (from < b.active_lo(c, c) || from > b.active_hi(c, c)) {
+              f(i, j, k) = 0.0;
+              continue;
+            }
+            n[c] = from;
+            f(i, j, k) = f(n[0], n[1], n[2]);
           }
-          n[c] = from;
-          f(i, j, k) = f(n[0], n[1], n[2]);
-        }
+      if (clo[c] == chi[c]) break;
+    }
   }
   for (int d = 0; d < 3; ++d) {
     for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {

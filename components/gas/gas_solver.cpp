@@ -1,13 +1,17 @@
 #include "components/gas/gas_solver.hpp"
 #include "components/gas/gas_solver_impl.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "components/gas/kernels/finite_volume.hpp"
 #include "framework/core/errors.hpp"
 
 namespace vb::gas {
@@ -43,6 +47,13 @@ class EigenThreadScope {
 
 constexpr int kLinkAxis[6] = {0, 0, 1, 1, 2, 2};
 constexpr int kLinkSide[6] = {-1, 1, -1, 1, -1, 1};
+
+// Threads of the row loops: the request (0: omp_get_max_threads()), at most one per 8192 cells.
+int row_threads(int requested, std::size_t cells) {
+  const int want = requested > 0 ? requested : std::max(1, omp_get_max_threads());
+  const std::size_t most = std::max<std::size_t>(1, cells / 8192);
+  return int(std::min<std::size_t>(std::size_t(want), most));
+}
 
 }  // namespace
 
@@ -102,6 +113,20 @@ GasSolver::GasSolver(GasConfig config)
       }
     }
     m.momentum[c].build(n, cols);
+    // Rows whose six links are plain unknowns one step away (no wall, image or periodic wrap):
+    // their compressed row is, in column order, -z, -y, -x, the diagonal, +x, +y, +z.
+    const std::ptrdiff_t n0 = layout_.count(c, 0), n01 = n0 * layout_.count(c, 1);
+    const std::ptrdiff_t off[6] = {-1, 1, -n0, n0, -n01, n01};
+    m.interior[c].assign(n, 0);
+    const int* outer = m.momentum[c].matrix().outerIndexPtr();
+    for (std::size_t r = 0; r < n; ++r) {
+      bool plain = outer[r + 1] - outer[r] == 7;
+      for (int l = 0; l < 6; ++l) {
+        const MomentumLink& lk = m.links[c][r][l];
+        plain = plain && lk.column == std::ptrdiff_t(r) + off[l] && lk.sign == 1.0 && lk.wall_factor == 0.0;
+      }
+      m.interior[c][r] = plain ? 1 : 0;
+    }
     m.a_diag[c].assign(n, 0.0);
     m.d_coef[c].assign(n, 0.0);
     m.x[c] = Eigen::VectorXd::Zero(Eigen::Index(n));
@@ -118,7 +143,6 @@ GasSolver::GasSolver(GasConfig config)
     return int((std::size_t(n[2]) * ny + n[1]) * nx + n[0]);
   };
   m.plinks.assign(ncell, {});
-  std::vector<std::array<int, 6>> pcols(ncell);
   for (std::size_t r = 0; r < ncell; ++r) {
     for (int l = 0; l < 6; ++l) {
       const int d = kLinkAxis[l];
@@ -144,10 +168,10 @@ GasSolver::GasSolver(GasConfig config)
       }
       pl.face = face;
       m.plinks[r][l] = pl;
-      pcols[r][l] = pl.column;
     }
   }
-  m.pressure.build(ncell, pcols);
+  m.pressure.resize({nx, ny, nz}, {layout_.kind(0) == AxisKind::periodic,
+                                   layout_.kind(1) == AxisKind::periodic, false});
 
   // Flat indices for the assembly loops.
   for (int c = 0; c < 3; ++c) {
@@ -185,8 +209,11 @@ GasSolver::GasSolver(GasConfig config)
       m.pfaces[r][l] = pf;
     }
   }
-  m.pc = Eigen::VectorXd::Zero(Eigen::Index(ncell));
-  m.p_solver = make_linear_solver(config_.solver.pressure_solver, {nx, ny, nz});
+  m.pc.assign(ncell, 0.0);
+  m.threads = row_threads(config_.solver.threads, ncell);
+  PressureSolverSettings ps = config_.solver.pressure_solver;
+  ps.threads = m.threads;
+  m.p_solver = make_pressure_solver(ps, m.pressure.dims, m.pressure.periodic);
   m.m_solver = make_linear_solver(config_.solver.momentum_solver);
   m.dt_next = config_.solver.dt_max;
   initialise(0.0);
@@ -329,216 +356,449 @@ AdvanceReport GasSolver::advance(double t0, double t1) {
   return a;
 }
 
-StepReport GasSolver::try_step(double t, double dt) {
-  Impl& m = *impl_;
-  const SolverSettings& st = config_.solver;
-  const EigenThreadScope threads(st.eigen_threads);
-  StepReport rep;
-  rep.dt = dt;
-  const double t1 = t + dt;
-  rep.t_end = t1;
-  auto t_other = Clock::now();
+namespace {
 
-  const Eigen::Vector3d g = config_.gravity ? config_.gravity(t1) : Eigen::Vector3d(0, 0, -9.81);
-  const BoundaryValues bv = evaluate_boundaries(config_.boundaries, t1);
-  const double mu = config_.gas.viscosity;
-  const double psi = m.psi;
-  const double V = grid_.cell_volume();
-  const double inv_dt = 1.0 / dt;
-  GasFields& f = fields_;
-  const double pout = bv.outlet_pressure;
-  const double uwall = bv.wall_velocity_z;
+// f(r) for r in [0, n), rows shared among nt threads in contiguous static blocks.
+template <class F>
+void for_rows(int nt, std::size_t n, F&& f) {
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+  for (std::ptrdiff_t r = 0; r < std::ptrdiff_t(n); ++r) f(std::size_t(r));
+}
 
-  // State at the start of the step (for the time derivative and for a restore).
-  fill_cell_halo(layout_, f.void_fraction, CellHalo::zero_gradient, 0.0);
-  m.rho_old.values = f.density.values;
-  m.p_old.values = f.pressure.values;
-  for (int c = 0; c < 3; ++c) m.u_old[c].values = f.velocity[c].values;
-  auto restore = [&] {
-    f.density.values = m.rho_old.values;
-    f.pressure.values = m.p_old.values;
-    for (int c = 0; c < 3; ++c) f.velocity[c].values = m.u_old[c].values;
-    refresh(t);
-  };
+// max(0, f(r) for r in [0, n)) by std::max, in blocks per thread; a maximum does not depend on
+// the order, so neither does the result on the thread count.
+template <class F>
+double max_over_rows(int nt, std::size_t n, F&& f) {
+  if (nt <= 1) {
+    double v = 0.0;
+    for (std::size_t r = 0; r < n; ++r) v = std::max(v, f(r));
+    return v;
+  }
+  std::vector<double> part(std::size_t(nt), 0.0);
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num());
+    const std::size_t b = n * t / std::size_t(nt), e = n * (t + 1) / std::size_t(nt);
+    double v = 0.0;
+    for (std::size_t r = b; r < e; ++r) v = std::max(v, f(r));
+    part[t] = v;
+  }
+  double v = 0.0;
+  for (double p : part) v = std::max(v, p);
+  return v;
+}
 
-  // Boundary values of the new time (the inlet velocity depends on the new void fraction).
-  for (int c = 0; c < 3; ++c) fill_velocity_halo(layout_, c, f.velocity[c], bv, f.void_fraction);
-  fill_cell_halo(layout_, f.pressure, CellHalo::pressure, pout);
-  for (std::size_t q = 0; q < f.pressure.values.size(); ++q)
-    f.density.values[q] = psi * f.pressure.values[q];
+}  // namespace
 
-  const std::array<std::ptrdiff_t, 3> cs = strides(f.pressure);
-  std::array<std::array<std::ptrdiff_t, 3>, 3> fs;  // strides of lattice c (velocity and flux)
-  for (int c = 0; c < 3; ++c) fs[c] = strides(f.velocity[c]);
-  const double* eps = f.void_fraction.values.data();
-  double* rho = f.density.values.data();
-  const double* eps0 = m.eps_old.values.data();
-  const double* rho0 = m.rho_old.values.data();
-  double dcoef[3];
-  for (int d = 0; d < 3; ++d) dcoef[d] = mu * grid_.face_area(d) / grid_.h(d);
+// The stages of one implicit step from t to t + dt on the solver's fields (see gas_solver.hpp).
+class GasSolver::Step {
+ public:
+  Step(GasSolver& s, double t, double dt, StepReport& rep)
+      : s_(s), m_(*s.impl_), f_(s.fields_), st_(s.config_.solver), grid_(s.grid_), rep_(rep),
+        t_(t), t1_(t + dt), inv_dt_(1.0 / dt), V_(grid_.cell_volume()), mu_(s.config_.gas.viscosity),
+        psi_(m_.psi), nt_(m_.threads) {
+    g_ = s.config_.gravity ? s.config_.gravity(t1_) : Eigen::Vector3d(0, 0, -9.81);
+    bv_ = evaluate_boundaries(s.config_.boundaries, t1_);
+    pout_ = bv_.outlet_pressure;
+    uwall_ = bv_.wall_velocity_z;
+    cs_ = strides(f_.pressure);
+    for (int c = 0; c < 3; ++c) fs_[c] = strides(f_.velocity[c]);
+    for (int d = 0; d < 3; ++d) dcoef_[d] = mu_ * grid_.face_area(d) / grid_.h(d);
+  }
 
-  const int h = grid_.halo();
-  auto compute_fluxes = [&] {
+  const BoundaryValues& boundary_values() const { return bv_; }
+  double reference_density() const { return psi_ * pout_; }
+
+  // The state at the start of the step (for the time derivative and for a restore), then the
+  // boundary values of the new time (the inlet velocity depends on the new void fraction).
+  void start() {
+    const BoundaryLayout& lay = s_.layout_;
+    fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0);
+    m_.rho_old.values = f_.density.values;
+    m_.p_old.values = f_.pressure.values;
+    for (int c = 0; c < 3; ++c) m_.u_old[c].values = f_.velocity[c].values;
+    for (int c = 0; c < 3; ++c) fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction);
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_);
+    update_density();
+  }
+  void restore() {
+    f_.density.values = m_.rho_old.values;
+    f_.pressure.values = m_.p_old.values;
+    for (int c = 0; c < 3; ++c) f_.velocity[c].values = m_.u_old[c].values;
+    s_.refresh(t_);
+  }
+
+  // Mass flow through the faces of the three lattices that the assembly reads: the owned
+  // nodes and one ghost layer on each side.
+  void fluxes() {
+    const double* eps = f_.void_fraction.values.data();
+    const double* rho = f_.density.values.data();
     for (int c = 0; c < 3; ++c) {
-      double* F = m.flux[c].values.data();
-      const double* u = f.velocity[c].values.data();
+      double* F = m_.flux[c].values.data();
+      const double* u = f_.velocity[c].values.data();
       const double A = grid_.face_area(c);
       int lo[3], hi[3];
       for (int d = 0; d < 3; ++d) {
-        lo[d] = -h;
-        hi[d] = grid_.n(d) + h - 1;
+        lo[d] = -1;
+        hi[d] = grid_.n(d) + (d == c ? 1 : 0);
       }
-      lo[c] = -h + 1;
-      for (int k = lo[2]; k <= hi[2]; ++k)
-        for (int j = lo[1]; j <= hi[1]; ++j) {
-          std::size_t q = m.flux[c].index(lo[0], j, k);
-          std::size_t cr = f.pressure.index(lo[0], j, k);
-          const std::size_t cl0 = cr - std::size_t(cs[c]);
-          for (int i = lo[0]; i <= hi[0]; ++i, ++q) {
-            const std::size_t r = cr + std::size_t(i - lo[0]);
-            const std::size_t l = cl0 + std::size_t(i - lo[0]);
-            F[q] = 0.25 * (eps[l] + eps[r]) * (rho[l] + rho[r]) * u[q] * A;
-          }
-        }
+      const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
+      const GridField& flux = m_.flux[c];
+      const GridField& p = f_.pressure;
+      const std::size_t csc = std::size_t(cs_[c]);
+      for_rows(nt_, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
+        const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
+        std::size_t q = flux.index(lo[0], j, k);
+        const std::size_t cr = p.index(lo[0], j, k);
+        const std::size_t cl = cr - csc;
+        for (int i = 0; i <= hi[0] - lo[0]; ++i, ++q)
+          F[q] = fv::mass_flux(eps[cl + std::size_t(i)], eps[cr + std::size_t(i)], rho[cl + std::size_t(i)],
+                               rho[cr + std::size_t(i)], u[q], A);
+      });
     }
-  };
-  auto compute_divergence = [&] {
-    const double* ux = f.velocity[0].values.data();
-    const double* uy = f.velocity[1].values.data();
-    const double* uz = f.velocity[2].values.data();
+  }
+
+  // div u of the owned cells (for the explicit viscous term), zero-gradient halo.
+  void divergence() {
+    const double* ux = f_.velocity[0].values.data();
+    const double* uy = f_.velocity[1].values.data();
+    const double* uz = f_.velocity[2].values.data();
     const double ih[3] = {1.0 / grid_.h(0), 1.0 / grid_.h(1), 1.0 / grid_.h(2)};
-    for (int k = 0; k < grid_.n(2); ++k)
-      for (int j = 0; j < grid_.n(1); ++j)
-        for (int i = 0; i < grid_.n(0); ++i) {
-          const std::size_t a = f.velocity[0].index(i, j, k), b = f.velocity[1].index(i, j, k),
-                            c = f.velocity[2].index(i, j, k);
-          m.div(i, j, k) = (ux[a + 1] - ux[a]) * ih[0] +
-                           (uy[b + std::size_t(fs[1][1])] - uy[b]) * ih[1] +
-                           (uz[c + std::size_t(fs[2][2])] - uz[c]) * ih[2];
-        }
-    fill_cell_halo(layout_, m.div, CellHalo::zero_gradient, 0.0);
-  };
-  auto max_abs_velocity = [&] {
+    const std::size_t sy = std::size_t(fs_[1][1]), sz = std::size_t(fs_[2][2]);
+    for_rows(nt_, m_.cells.size(), [&](std::size_t r) {
+      const auto& n = m_.cells[r];
+      const std::size_t a = f_.velocity[0].index(n[0], n[1], n[2]),
+                        b = f_.velocity[1].index(n[0], n[1], n[2]),
+                        c = f_.velocity[2].index(n[0], n[1], n[2]);
+      m_.div.values[m_.pcell[r]] =
+          (ux[a + 1] - ux[a]) * ih[0] + (uy[b + sy] - uy[b]) * ih[1] + (uz[c + sz] - uz[c]) * ih[2];
+    });
+    fill_cell_halo(s_.layout_, m_.div, CellHalo::zero_gradient, 0.0);
+  }
+
+  double max_abs_velocity() const {
     double v = 0.0;
     for (int c = 0; c < 3; ++c) {
-      const double* u = f.velocity[c].values.data();
-      for (const MomentumRow& mr : m.mrows[c]) v = std::max(v, std::fabs(u[mr.u]));
+      const double* u = f_.velocity[c].values.data();
+      const auto& rows = m_.mrows[c];
+      v = std::max(v, max_over_rows(nt_, rows.size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
     }
     return v;
-  };
-  auto cell_imbalance = [&](std::size_t cell, const std::array<int, 3>& n) {
-    double s = (eps[cell] * rho[cell] - eps0[cell] * rho0[cell]) * V * inv_dt;
-    for (int d = 0; d < 3; ++d) {
-      const std::size_t q = m.flux[d].index(n[0], n[1], n[2]);
-      s += m.flux[d].values[q + std::size_t(fs[d][d])] - m.flux[d].values[q];
+  }
+
+  // The momentum system of lattice c at the current iterate (matrix, right-hand side, a_P, the
+  // iterate as the solver's guess); returns max |b - A u| / (a_P u_ref) over its rows.
+  double assemble_momentum(int c, double u_ref) {
+    switch (st_.convection) {
+      case ConvectionScheme::upwind:
+        return assemble_momentum_rows<ConvectionScheme::upwind>(c, u_ref);
+      case ConvectionScheme::van_leer:
+        return assemble_momentum_rows<ConvectionScheme::van_leer>(c, u_ref);
+      case ConvectionScheme::smart:
+        return assemble_momentum_rows<ConvectionScheme::smart>(c, u_ref);
+      case ConvectionScheme::minmod:
+        return assemble_momentum_rows<ConvectionScheme::minmod>(c, u_ref);
     }
-    return s;
-  };
-  rep.timings.other_s += seconds_since(t_other);
+    return 0.0;
+  }
 
-  const double rho_ref = psi * pout;
-  double mass_res = 0.0, mom_res = 0.0;
-  bool ok = false;
-  bool finite = true;
-  const bool tvd = st.convection != ConvectionScheme::upwind;
-  const bool debug = st.log_iterations;
-  for (int it = 0; it <= st.max_iterations; ++it) {
-    t_other = Clock::now();
-    compute_fluxes();
-    compute_divergence();
-    const double u_ref =
-        std::max({std::fabs(bv.inlet_superficial_velocity), max_abs_velocity(), st.velocity_scale});
-    rep.timings.other_s += seconds_since(t_other);
-
-    // ---- Momentum assembly and residual of the current iterate.
-    auto t_asm = Clock::now();
-    mom_res = 0.0;
-    const double* p = f.pressure.values.data();
-    const double* dv = m.div.values.data();
-    for (int c = 0; c < 3; ++c) {
-      StencilMatrix& M = m.momentum[c];
-      M.set_zero();
-      const double* u = f.velocity[c].values.data();
-      const double* u0 = m.u_old[c].values.data();
-      const double* K = exchange_.coefficient[c].values.data();
-      const double* S = exchange_.source[c].values.data();
-      const double* Fc = m.flux[c].values.data();
-      const double Ac = grid_.face_area(c);
-      const std::ptrdiff_t csc = cs[c];
-      Eigen::VectorXd& b = M.rhs();
-      Eigen::VectorXd& x = m.x[c];
-      const std::size_t nrow = m.mrows[c].size();
-      for (std::size_t r = 0; r < nrow; ++r) {
-        const MomentumRow& mr = m.mrows[c][r];
-        const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
-        const double eps_f = 0.5 * (eps[L] + eps[R]);
-        const double rho_f = 0.5 * (rho[L] + rho[R]);
-        const double erho0 = 0.5 * (eps0[L] * rho0[L] + eps0[R] * rho0[R]);
-        const double a0 = erho0 * V * inv_dt;
-        double ap = a0 + K[mr.u] * V;
-        double rhs = a0 * u0[mr.u] + S[mr.u] * V;
-        rhs -= eps_f * Ac * (p[R] - p[L]);
-        rhs += eps_f * rho_f * g[c] * V;
-        rhs += mu / 3.0 * Ac * (dv[R] - dv[L]);
-        double diag_fold = 0.0;
-        for (int l = 0; l < 6; ++l) {
-          const int d = kLinkAxis[l];
-          const int side = kLinkSide[l];
-          double Fout;
-          if (d == c) {
-            Fout = side * 0.5 *
-                   (Fc[mr.flux[c]] + Fc[std::size_t(std::ptrdiff_t(mr.flux[c]) + side * fs[c][c])]);
-          } else {
-            const double* Fd = m.flux[d].values.data();
-            const std::size_t a = mr.flux[d] + (side > 0 ? std::size_t(fs[d][d]) : 0);
-            Fout = side * 0.5 * (Fd[a] + Fd[a - std::size_t(fs[d][c])]);
-          }
-          const double anb = dcoef[d] + std::max(-Fout, 0.0);
-          ap += anb;
-          const MomentumLink& lk = m.links[c][r][l];
+  template <ConvectionScheme Scheme>
+  double assemble_momentum_rows(int c, double u_ref) {
+    StencilMatrix& M = m_.momentum[c];
+    const double* eps = f_.void_fraction.values.data();
+    const double* rho = f_.density.values.data();
+    const double* eps0 = m_.eps_old.values.data();
+    const double* rho0 = m_.rho_old.values.data();
+    const double* p = f_.pressure.values.data();
+    const double* dv = m_.div.values.data();
+    const double* u = f_.velocity[c].values.data();
+    const double* u0 = m_.u_old[c].values.data();
+    const double* K = s_.exchange_.coefficient[c].values.data();
+    const double* S = s_.exchange_.source[c].values.data();
+    const double* Fc = m_.flux[c].values.data();
+    const double Ac = grid_.face_area(c);
+    const std::ptrdiff_t csc = cs_[c];
+    Eigen::VectorXd& b = M.rhs();
+    Eigen::VectorXd& x = m_.x[c];
+    const auto& rows = m_.mrows[c];
+    const auto& links = m_.links[c];
+    const unsigned char* interior = m_.interior[c].data();
+    std::vector<double>& a_diag = m_.a_diag[c];
+    const double gc = g_[c];
+    SparseMatrix& A = M.matrix_values();
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    double* val = A.valuePtr();
+    // Node offsets of the six neighbours on lattice c, and the compressed-row position of each
+    // link of an interior row (-z, -y, -x, diagonal, +x, +y, +z).
+    std::ptrdiff_t nb[6];
+    for (int l = 0; l < 6; ++l) nb[l] = kLinkSide[l] * fs_[c][kLinkAxis[l]];
+    constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
+    return max_over_rows(nt_, rows.size(), [&](std::size_t r) {
+      const MomentumRow& mr = rows[r];
+      const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
+      const double eps_f = fv::face_mean(eps[L], eps[R]);
+      const double rho_f = fv::face_mean(rho[L], rho[R]);
+      const double a0 = fv::momentum_time_coefficient(eps0[L] * rho0[L], eps0[R] * rho0[R], V_, inv_dt_);
+      double ap = a0 + K[mr.u] * V_;
+      double rhs = a0 * u0[mr.u] + S[mr.u] * V_;
+      rhs = fv::momentum_explicit_source(rhs, eps_f, rho_f, Ac, V_, p[L], p[R], gc, mu_, dv[L], dv[R]);
+      const bool plain = interior[r] != 0;
+      double* row = val + outer[r];
+      if (!plain) std::fill(row, val + outer[r + 1], 0.0);
+      double anb[6];
+      double diag_fold = 0.0;
+      for (int l = 0; l < 6; ++l) {
+        const int d = kLinkAxis[l];
+        const int side = kLinkSide[l];
+        double Fout;
+        if (d == c) {
+          Fout = fv::outward_flux(side, Fc[mr.flux[c]], Fc[std::size_t(std::ptrdiff_t(mr.flux[c]) + nb[l])]);
+        } else {
+          const double* Fd = m_.flux[d].values.data();
+          const std::size_t a = mr.flux[d] + (side > 0 ? std::size_t(fs_[d][d]) : 0);
+          Fout = fv::outward_flux(side, Fd[a], Fd[a - std::size_t(fs_[d][c])]);
+        }
+        anb[l] = fv::momentum_link(dcoef_[d], Fout);
+        ap += anb[l];
+        if (plain) {
+          row[kPos[l]] = -anb[l];
+        } else {
+          const MomentumLink& lk = links[r][l];
           if (lk.column == int(r)) {
-            diag_fold += lk.sign * anb;
-            rhs += anb * lk.wall_factor * uwall;
+            diag_fold += lk.sign * anb[l];
+            rhs += anb[l] * lk.wall_factor * uwall_;
           } else if (lk.column >= 0) {
-            M.add_link(r, l, -lk.sign * anb);
-            rhs += anb * lk.wall_factor * uwall;
+            M.add_link(r, l, -lk.sign * anb[l]);
+            rhs += anb[l] * lk.wall_factor * uwall_;
           } else {
-            rhs += anb * (lk.sign * u[mr.fixed[l]] + lk.wall_factor * uwall);
-          }
-          // Deferred correction towards the limited higher-order face value.
-          if (tvd && Fout != 0.0) {
-            const std::ptrdiff_t sd = side * fs[c][d];
-            const std::ptrdiff_t n0 = std::ptrdiff_t(mr.u);
-            std::ptrdiff_t C = n0, D = n0 + sd, U = n0 - sd;
-            if (Fout < 0.0) {
-              C = n0 + sd;
-              D = n0;
-              U = n0 + 2 * sd;
-            }
-            const double pc = u[C];
-            rhs -= Fout * (limited_face_value(st.convection, u[U], pc, u[D]) - pc);
+            rhs += anb[l] * (lk.sign * u[mr.fixed[l]] + lk.wall_factor * uwall_);
           }
         }
-        ap -= diag_fold;
-        M.add_diagonal(r, ap);
-        b[Eigen::Index(r)] = rhs;
-        m.a_diag[c][r] = ap;
-        x[Eigen::Index(r)] = u[mr.u];
+        // Deferred correction towards the limited higher-order face value.
+        if (Scheme != ConvectionScheme::upwind && Fout != 0.0) {
+          const std::ptrdiff_t sd = nb[l];
+          const std::ptrdiff_t n0 = std::ptrdiff_t(mr.u);
+          std::ptrdiff_t C = n0, D = n0 + sd, U = n0 - sd;
+          if (Fout < 0.0) {
+            C = n0 + sd;
+            D = n0;
+            U = n0 + 2 * sd;
+          }
+          rhs += fv::deferred_correction(Scheme, Fout, u[U], u[C], u[D]);
+        }
       }
-      // Residual of the current iterate, scaled per face.
-      m.res.noalias() = M.matrix() * x;
-      for (std::size_t r = 0; r < nrow; ++r)
-        mom_res = std::max(mom_res, std::fabs(b[Eigen::Index(r)] - m.res[Eigen::Index(r)]) /
-                                        (m.a_diag[c][r] * u_ref));
+      ap -= diag_fold;
+      b[Eigen::Index(r)] = rhs;
+      a_diag[r] = ap;
+      x[Eigen::Index(r)] = u[mr.u];
+      // Residual of the current iterate, in column order (as a compressed-row product would).
+      double ax = 0.0;
+      if (plain) {
+        row[3] = ap;
+        const double* un = u + mr.u;
+        ax += row[0] * un[nb[4]];
+        ax += row[1] * un[nb[2]];
+        ax += row[2] * un[nb[0]];
+        ax += row[3] * un[0];
+        ax += row[4] * un[nb[1]];
+        ax += row[5] * un[nb[3]];
+        ax += row[6] * un[nb[5]];
+      } else {
+        M.add_diagonal(r, ap);
+        for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[rows[std::size_t(inner[q])].u];
+      }
+      return std::fabs(rhs - ax) / (ap * u_ref);
+    });
+  }
+
+  double cell_imbalance(std::size_t r) const {
+    const std::size_t cell = m_.pcell[r];
+    const auto& n = m_.cells[r];
+    double out[3];
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t q = m_.flux[d].index(n[0], n[1], n[2]);
+      out[d] = m_.flux[d].values[q + std::size_t(fs_[d][d])] - m_.flux[d].values[q];
     }
-    mass_res = 0.0;
-    for (std::size_t r = 0; r < m.cells.size(); ++r)
-      mass_res = std::max(mass_res, std::fabs(cell_imbalance(m.pcell[r], m.cells[r])));
-    mass_res /= rho_ref * u_ref * grid_.face_area(2);
+    return fv::mass_imbalance(f_.void_fraction.values[cell], f_.density.values[cell], m_.eps_old.values[cell],
+                              m_.rho_old.values[cell], V_, inv_dt_, out[0], out[1], out[2]);
+  }
+  // max |mass imbalance| / (rho_ref u_ref A_z) over the cells.
+  double mass_residual(double u_ref) const {
+    const double v = max_over_rows(nt_, m_.cells.size(), [&](std::size_t r) { return std::fabs(cell_imbalance(r)); });
+    return v / (reference_density() * u_ref * grid_.face_area(2));
+  }
+
+  // Momentum predictor of lattice c: under-relaxation, the SIMPLEC (or SIMPLE) coefficients d,
+  // the solve, and the new velocities with their halo.
+  void predict_velocity(int c) {
+    auto t_asm = Clock::now();
+    StencilMatrix& M = m_.momentum[c];
+    const std::size_t nrow = m_.mrows[c].size();
+    const double Ac = grid_.face_area(c);
+    const double alpha = st_.momentum_relaxation;
+    const SparseMatrix& A = M.matrix();
+    const int* outer = A.outerIndexPtr();
+    const double* val = A.valuePtr();
+    const double* eps = f_.void_fraction.values.data();
+    const std::size_t csc = std::size_t(cs_[c]);
+    for_rows(nt_, nrow, [&](std::size_t r) {
+      const double ap = m_.a_diag[c][r];
+      if (alpha != 1.0) {
+        M.add_diagonal(r, ap / alpha - ap);
+        M.rhs()[Eigen::Index(r)] += (1.0 - alpha) / alpha * ap * m_.x[c][Eigen::Index(r)];
+      }
+      double rowsum = 0.0;
+      if (st_.coupling == PressureCoupling::simplec) {
+        for (int q = outer[r]; q < outer[r + 1]; ++q) rowsum += val[q];
+      } else {
+        rowsum = m_.a_diag[c][r] / alpha;
+      }
+      const MomentumRow& mr = m_.mrows[c][r];
+      m_.d_coef[c][r] = fv::velocity_correction_coefficient(fv::face_mean(eps[mr.cell - csc], eps[mr.cell]), Ac, rowsum);
+    });
+    rep_.timings.assemble_s += seconds_since(t_asm);
+    if (nrow == 0) return;
+    auto t_sol = Clock::now();
+    const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
+    rep_.momentum_iterations += lr.iterations;
+    rep_.timings.solve_s += seconds_since(t_sol);
+    auto t_other = Clock::now();
+    double* u = f_.velocity[c].values.data();
+    for_rows(nt_, nrow, [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
+    fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction);
+    rep_.timings.other_s += seconds_since(t_other);
+  }
+
+  // The pressure-correction equation of the current fluxes and coefficients d.
+  void assemble_pressure() {
+    CellStencil& P = m_.pressure;
+    const double* eps = f_.void_fraction.values.data();
+    const double* rho = f_.density.values.data();
+    for_rows(nt_, m_.cells.size(), [&](std::size_t r) {
+      const std::size_t cell = m_.pcell[r];
+      double diag = fv::pressure_time_coefficient(eps[cell], psi_, V_, inv_dt_);
+      P.rhs[r] = -cell_imbalance(r);
+      for (int l = 0; l < 6; ++l) {
+        P.link[l][r] = 0.0;
+        const PressureLink& pl = m_.plinks[r][l];
+        if (pl.kind == PressureLink::closed) continue;
+        const int d = kLinkAxis[l];
+        const PressureFace& pf = m_.pfaces[r][l];
+        const double eps_f = fv::face_mean(eps[pf.cell_l], eps[pf.cell_r]);
+        const double rho_f = fv::face_mean(rho[pf.cell_l], rho[pf.cell_r]);
+        const double A = grid_.face_area(d);
+        const double dc = m_.d_coef[d][pf.mrow];
+        if (pl.kind == PressureLink::outlet) {
+          diag += fv::pressure_outlet(eps_f, rho_f, dc, A);
+          continue;
+        }
+        const double uout = kLinkSide[l] * f_.velocity[d].values[pf.face];
+        const fv::PressureFaceCoefficients pc = fv::pressure_face(eps_f, rho_f, dc, A, psi_, uout);
+        diag += pc.self;
+        P.link[l][r] = pc.neighbour;
+      }
+      P.diag[r] = diag;
+    });
+  }
+
+  // Solves for p'; false if it is not finite.
+  bool solve_pressure() {
+    std::fill(m_.pc.begin(), m_.pc.end(), 0.0);
+    const LinearSolveResult lr = m_.p_solver->solve(m_.pressure, m_.pc);
+    rep_.pressure_iterations += lr.iterations;
+    ++rep_.pressure_solves;
+    if (st_.log_iterations)
+      std::printf(
+          "    pressure solve: %d iterations, relative residual %.2e%s, set-up %.2e s, "
+          "iterations %.2e s\n",
+          lr.iterations, lr.relative_residual, lr.converged ? "" : " (not converged)", lr.setup_s,
+          lr.iterate_s);
+    for (double v : m_.pc)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+
+  // u -= d grad p', p += alpha_p p', rho = psi p, with their halos.
+  void correct() {
+    const BoundaryLayout& lay = s_.layout_;
+    double* pcorr = m_.p_corr.values.data();
+    for_rows(nt_, m_.cells.size(), [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
+    fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0);
+    for (int c = 0; c < 3; ++c) {
+      double* u = f_.velocity[c].values.data();
+      const std::size_t csc = std::size_t(cs_[c]);
+      const auto& rows = m_.mrows[c];
+      const auto& dc = m_.d_coef[c];
+      for_rows(nt_, rows.size(), [&](std::size_t r) {
+        const MomentumRow& mr = rows[r];
+        u[mr.u] -= dc[r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
+      });
+      fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction);
+    }
+    const double ap = st_.pressure_relaxation;
+    double* pp = f_.pressure.values.data();
+    for_rows(nt_, m_.cells.size(), [&](std::size_t r) { pp[m_.pcell[r]] += ap * pcorr[m_.pcell[r]]; });
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_);
+    update_density();
+  }
+
+  void finish() {
+    s_.refresh(t1_);
+    m_.eps_old.values = f_.void_fraction.values;
+  }
+
+ private:
+  void update_density() {
+    double* rho = f_.density.values.data();
+    const double* pp = f_.pressure.values.data();
+    for_rows(nt_, f_.pressure.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
+  }
+
+  GasSolver& s_;
+  Impl& m_;
+  GasFields& f_;
+  const SolverSettings& st_;
+  const StaggeredGrid& grid_;
+  StepReport& rep_;
+  double t_, t1_, inv_dt_, V_, mu_, psi_, pout_ = 0.0, uwall_ = 0.0;
+  int nt_;
+  Eigen::Vector3d g_;
+  BoundaryValues bv_;
+  std::array<std::ptrdiff_t, 3> cs_;
+  std::array<std::array<std::ptrdiff_t, 3>, 3> fs_;  // strides of lattice c (velocity and flux)
+  double dcoef_[3];
+};
+
+StepReport GasSolver::try_step(double t, double dt) {
+  const SolverSettings& st = config_.solver;
+  const EigenThreadScope eigen_threads(st.eigen_threads);
+  StepReport rep;
+  rep.dt = dt;
+  rep.t_end = t + dt;
+  auto t_other = Clock::now();
+  Step step(*this, t, dt, rep);
+  step.start();
+  rep.timings.other_s += seconds_since(t_other);
+
+  bool ok = false, finite = true;
+  for (int it = 0; it <= st.max_iterations; ++it) {
+    t_other = Clock::now();
+    step.fluxes();
+    step.divergence();
+    const double u_ref = std::max({std::fabs(step.boundary_values().inlet_superficial_velocity),
+                                   step.max_abs_velocity(), st.velocity_scale});
+    rep.timings.other_s += seconds_since(t_other);
+
+    // Residuals of the current iterate (and the momentum systems they come from).
+    auto t_asm = Clock::now();
+    double mom_res = 0.0;
+    for (int c = 0; c < 3; ++c) mom_res = std::max(mom_res, step.assemble_momentum(c, u_ref));
+    const double mass_res = step.mass_residual(u_ref);
     rep.timings.assemble_s += seconds_since(t_asm);
     rep.mass_residual = mass_res;
     rep.momentum_residual = mom_res;
-    if (debug) std::printf("  it %d mass %.3e mom %.3e\n", it, mass_res, mom_res);
+    if (st.log_iterations) std::printf("  it %d mass %.3e mom %.3e\n", it, mass_res, mom_res);
     if (!std::isfinite(mass_res) || !std::isfinite(mom_res) ||
         std::max(mass_res, mom_res) > st.divergence_residual) {
       finite = false;
@@ -551,131 +811,32 @@ StepReport GasSolver::try_step(double t, double dt) {
     if (it == st.max_iterations) break;
     rep.iterations = it + 1;
 
-    // ---- Momentum predictor (under-relaxed) and SIMPLEC coefficients.
-    const double alpha = st.momentum_relaxation;
-    for (int c = 0; c < 3; ++c) {
-      t_asm = Clock::now();
-      StencilMatrix& M = m.momentum[c];
-      const std::size_t nrow = m.mrows[c].size();
-      const double Ac = grid_.face_area(c);
-      const SparseMatrix& A = M.matrix();
-      const int* outer = A.outerIndexPtr();
-      const double* val = A.valuePtr();
-      for (std::size_t r = 0; r < nrow; ++r) {
-        const double ap = m.a_diag[c][r];
-        if (alpha != 1.0) {
-          M.add_diagonal(r, ap / alpha - ap);
-          M.rhs()[Eigen::Index(r)] += (1.0 - alpha) / alpha * ap * m.x[c][Eigen::Index(r)];
-        }
-        // SIMPLEC: d = eps_f A / (a_P/alpha - sum of the neighbour coefficients); SIMPLE: eps_f A /
-        // (a_P/alpha).
-        double rowsum = 0.0;
-        if (st.coupling == PressureCoupling::simplec) {
-          for (int q = outer[r]; q < outer[r + 1]; ++q) rowsum += val[q];
-        } else {
-          rowsum = m.a_diag[c][r] / alpha;
-        }
-        const MomentumRow& mr = m.mrows[c][r];
-        const double eps_f = 0.5 * (eps[mr.cell - std::size_t(cs[c])] + eps[mr.cell]);
-        m.d_coef[c][r] = eps_f * Ac / std::max(rowsum, 1e-300);
-      }
-      rep.timings.assemble_s += seconds_since(t_asm);
-      if (nrow == 0) continue;
-      auto t_sol = Clock::now();
-      const LinearSolveResult lr = m.m_solver->solve(M.matrix(), M.rhs(), m.x[c]);
-      rep.momentum_iterations += lr.iterations;
-      rep.timings.solve_s += seconds_since(t_sol);
-      t_other = Clock::now();
-      double* u = f.velocity[c].values.data();
-      for (std::size_t r = 0; r < nrow; ++r) u[m.mrows[c][r].u] = m.x[c][Eigen::Index(r)];
-      fill_velocity_halo(layout_, c, f.velocity[c], bv, f.void_fraction);
-      rep.timings.other_s += seconds_since(t_other);
-    }
+    for (int c = 0; c < 3; ++c) step.predict_velocity(c);
 
-    // ---- Pressure corrections.
     for (int corr = 0; corr < st.pressure_correctors; ++corr) {
       t_other = Clock::now();
-      compute_fluxes();
+      step.fluxes();
       rep.timings.other_s += seconds_since(t_other);
       t_asm = Clock::now();
-      StencilMatrix& P = m.pressure;
-      P.set_zero();
-      for (std::size_t r = 0; r < m.cells.size(); ++r) {
-        const std::size_t cell = m.pcell[r];
-        P.add_diagonal(r, eps[cell] * psi * V * inv_dt);
-        P.rhs()[Eigen::Index(r)] = -cell_imbalance(cell, m.cells[r]);
-        for (int l = 0; l < 6; ++l) {
-          const PressureLink& pl = m.plinks[r][l];
-          if (pl.kind == PressureLink::closed) continue;
-          const int d = kLinkAxis[l];
-          const int side = kLinkSide[l];
-          const PressureFace& pf = m.pfaces[r][l];
-          const double eps_f = 0.5 * (eps[pf.cell_l] + eps[pf.cell_r]);
-          const double rho_f = 0.5 * (rho[pf.cell_l] + rho[pf.cell_r]);
-          const double A = grid_.face_area(d);
-          const double cf = eps_f * rho_f * m.d_coef[d][pf.mrow] * A;
-          if (pl.kind == PressureLink::outlet) {
-            P.add_diagonal(r, 2.0 * cf);
-            continue;
-          }
-          const double uout = side * f.velocity[d].values[pf.face];
-          const double gc = eps_f * psi * std::fabs(uout) * A;
-          if (uout > 0.0) {
-            P.add_diagonal(r, cf + gc);
-            P.add_link(r, l, -cf);
-          } else {
-            P.add_diagonal(r, cf);
-            P.add_link(r, l, -cf - gc);
-          }
-        }
-      }
+      step.assemble_pressure();
       rep.timings.assemble_s += seconds_since(t_asm);
       auto t_sol = Clock::now();
-      m.pc.setZero();
-      const LinearSolveResult lr = m.p_solver->solve(P.matrix(), P.rhs(), m.pc);
-      rep.pressure_iterations += lr.iterations;
+      finite = step.solve_pressure();
       rep.timings.solve_s += seconds_since(t_sol);
-      if (debug)
-        std::printf(
-            "    pressure solve: %d iterations, relative residual %.2e%s, set-up %.2e s, "
-            "iterations %.2e s\n",
-            lr.iterations, lr.relative_residual, lr.converged ? "" : " (not converged)", lr.setup_s,
-            lr.iterate_s);
-      if (!m.pc.allFinite()) {
-        finite = false;
-        break;
-      }
-
+      if (!finite) break;
       t_other = Clock::now();
-      double* pcorr = m.p_corr.values.data();
-      for (std::size_t r = 0; r < m.cells.size(); ++r) pcorr[m.pcell[r]] = m.pc[Eigen::Index(r)];
-      fill_cell_halo(layout_, m.p_corr, CellHalo::pressure, 0.0);
-      for (int c = 0; c < 3; ++c) {
-        double* u = f.velocity[c].values.data();
-        const std::size_t csc = std::size_t(cs[c]);
-        for (std::size_t r = 0; r < m.mrows[c].size(); ++r) {
-          const MomentumRow& mr = m.mrows[c][r];
-          u[mr.u] -= m.d_coef[c][r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
-        }
-        fill_velocity_halo(layout_, c, f.velocity[c], bv, f.void_fraction);
-      }
-      const double ap = st.pressure_relaxation;
-      double* pp = f.pressure.values.data();
-      for (std::size_t r = 0; r < m.cells.size(); ++r) pp[m.pcell[r]] += ap * pcorr[m.pcell[r]];
-      fill_cell_halo(layout_, f.pressure, CellHalo::pressure, pout);
-      for (std::size_t q = 0; q < f.pressure.values.size(); ++q) rho[q] = psi * pp[q];
+      step.correct();
       rep.timings.other_s += seconds_since(t_other);
     }
     if (!finite) break;
   }
   rep.converged = ok && finite;
   if (!rep.converged) {
-    restore();
+    step.restore();
     return rep;
   }
   t_other = Clock::now();
-  refresh(t1);
-  m.eps_old.values = f.void_fraction.values;
+  step.finish();
   rep.timings.other_s += seconds_since(t_other);
   return rep;
 }

@@ -15,10 +15,19 @@
 // with outer iterations (optionally several pressure correctors per iteration), the density
 // correction rho' = p' M/(R T) in the pressure equation (compressible SIMPLE, Van Doormaal,
 // Raithby & McDonald 1987, J. Turbomach. 109:268), upwinded in its convective part; the
-// pressure equation is solved by BiCGSTAB with an aggregation-multigrid preconditioner by
-// default. Face values of eps and rho are the means of the two cells; the ghost cells above the
+// pressure equation is a 7-point cell stencil solved by BiCGSTAB with our own geometric
+// multigrid (default) or with hypre's structured multigrid PFMG (pressure_solver.hpp). Face values of eps and rho are the means of the two cells; the ghost cells above the
 // outlet carry p_g = 2 p_out - p, which puts p_out exactly on the top face. As in paper eq. 2 the
 // viscous stress carries no eps.
+//
+// One step (try_step) runs its stages in gas_solver.cpp: the start-of-step state, then per
+// outer iteration the face fluxes and divergence, the momentum assembly with the residuals of
+// the current iterate (convergence test), the momentum predictor with the SIMPLEC coefficients,
+// and per pressure corrector the pressure-correction assembly, its solve and the correction of
+// velocity, pressure and density. The coefficients are the pure functions of
+// kernels/finite_volume.hpp. The loops run over rows with OpenMP (SolverSettings::threads);
+// every row is computed alone and the residuals are maxima, so a step gives the same bits for
+// any thread count.
 //
 // A step is converged when, at the start of an outer iteration, both
 //   max over cells |mass imbalance| / (rho_ref U_ref A_z)   < mass_tolerance and
@@ -37,6 +46,7 @@
 #include "components/gas/kernels/ideal_gas.hpp"
 #include "components/gas/kernels/tvd.hpp"
 #include "components/gas/linear_solver.hpp"
+#include "components/gas/pressure_solver.hpp"
 #include "framework/core/state_archive.hpp"
 #include "framework/motion/vector_law.hpp"
 
@@ -58,6 +68,12 @@ struct SolverSettings {
   double momentum_tolerance = 1e-4;
   double velocity_scale = 0.01;      // m/s, lower bound of U_ref in the residuals
   double divergence_residual = 1e6;  // a residual above this ends the step early as diverged
+  // OpenMP threads of the assembly, corrections and the multigrid pressure solve; 0 takes
+  // omp_get_max_threads(). A grid with fewer than 8192 cells per thread uses fewer threads.
+  // 1 by default: a step opens some hundred parallel regions, and on a shared, loaded machine
+  // each one can wait for a descheduled thread (measured: 2 threads 10x slower than 1 at a load
+  // of 10 on 2 cores). The result is the same for any count.
+  int threads = 1;
   // Threads Eigen may use inside a step (its OpenMP sparse products); 0 leaves Eigen's setting.
   // 1 by default: on a shared or oversubscribed machine the per-product parallel regions cost
   // far more than they save on these systems (measured 10x slower on 2 loaded cores).
@@ -65,8 +81,7 @@ struct SolverSettings {
   bool log_iterations = false;       // print the residuals of every outer iteration to stdout
   double momentum_relaxation = 1.0;  // implicit under-relaxation of the momentum predictor
   double pressure_relaxation = 1.0;
-  LinearSolverSettings pressure_solver{KrylovMethod::bicgstab, Preconditioner::multigrid, 1e-6,
-                                       500};
+  PressureSolverSettings pressure_solver{};  // multigrid, to a relative residual of 1e-3
   LinearSolverSettings momentum_solver{KrylovMethod::bicgstab, Preconditioner::diagonal, 1e-8, 500};
   // advance(): steps between dt_min and dt_max, halved on failure, grown by 1.5 after easy steps.
   double dt_min = 1e-6;
@@ -119,6 +134,7 @@ struct StepReport {
   double momentum_residual = 0.0;
   bool converged = false;
   int pressure_iterations = 0;  // Krylov iterations, summed over the step
+  int pressure_solves = 0;
   int momentum_iterations = 0;
   StepTimings timings;
 };
@@ -182,6 +198,8 @@ class GasSolver {
   // so neither can miss a field the other has (gas_state.cpp).
   template <class Solver>
   static auto state_fields(Solver& solver);
+  class Step;  // the stages of one step (gas_solver.cpp)
+  friend class Step;
   struct Impl;
   GasConfig config_;
   StaggeredGrid grid_;

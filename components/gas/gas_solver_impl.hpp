@@ -56,6 +56,7 @@ struct GasSolver::Impl {
 
   std::array<std::vector<std::array<int, 3>>, 3> rows;  // active nodes of each lattice
   std::array<std::vector<std::array<detail::MomentumLink, 6>>, 3> links;
+  std::array<std::vector<unsigned char>, 3> interior;  // 1: a row of seven plain links
   std::array<StencilMatrix, 3> momentum;
   std::array<std::vector<double>, 3> a_diag, d_coef;
   std::array<Eigen::VectorXd, 3> x;
@@ -63,10 +64,12 @@ struct GasSolver::Impl {
 
   std::vector<std::array<int, 3>> cells;
   std::vector<std::array<detail::PressureLink, 6>> plinks;
-  StencilMatrix pressure;
-  Eigen::VectorXd pc;
+  CellStencil pressure;
+  std::vector<double> pc;
 
-  std::unique_ptr<LinearSolver> p_solver, m_solver;
+  std::unique_ptr<PressureSolver> p_solver;
+  std::unique_ptr<LinearSolver> m_solver;
+  int threads = 1;  // of the row loops, from SolverSettings::threads and the grid size
   double dt_next = 0.0;
 };
 

@@ -70,6 +70,7 @@ class StencilMatrix {
   double diagonal(std::size_t row) const { return a_.valuePtr()[diag_[row]]; }
   Eigen::VectorXd& rhs() { return rhs_; }
   const SparseMatrix& matrix() const { return a_; }
+  SparseMatrix& matrix_values() { return a_; }  // for writing values in place; keep the pattern
   std::size_t rows() const { return std::size_t(a_.rows()); }
 
  private:

@@ -20,6 +20,9 @@ const Choices<gas::ConvectionScheme> kConvectionSchemes{"gas/vans", "solver.conv
                                                          {"van_leer", gas::ConvectionScheme::van_leer},
                                                          {"minmod", gas::ConvectionScheme::minmod},
                                                          {"upwind", gas::ConvectionScheme::upwind}}};
+const Choices<gas::PressureSolverKind> kPressureSolvers{"gas/vans", "solver.pressure_solver",
+                                                        {{"multigrid", gas::PressureSolverKind::multigrid},
+                                                         {"pfmg", gas::PressureSolverKind::pfmg}}};
 
 class VansComponent final : public Component {
  public:
@@ -67,6 +70,8 @@ class VansComponent final : public Component {
     config_.boundaries.y_walls = cfg.choice("y_walls", kSideWalls);
     const auto s = cfg.child("solver");
     config_.solver.convection = s.choice("convection", kConvectionSchemes);
+    config_.solver.pressure_solver.kind = s.choice("pressure_solver", kPressureSolvers);
+    config_.solver.threads = int(s.integer("threads"));
     config_.solver.max_iterations = int(s.integer("max_iterations"));
     config_.solver.mass_tolerance = s.number("mass_tolerance");
     config_.solver.momentum_tolerance = s.number("momentum_tolerance");

@@ -5,7 +5,9 @@
 //
 //   bench_gas_step [particles (200000)] [steps (20)] [scheme: smart|upwind (smart)] [threads (1,2)]
 //
-// Environment overrides for experiments: GAS_PRECOND=diagonal|ilut|dilu|multigrid, GAS_PTOL,
+// Environment overrides for experiments: GAS_PRESSURE_SOLVER=multigrid|pfmg|eigen (the main
+// loop's solver; default multigrid), GAS_SOLVERS (the gas-alone passes, below), GAS_MG_SCALE
+// (multigrid coarse-correction scale), GAS_PRECOND=diagonal|ilut|dilu|multigrid (eigen), GAS_PTOL,
 // GAS_ILUT_FILL, GAS_ILUT_DROP, GAS_NCORR (pressure correctors), GAS_ALPHA_U (momentum
 // relaxation), GAS_LOG_ITERATIONS (print residuals).
 //
@@ -15,12 +17,13 @@
 // per thread count:
 //   bench=gas_step threads=... cells=40000 particles=... assemble_s=... solve_s=... other_s=...
 //   coupling_s=... per_step_s=... dem_substeps_s=... deposit_ns_per_particle=...
-//   interp_ns_per_particle=... force_ns_per_particle=... ... cpu_per_step_s=...
+//   interp_ns_per_particle=... force_ns_per_particle=... ... cpu_per_step_s=... gas_pressure_solver=...
+//   gas_pfmg_step_ms=... gas_multigrid_step_ms=... (the gas_* keys below)
 // dem_substeps_s: the wall time of 100 DEM steps of 1e-6 s for the same number of particles,
 // measured on a short run (dem_measured_steps) of a dense packing and scaled: the particles sit on
 // a simple cubic lattice of pitch d - 2 um (0.5 mm spheres overlapping by 2 um, six contacts
 // each, about a random packing's coordination number) in a 200 x 10 mm box with its walls, the
-// shape of the paper's bed. The gas solver itself runs on one thread (eigen_threads = 1).
+// shape of the paper's bed. The gas step runs on the same number of threads (solver.threads).
 // Times are wall-clock; cpu_per_step_s is the process CPU time of the whole step (deposition,
 // coupling, the extra interpolation pass, the gas step), which a loaded machine inflates less.
 // coupling_s = void fraction + drag coupling (interpolation, drag law, reaction deposit);
@@ -31,6 +34,7 @@
 #include <cstring>
 #include <ctime>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "components/coupling/drag_coupling.hpp"
@@ -76,8 +80,87 @@ static double dem_substeps_seconds(std::size_t n, int threads, int measured) {
   return since(t0) * 100.0 / measured;
 }
 
+// ---- The gas step alone, per pressure solver (the gas_* keys). For each solver of GAS_SOLVERS
+// (default "pfmg,multigrid"; a list of pfmg, multigrid, eigen) a fresh GasSolver on the same
+// particles takes warm-up + `steps` steps, each after the same void fraction and drag coupling
+// as the main loop; only the gas step is timed. Keys per solver S:
+//   gas_S_step_ms gas_S_assemble_ms gas_S_solve_ms gas_S_other_ms   (wall ms per step)
+//   gas_S_cpu_ms   (process CPU ms per step: all threads; on one thread what a loaded machine
+//                   inflates least)
+//   gas_S_outer_iterations gas_S_pressure_solves gas_S_pressure_iterations_per_solve
+static const char* pressure_solver_name(PressureSolverKind k) {
+  return k == PressureSolverKind::pfmg ? "pfmg" : k == PressureSolverKind::multigrid ? "multigrid" : "eigen";
+}
+
+static std::string gas_solver_keys(const GasConfig& base, const std::vector<Eigen::Vector3d>& x,
+                                   const std::vector<Eigen::Vector3d>& v, const std::vector<double>& r,
+                                   int steps, int threads) {
+  std::vector<PressureSolverKind> kinds = {PressureSolverKind::pfmg, PressureSolverKind::multigrid};
+  if (const char* e = std::getenv("GAS_SOLVERS")) {
+    kinds.clear();
+    for (const char* k : {"pfmg", "multigrid", "eigen"})
+      if (std::strstr(e, k))
+        kinds.push_back(std::strcmp(k, "pfmg") == 0        ? PressureSolverKind::pfmg
+                        : std::strcmp(k, "multigrid") == 0 ? PressureSolverKind::multigrid
+                                                           : PressureSolverKind::eigen);
+  }
+  std::string out = std::string(" gas_pressure_solver=") + pressure_solver_name(base.solver.pressure_solver.kind);
+  for (PressureSolverKind kind : kinds) {
+    GasConfig c = base;
+    c.solver.threads = threads;
+    c.solver.pressure_solver.kind = kind;
+    GasSolver gas(c);
+    VoidFractionSettings vf;
+    vf.threads = threads;
+    DragSettings ds;
+    ds.threads = threads;
+    vb::GridField solid;
+    std::vector<Eigen::Vector3d> f(x.size());
+    compute_void_fraction(gas.layout(), vf, x, r, solid, gas.void_fraction());
+    gas.initialise(0.0);
+    DragCoupling coupling(gas.layout());
+    const ParticleView pv{x, v, r};
+    const int warm = 3;
+    double step_s = 0, asm_s = 0, sol_s = 0, oth_s = 0, cpu_s = 0;
+    long outer = 0, solves = 0, piters = 0;
+    double t = 0.0;
+    const double dt = 1e-4;
+    for (int n = 0; n < warm + steps; ++n, t += dt) {
+      compute_void_fraction(gas.layout(), vf, x, r, solid, gas.void_fraction());
+      gas.exchange().clear();
+      coupling.apply(gas.fields(), c.gas, 0.0, ds, pv, f, &gas.exchange());
+      const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
+      const StepReport rep = gas.step(t, dt);
+      const double s = since(t0);
+      const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+      if (n < warm) continue;
+      step_s += s;
+      cpu_s += cpu;
+      asm_s += rep.timings.assemble_s;
+      sol_s += rep.timings.solve_s;
+      oth_s += rep.timings.other_s;
+      outer += rep.iterations;
+      solves += rep.pressure_solves;
+      piters += rep.pressure_iterations;
+    }
+    char buf[512];
+    const char* k = pressure_solver_name(kind);
+    const double ms = 1e3 / steps;
+    std::snprintf(buf, sizeof buf,
+                  " gas_%s_step_ms=%.2f gas_%s_assemble_ms=%.2f gas_%s_solve_ms=%.2f gas_%s_other_ms=%.2f "
+                  "gas_%s_cpu_ms=%.2f gas_%s_outer_iterations=%.2f gas_%s_pressure_solves=%.2f "
+                  "gas_%s_pressure_iterations_per_solve=%.2f",
+                  k, step_s * ms, k, asm_s * ms, k, sol_s * ms, k, oth_s * ms, k, cpu_s * ms, k, double(outer) / steps, k,
+                  double(solves) / steps, k, solves ? double(piters) / double(solves) : 0.0);
+    out += buf;
+  }
+  return out;
+}
+
 static void run_config(const GasConfig& base, long np, int steps, bool upwind, int threads) {
   GasConfig c = base;
+  c.solver.threads = threads;
   GasSolver gas(c);
 
   std::mt19937 rng(1);
@@ -133,6 +216,7 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
     miters += rep.momentum_iterations;
   }
   const double cpu_per_step = double(std::clock() - cpu0) / CLOCKS_PER_SEC / steps;
+  const std::string gas_keys = gas_solver_keys(c, x, v, r, steps, threads);
   const int dem_measured = 20;
   const double dem_s = dem_substeps_seconds(n_particles, threads, dem_measured);
   const double s = steps;
@@ -143,11 +227,11 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
       "dem_dt=1e-06 dem_measured_steps=%d dem_substeps_s=%.4e dem_over_gas_step=%.2f "
       "deposit_ns_per_particle=%.1f interp_ns_per_particle=%.1f force_ns_per_particle=%.1f "
       "outer_iterations=%.2f pressure_krylov_iterations=%.1f momentum_krylov_iterations=%.1f "
-      "cpu_per_step_s=%.4e\n",
+      "cpu_per_step_s=%.4e%s\n",
       threads, gas.grid().cells().owned_count(), np, steps, upwind ? "upwind" : "smart", dt, t_asm / s,
       t_sol / s, t_oth / s, t_step / s, coupling_s, t_step / s + coupling_s, dem_measured, dem_s,
       dem_s / (t_step / s + coupling_s), 1e9 * t_dep / s / double(np), 1e9 * t_interp / s / double(np),
-      1e9 * t_force / s / double(np), iters / s, piters / s, miters / s, cpu_per_step);
+      1e9 * t_force / s / double(np), iters / s, piters / s, miters / s, cpu_per_step, gas_keys.c_str());
   std::fflush(stdout);
 }
 
@@ -165,7 +249,7 @@ int main(int argc, char** argv) {
   c.gravity = [](double) { return Eigen::Vector3d(0, 0, -9.81); };
   c.solver.convection = upwind ? ConvectionScheme::upwind : ConvectionScheme::smart;
   if (const char* e = std::getenv("GAS_PRECOND"))
-    c.solver.pressure_solver.preconditioner =
+    c.solver.pressure_solver.eigen.preconditioner =
         std::strcmp(e, "diagonal") == 0    ? Preconditioner::diagonal
         : std::strcmp(e, "dilu") == 0      ? Preconditioner::dilu
         : std::strcmp(e, "multigrid") == 0 ? Preconditioner::multigrid
@@ -174,10 +258,16 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("GAS_NCORR")) c.solver.pressure_correctors = std::atoi(e);
   if (const char* e = std::getenv("GAS_ALPHA_U")) c.solver.momentum_relaxation = std::atof(e);
   if (const char* e = std::getenv("GAS_PTOL")) c.solver.pressure_solver.tolerance = std::atof(e);
+  if (const char* e = std::getenv("GAS_MG_SCALE"))
+    c.solver.pressure_solver.multigrid_correction_scale = std::atof(e);
+  if (const char* e = std::getenv("GAS_PRESSURE_SOLVER"))
+    c.solver.pressure_solver.kind = std::strcmp(e, "multigrid") == 0 ? PressureSolverKind::multigrid
+                                    : std::strcmp(e, "eigen") == 0   ? PressureSolverKind::eigen
+                                                                     : PressureSolverKind::pfmg;
   if (const char* e = std::getenv("GAS_ILUT_FILL"))
-    c.solver.pressure_solver.ilut_fill_factor = std::atoi(e);
+    c.solver.pressure_solver.eigen.ilut_fill_factor = std::atoi(e);
   if (const char* e = std::getenv("GAS_ILUT_DROP"))
-    c.solver.pressure_solver.ilut_drop_tolerance = std::atof(e);
+    c.solver.pressure_solver.eigen.ilut_drop_tolerance = std::atof(e);
   for (int threads : thread_counts) run_config(c, np, steps, upwind, threads);
   return 0;
 }

@@ -1,0 +1,182 @@
+// The pressure solve through hypre's Struct interface: BiCGSTAB preconditioned by one PFMG
+// V-cycle per application, on MPI_COMM_SELF (one box: this process's whole grid).
+#include <HYPRE_struct_ls.h>
+#include <HYPRE_utilities.h>
+#include <mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+
+#include "components/gas/pressure_solver.hpp"
+
+namespace vb::gas {
+
+namespace {
+
+bool g_owns_mpi = false;
+
+void finalise_hypre() {
+  HYPRE_Finalize();
+  int finalised = 0;
+  MPI_Finalized(&finalised);
+  if (g_owns_mpi && !finalised) MPI_Finalize();
+}
+
+// Stencil entry 0 is the cell itself, entry 1 + l the neighbour across face l.
+constexpr HYPRE_Int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                      {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+
+class HyprePfmg final : public PressureSolver {
+ public:
+  HyprePfmg(const PressureSolverSettings& s, std::array<int, 3> dims, std::array<bool, 3> periodic)
+      : s_(s), dims_(dims), periodic_(periodic) {}
+  ~HyprePfmg() override {
+    if (!ready_) return;
+    HYPRE_StructVectorDestroy(x_);
+    HYPRE_StructVectorDestroy(b_);
+    HYPRE_StructMatrixDestroy(a_);
+    HYPRE_StructStencilDestroy(stencil_);
+    HYPRE_StructGridDestroy(grid_);
+  }
+  HyprePfmg(const HyprePfmg&) = delete;
+  HyprePfmg& operator=(const HyprePfmg&) = delete;
+
+  LinearSolveResult solve(const CellStencil& a, std::vector<double>& x) override {
+    LinearSolveResult r;
+    const std::size_t n = a.rows();
+    if (x.size() != n) x.assign(n, 0.0);
+    double bb = 0.0;
+    for (double v : a.rhs) bb += v * v;
+    if (bb == 0.0) {
+      std::fill(x.begin(), x.end(), 0.0);
+      return r;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    create();  // MPI and the grid on the first solve, so that `vibrobed check` never starts MPI
+    // Interleaved values, point by point: centre, then the six links. A periodic axis of one
+    // cell links a row to itself: that link belongs to the centre.
+    vals_.resize(7 * n);
+    for (std::size_t q = 0; q < n; ++q) {
+      double c = a.diag[q];
+      double* v = &vals_[7 * q];
+      for (int l = 0; l < 6; ++l) {
+        const double w = a.link[l][q];
+        if (self_link_[l / 2]) {
+          c += w;
+          v[1 + l] = 0.0;
+        } else {
+          v[1 + l] = w;
+        }
+      }
+      v[0] = c;
+    }
+    HYPRE_Int lo[3] = {0, 0, 0}, hi[3] = {dims_[0] - 1, dims_[1] - 1, dims_[2] - 1};
+    HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
+    HYPRE_StructMatrixSetBoxValues(a_, lo, hi, 7, entries, vals_.data());
+    HYPRE_StructMatrixAssemble(a_);
+    HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data()));
+    HYPRE_StructVectorAssemble(b_);
+    HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data());
+    HYPRE_StructVectorAssemble(x_);
+
+    HYPRE_StructSolver krylov, pfmg;
+    HYPRE_StructBiCGSTABCreate(MPI_COMM_SELF, &krylov);
+    HYPRE_StructBiCGSTABSetTol(krylov, s_.tolerance);
+    HYPRE_StructBiCGSTABSetMaxIter(krylov, s_.max_iterations);
+    HYPRE_StructBiCGSTABSetLogging(krylov, 1);
+    HYPRE_StructPFMGCreate(MPI_COMM_SELF, &pfmg);
+    HYPRE_StructPFMGSetTol(pfmg, 0.0);
+    HYPRE_StructPFMGSetMaxIter(pfmg, 1);
+    HYPRE_StructPFMGSetZeroGuess(pfmg);
+    HYPRE_StructPFMGSetRelaxType(pfmg, 2);  // symmetric red-black Gauss-Seidel
+    HYPRE_StructPFMGSetNumPreRelax(pfmg, 1);
+    HYPRE_StructPFMGSetNumPostRelax(pfmg, 1);
+    HYPRE_StructBiCGSTABSetPrecond(krylov, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg);
+    HYPRE_StructBiCGSTABSetup(krylov, a_, b_, x_);
+    auto t1 = std::chrono::steady_clock::now();
+    HYPRE_StructBiCGSTABSolve(krylov, a_, b_, x_);
+    HYPRE_Int its = 0;
+    double res = 0.0;
+    HYPRE_StructBiCGSTABGetNumIterations(krylov, &its);
+    HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
+    HYPRE_StructBiCGSTABDestroy(krylov);
+    HYPRE_StructPFMGDestroy(pfmg);
+    HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data());
+    HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
+    r.setup_s = std::chrono::duration<double>(t1 - t0).count();
+    r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    r.preconditioner_rebuilt = true;
+    r.iterations = int(its);
+    r.relative_residual = res;
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    r.converged = finite && res <= s_.tolerance;
+    return r;
+  }
+  std::string name() const override { return "bicgstab+pfmg (hypre)"; }
+
+ private:
+  void create() {
+    if (ready_) return;
+    ensure_hypre_initialised();
+    HYPRE_StructGridCreate(MPI_COMM_SELF, 3, &grid_);
+    HYPRE_Int lo[3] = {0, 0, 0}, hi[3] = {dims_[0] - 1, dims_[1] - 1, dims_[2] - 1};
+    HYPRE_StructGridSetExtents(grid_, lo, hi);
+    HYPRE_Int period[3] = {0, 0, 0};
+    for (int d = 0; d < 3; ++d) {
+      self_link_[d] = periodic_[d] && dims_[d] == 1;
+      if (periodic_[d] && dims_[d] > 1) period[d] = dims_[d];
+    }
+    HYPRE_StructGridSetPeriodic(grid_, period);
+    HYPRE_StructGridAssemble(grid_);
+    HYPRE_StructStencilCreate(3, 7, &stencil_);
+    for (int e = 0; e < 7; ++e)
+      HYPRE_StructStencilSetElement(stencil_, e, const_cast<HYPRE_Int*>(kOffsets[e]));
+    HYPRE_StructMatrixCreate(MPI_COMM_SELF, grid_, stencil_, &a_);
+    HYPRE_StructMatrixInitialize(a_);
+    HYPRE_StructVectorCreate(MPI_COMM_SELF, grid_, &b_);
+    HYPRE_StructVectorInitialize(b_);
+    HYPRE_StructVectorCreate(MPI_COMM_SELF, grid_, &x_);
+    HYPRE_StructVectorInitialize(x_);
+    ready_ = true;
+  }
+
+  PressureSolverSettings s_;
+  std::array<int, 3> dims_;
+  std::array<bool, 3> periodic_;
+  std::array<bool, 3> self_link_{false, false, false};
+  bool ready_ = false;
+  HYPRE_StructGrid grid_{};
+  HYPRE_StructStencil stencil_{};
+  HYPRE_StructMatrix a_{};
+  HYPRE_StructVector b_{}, x_{};
+  std::vector<double> vals_;
+};
+
+}  // namespace
+
+void ensure_hypre_initialised() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      g_owns_mpi = true;
+    }
+    HYPRE_Init();
+    std::atexit(finalise_hypre);
+  });
+}
+
+std::unique_ptr<PressureSolver> make_hypre_pfmg(const PressureSolverSettings& s,
+                                                std::array<int, 3> dims,
+                                                std::array<bool, 3> periodic) {
+  return std::make_unique<HyprePfmg>(s, dims, periodic);
+}
+
+}  // namespace vb::gas
