@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -377,8 +376,9 @@ double max_over_rows(int nt, std::size_t n, F&& f) {
   std::vector<double> part(std::size_t(nt), 0.0);
 #pragma omp parallel num_threads(nt)
   {
-    const std::size_t t = std::size_t(omp_get_thread_num());
-    const std::size_t b = n * t / std::size_t(nt), e = n * (t + 1) / std::size_t(nt);
+    // The team may be smaller than asked for (OMP_DYNAMIC, thread limits): split by its size.
+    const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
+    const std::size_t b = n * t / m, e = n * (t + 1) / m;
     double v = 0.0;
     for (std::size_t r = b; r < e; ++r) v = std::max(v, f(r));
     part[t] = v;
@@ -389,6 +389,11 @@ double max_over_rows(int nt, std::size_t n, F&& f) {
 }
 
 }  // namespace
+
+// Threads of the light, memory-bound row loops (fluxes, divergence, corrections, copies): one.
+// They gain little from a second thread, and each parallel region can wait for a descheduled
+// thread on a loaded machine; the assembly loops (most of the arithmetic) use the step's threads.
+constexpr int kLightThreads = 1;
 
 // The stages of one implicit step from t to t + dt on the solver's fields (see gas_solver.hpp).
 class GasSolver::Step {
@@ -446,7 +451,7 @@ class GasSolver::Step {
       const GridField& flux = m_.flux[c];
       const GridField& p = f_.pressure;
       const std::size_t csc = std::size_t(cs_[c]);
-      for_rows(nt_, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
+      for_rows(kLightThreads, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
         const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
         std::size_t q = flux.index(lo[0], j, k);
         const std::size_t cr = p.index(lo[0], j, k);
@@ -465,7 +470,7 @@ class GasSolver::Step {
     const double* uz = f_.velocity[2].values.data();
     const double ih[3] = {1.0 / grid_.h(0), 1.0 / grid_.h(1), 1.0 / grid_.h(2)};
     const std::size_t sy = std::size_t(fs_[1][1]), sz = std::size_t(fs_[2][2]);
-    for_rows(nt_, m_.cells.size(), [&](std::size_t r) {
+    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) {
       const auto& n = m_.cells[r];
       const std::size_t a = f_.velocity[0].index(n[0], n[1], n[2]),
                         b = f_.velocity[1].index(n[0], n[1], n[2]),
@@ -481,7 +486,7 @@ class GasSolver::Step {
     for (int c = 0; c < 3; ++c) {
       const double* u = f_.velocity[c].values.data();
       const auto& rows = m_.mrows[c];
-      v = std::max(v, max_over_rows(nt_, rows.size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
+      v = std::max(v, max_over_rows(kLightThreads, rows.size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
     }
     return v;
   }
@@ -625,7 +630,7 @@ class GasSolver::Step {
   }
   // max |mass imbalance| / (rho_ref u_ref A_z) over the cells.
   double mass_residual(double u_ref) const {
-    const double v = max_over_rows(nt_, m_.cells.size(), [&](std::size_t r) { return std::fabs(cell_imbalance(r)); });
+    const double v = max_over_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { return std::fabs(cell_imbalance(r)); });
     return v / (reference_density() * u_ref * grid_.face_area(2));
   }
 
@@ -642,7 +647,7 @@ class GasSolver::Step {
     const double* val = A.valuePtr();
     const double* eps = f_.void_fraction.values.data();
     const std::size_t csc = std::size_t(cs_[c]);
-    for_rows(nt_, nrow, [&](std::size_t r) {
+    for_rows(kLightThreads, nrow, [&](std::size_t r) {
       const double ap = m_.a_diag[c][r];
       if (alpha != 1.0) {
         M.add_diagonal(r, ap / alpha - ap);
@@ -665,7 +670,7 @@ class GasSolver::Step {
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();
-    for_rows(nt_, nrow, [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
+    for_rows(kLightThreads, nrow, [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
     fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction);
     rep_.timings.other_s += seconds_since(t_other);
   }
@@ -723,14 +728,14 @@ class GasSolver::Step {
   void correct() {
     const BoundaryLayout& lay = s_.layout_;
     double* pcorr = m_.p_corr.values.data();
-    for_rows(nt_, m_.cells.size(), [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
+    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
     fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0);
     for (int c = 0; c < 3; ++c) {
       double* u = f_.velocity[c].values.data();
       const std::size_t csc = std::size_t(cs_[c]);
       const auto& rows = m_.mrows[c];
       const auto& dc = m_.d_coef[c];
-      for_rows(nt_, rows.size(), [&](std::size_t r) {
+      for_rows(kLightThreads, rows.size(), [&](std::size_t r) {
         const MomentumRow& mr = rows[r];
         u[mr.u] -= dc[r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
       });
@@ -738,7 +743,7 @@ class GasSolver::Step {
     }
     const double ap = st_.pressure_relaxation;
     double* pp = f_.pressure.values.data();
-    for_rows(nt_, m_.cells.size(), [&](std::size_t r) { pp[m_.pcell[r]] += ap * pcorr[m_.pcell[r]]; });
+    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { pp[m_.pcell[r]] += ap * pcorr[m_.pcell[r]]; });
     fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_);
     update_density();
   }
@@ -752,7 +757,7 @@ class GasSolver::Step {
   void update_density() {
     double* rho = f_.density.values.data();
     const double* pp = f_.pressure.values.data();
-    for_rows(nt_, f_.pressure.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
+    for_rows(kLightThreads, f_.pressure.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
   }
 
   GasSolver& s_;
