@@ -27,6 +27,7 @@ const std::map<std::pair<std::string, std::string>, std::string> kNotDecoded = {
 // component not listed here fails the located-error test and asks for an entry.
 const std::map<std::string, json> kRequired = {
     {"coupling/cfd_dem", json{{"dt", 0.001}}},
+    {"distributor/porous", json{{"dt", 0.001}, {"z_range", {0.01, 0.02}}, {"voidage", 0.45}, {"diameter", 5e-4}}},
     {"gas/vans", json{{"dt", 0.001}, {"inlet", "inlet"},
                       {"grid", {{"lo", {0.0, 0.0, 0.0}}, {"hi", {1.0, 1.0, 1.0}}, {"cells", {2, 2, 2}}}}}},
     {"particles/dem", json{{"dt", 1e-5}, {"groups", {"bed"}}, {"walls", json::array()},
