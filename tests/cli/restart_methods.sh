@@ -6,7 +6,8 @@
 # uninterrupted run itself: any state a component forgets to save (gas fields, previous-step
 # void fraction, solver guesses, adaptive step, contact histories, the shaker's clock) shows up
 # as a difference (removing any one of the gas's saved fields makes this test fail). The coupling
-# is also run at the DEM step (force recomputed at every sub-step, reaction averaged).
+# is also run at the DEM step (force recomputed at every sub-step, reaction averaged), and Method 3
+# with the distributor as a porous zone (distributor/porous, which keeps no state of its own).
 set -u
 vb="$1"; src="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -35,6 +36,7 @@ check_method() {
 check_method m1 method1
 check_method m4 method4
 check_method m4-substep-coupling method4 --set components.coupling.dt=1.0e-5
+check_method m3-porous method3_porous
 # SIGKILL in the middle of a coupled run (probes flushed every gas step, a checkpoint every 5 gas
 # steps): what was flushed stays readable, and the resumed run equals the uninterrupted one.
 file="$src/pipelines/mini/method4.yaml"
