@@ -9,16 +9,17 @@
 # names the gas already reads. The DEM no longer holds the distributor's particles.
 # NOT for Method 2: without a plate the bed rests on the distributor's particles, which a porous
 # zone does not have.
-# Where it may stand in for the packed layer (README "The distributor as a porous zone", measured
-# on the mini scene): the zone takes Ergun's pressure drop for the layer's voidage and diameter
-# (gas only: 66.9 Pa against Ergun's 66.5 Pa), where the packed layer, two 2 mm cells thick there,
-# takes 7 % (square-filter interpolation) to 17 % (trilinear) less, its edge particles seeing
-# void fractions mixed with the plenum's. Fluidized (Method 3, U = 0.6 m/s) the plenum pressure
-# is 2.8 % (square filter) to 7.6 % (trilinear) above the packed layer's, the bed's pressure drop
-# 4.5-9.3 % (two packed runs differ by 0.2 % and 0.6 %); the run is 1.12-1.15 x faster, the
-# coupling 1.5-1.6 x. So: where Ergun's resistance of the layer is what matters, not the packed
-# layer's own grid-dependent one (or set `voidage` to match a packed layer's measured drop); a
-# layer many cells thick (the paper's, 15 cells) has less weight in its edges than the mini's.
+# Where it may stand in for the packed layer (README "The distributor as a porous zone"): the
+# zone takes Ergun's pressure drop for the layer's mean voidage and Sauter diameter (gas only,
+# within 1 %), the packed layer on the 2 mm grid does not: 7-17 % less on the mini scene (two
+# cells thick: its edge particles see void fractions mixed with the plenum's), 11-12 % more on
+# the column (14 cells: a dense interior, eps = 0.40, inside loose skins; it matches the zone at
+# voidage: 0.415 instead of its mean 0.426). Fluidized (mini, Method 3, 0.6 m/s) the plenum
+# pressure is 2.8-7.6 % above the packed layer's and the bed's drop 4.5-9.3 % (two packed runs:
+# 0.2 %, 0.6 %); the run is 1.12-1.15 x faster, the coupling 1.5-1.6 x. So: use it where the
+# distributor need only spread the gas with Ergun's resistance for the layer (set `voidage` to
+# match a packed layer's measured drop), not where results must match packed-particle runs to
+# a few per cent.
 components:
   distributor:
     type: distributor/porous
