@@ -26,7 +26,8 @@
 // neighbour_share = neighbour_s / dem_s, the fraction of the DEM's wall time spent deciding on
 // and rebuilding the neighbour lists; contacts_s, neighbour_s, integrate_s and walls_s are the
 // DEM's own phase timers (DemTimings); rebuilds counts the lists' builds in the timed part and
-// steps_per_rebuild is the mean interval between them.
+// steps_per_rebuild is the mean interval between them. nbr_*_s split neighbour_s: the test at
+// every step (check), the spatial sorts, and the rebuilds' phases (NeighbourList's RebuildTimings).
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -103,11 +104,15 @@ void print(const char* scene, int threads, const Measured& m, const std::string&
   std::printf(
       "bench=%s threads=%d particles=%zu steps=%lld particle_steps_per_s=%.4g neighbour_share=%.3f dem_s=%.3f "
       "contacts_s=%.3f neighbour_s=%.3f integrate_s=%.3f walls_s=%.3f rebuilds=%lld steps_per_rebuild=%.1f "
-      "skin=%.3g pair_candidates=%zu pair_contacts=%zu wall_contacts=%zu cpu_s=%.3f simd=%s%s\n",
+      "skin=%.3g pair_candidates=%zu pair_contacts=%zu wall_contacts=%zu cpu_s=%.3f simd=%s nbr_check_s=%.3f "
+      "nbr_sort_s=%.3f nbr_histories_s=%.3f nbr_binning_s=%.3f nbr_pairs_s=%.3f nbr_walls_s=%.3f "
+      "nbr_carry_s=%.3f%s\n",
       scene, threads, m.particles, (long long)m.steps, ps / m.dem_s, m.tm.neighbour / m.dem_s, m.dem_s,
       m.tm.contacts, m.tm.neighbour, m.tm.integrate, m.tm.walls, (long long)m.rebuilds,
       m.rebuilds > 0 ? double(m.steps) / double(m.rebuilds) : double(m.steps), m.skin, m.stats.pair_candidates,
-      m.stats.pair_contacts, m.stats.wall_contacts, m.cpu_s, m.simd.c_str(), extra.c_str());
+      m.stats.pair_contacts, m.stats.wall_contacts, m.cpu_s, m.simd.c_str(), m.tm.neighbour_check,
+      m.tm.neighbour_sort, m.tm.rebuild.histories, m.tm.rebuild.binning, m.tm.rebuild.pairs, m.tm.rebuild.walls,
+      m.tm.rebuild.carry, extra.c_str());
   std::fflush(stdout);
 }
 

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
+
+#include "components/particles/dem/particle_store.hpp"
 
 namespace vb::dem {
 
@@ -46,5 +49,23 @@ struct CellGrid {
     return index(ix, iy, iz);
   }
 };
+
+// Particles binned into the cells by a counting sort: the particles of cell c are
+// items[cell_start[c] .. cell_start[c + 1]) in increasing index order, and position[m] is the
+// position and radius of particle items[m], so a scan over neighbouring cells reads one
+// contiguous run of memory per row of cells instead of gathering from the whole store.
+struct CellBins {
+  std::vector<std::uint32_t> cell_start, items;
+  std::vector<PosRad> position;
+  // Work space, kept between builds so a rebuild allocates nothing: the cell of each particle
+  // and one count per cell and thread.
+  std::vector<std::uint32_t> cell, count;
+};
+
+// Bins particles [0, n) of `pos` into `grid` on `threads` threads (OpenMP, static blocks of
+// particles). Each thread counts its block, the per-thread counts are laid out cell by cell in
+// thread order, and each thread places its block: the order within a cell is the index order
+// whatever the thread count, so the result is the same for every thread count.
+void bin_particles(const CellGrid& grid, const PosRad* pos, std::size_t n, int threads, CellBins& bins);
 
 }  // namespace vb::dem

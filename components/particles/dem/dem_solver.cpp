@@ -239,12 +239,14 @@ void DemSolver::finish_setup() {
 void DemSolver::rebuild(bool sort) {
   std::vector<std::uint32_t> renumber;
   if (sort) {
+    const Clock::time_point c0 = Clock::now();
     const std::vector<std::uint32_t> order = spatial_order(store_, grid_);
     store_.permute(order);
     renumber.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) renumber[order[k]] = std::uint32_t(k);
     ++sorts_;
     rebuilds_since_sort_ = 0;
+    timings_.neighbour_sort += seconds(c0, Clock::now());
   } else {
     ++rebuilds_since_sort_;
   }
@@ -347,6 +349,7 @@ void DemSolver::step() {
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t, t_half);
     const bool rebuild_now = rebuild_needed(moved);
     c2 = Clock::now();
+    timings_.neighbour_check += seconds(c1, c2);
     return !rebuild_now;
   };
   auto fail_if_not_finite = [&] {

@@ -84,6 +84,11 @@ struct DemSettings {
 // Wall-clock seconds per phase, summed over steps.
 struct DemTimings {
   double contacts = 0.0, neighbour = 0.0, integrate = 0.0, walls = 0.0;
+  // Where `neighbour` goes: the test run at every step (placing the walls, deciding on a
+  // rebuild), the spatial sorts, and the rebuilds' own phases; the rest of it is the checks
+  // after a rebuild (separation, domain clearance).
+  double neighbour_check = 0.0, neighbour_sort = 0.0;
+  RebuildTimings rebuild;
 };
 
 struct DemStats {
@@ -142,8 +147,12 @@ class DemSolver {
   const DemSettings& settings() const { return settings_; }
   const TimeStepReport& time_step_report() const { return dt_report_; }
   std::size_t count_outside_domain() const;
-  const DemTimings& timings() const { return timings_; }
-  void reset_timings() { timings_ = {}; }
+  DemTimings timings() const {
+    DemTimings t = timings_;
+    t.rebuild = list_.timings;
+    return t;
+  }
+  void reset_timings() { timings_ = {}, list_.timings = {}; }
   DemStats stats() const;
   const std::vector<Wall>& walls() const { return walls_; }
   // The wall states the last force evaluation used: positions at time(), surface velocities at

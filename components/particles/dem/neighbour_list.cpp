@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace vb::dem {
@@ -67,116 +68,229 @@ void NeighbourList::restore(std::vector<PairHistory> pairs, std::vector<WallHist
   }
 }
 
+namespace {
+
+// Insertion sort of one row (a few to a few dozen entries, nearly sorted already: the cells are
+// scanned in index order and the particles are sorted by cell every few rebuilds).
+void sort_row(std::uint32_t* a, std::size_t n) {
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::uint32_t v = a[k];
+    std::size_t q = k;
+    for (; q > 0 && a[q - 1] > v; --q) a[q] = a[q - 1];
+    a[q] = v;
+  }
+}
+
+}  // namespace
+
+void carry_row_histories(const std::uint32_t* old_nbr, const Vec3* old_history, std::size_t old_n,
+                         const std::uint32_t* nbr, Vec3* history, std::size_t n) {
+  std::size_t q = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (q < old_n && old_nbr[q] < nbr[k]) ++q;
+    // A zero history of either sign is carried as +0, as the collect-and-restore path does.
+    history[k] = q < old_n && old_nbr[q] == nbr[k] && !is_zero(old_history[q]) ? old_history[q] : Vec3{};
+  }
+}
+
 void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double skin,
                             bool include_prescribed, const std::vector<Wall>& walls,
                             const std::vector<WallState>& wall_states,
                             const std::vector<std::uint32_t>& renumber) {
-  std::vector<PairHistory> old_pairs = pair_histories();
-  std::vector<WallHistory> old_walls = wall_histories();
-  if (!renumber.empty()) {
-    for (auto& p : old_pairs) p.i = renumber[p.i], p.j = renumber[p.j];
-    for (auto& w : old_walls) w.particle = renumber[w.particle];
+  using Clock = std::chrono::steady_clock;
+  auto lap = [last = Clock::now()](double& into) mutable {
+    const Clock::time_point now = Clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
+  // Without a renumbering the rows keep their particles, so each new row takes its histories
+  // from the old row of the same particle by a merge of the two sorted rows, row by row on every
+  // thread. After a sort (or on a first build) the histories go through the ordered collect and
+  // restore() instead.
+  const bool by_row = renumber.empty() && row_start.size() == s.n_free + 1;
+  std::vector<PairHistory> old_pairs;
+  std::vector<WallHistory> old_walls;
+  if (!by_row) {
+    old_pairs = pair_histories();
+    old_walls = wall_histories();
+    if (!renumber.empty()) {
+      for (auto& p : old_pairs) p.i = renumber[p.i], p.j = renumber[p.j];
+      for (auto& w : old_walls) w.particle = renumber[w.particle];
+    }
   }
+  old_.row_start.swap(row_start);
+  old_.nbr.swap(nbr);
+  old_.history.swap(history);
+  old_.wall_particle.swap(wall_particle);
+  old_.wall_index.swap(wall_index);
+  old_.wall_history.swap(wall_history);
+  lap(timings.histories);
 
   n_free = s.n_free;
   const std::size_t n = include_prescribed ? s.size() : s.n_free;
-
-  // Cell lists (counting sort of particle indices by cell).
-  const std::size_t ncell = grid.cells();
-  std::vector<std::uint32_t> cell(n), cell_start(ncell + 1, 0), items(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = grid.cell_of(s.pos[i].x, s.pos[i].y, s.pos[i].z);
-    ++cell_start[cell[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) items[fill[cell[i]]++] = std::uint32_t(i);
-  }
-
-  // Rows, built in thread chunks and concatenated in order: the result does not depend on the
-  // thread count. The solver's count (`threads`, set before each rebuild), not OpenMP's maximum:
-  // a one-thread run must not wake idle threads that spin at every rebuild.
+  // The solver's count (`threads`, set before each rebuild), not OpenMP's maximum: a one-thread
+  // run must not wake idle threads that spin at every rebuild.
   const int nt = std::max(1, threads);
-  std::vector<std::vector<std::uint32_t>> part_nbr(nt), part_len(nt);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
+  bin_particles(grid, s.pos.data(), n, nt, bins_);
+  lap(timings.binning);
+
+  parts_.resize(nt);
+  row_start.resize(n_free + 1);
+  row_work.resize(n_free);
+  built_at.resize(n_free);
+  const std::uint32_t* cell_start = bins_.cell_start.data();
+  const std::uint32_t* items = bins_.items.data();
+  const PosRad* binned = bins_.position.data();
+  const std::size_t nw = walls.size();
+  RebuildTimings t0_times;  // thread 0's phases (the whole rebuild's with one thread)
+
+  // Rows [lo, hi) of thread t: candidates, the row's work, its wall entries, then (after every
+  // thread has counted its rows) its slice of the final arrays with the carried histories. Each
+  // thread writes only its own rows and slices, so the lists are the same for every thread count.
+  auto build_block = [&](int t) {
+    Clock::time_point c = Clock::now();
+    auto lapt = [&](double& into) {
+      if (t != 0) return;
+      const Clock::time_point now = Clock::now();
+      into += std::chrono::duration<double>(now - c).count();
+      c = now;
+    };
+    Part& p = parts_[t];
     const std::size_t lo = n_free * t / nt, hi = n_free * (t + 1) / nt;
-    auto& out = part_nbr[t];
-    auto& len = part_len[t];
-    len.reserve(hi - lo);
-    out.reserve((hi - lo) * 8);
+    p.nbr.clear();
+    p.len.clear();
+    p.wall_particle.clear();
+    p.wall_index.clear();
+    p.clearance.assign(nw, INFINITY);
+    p.len.reserve(hi - lo);
     for (std::size_t i = lo; i < hi; ++i) {
       const PosRad pi = s.pos[i];
       int ix, iy, iz;
       grid.coords(pi.x, pi.y, pi.z, ix, iy, iz);
-      const std::size_t first = out.size();
+      const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, grid.nx - 1);
+      // Room for every particle of the 27 cells, so the scan below can store branch-free.
+      std::size_t room = 0;
+      for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
+        for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy)
+          room += cell_start[grid.index(x1, cy, cz) + 1] - cell_start[grid.index(x0, cy, cz)];
+      const std::size_t first = p.nbr.size();
+      p.nbr.resize(first + room);
+      std::uint32_t* out = p.nbr.data() + first;
+      std::uint32_t count = 0, touching = 0;
       for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
         for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy) {
-          const std::uint32_t c0 = grid.index(std::max(ix - 1, 0), cy, cz);
-          const std::uint32_t c1 = grid.index(std::min(ix + 1, grid.nx - 1), cy, cz);
-          for (std::uint32_t m = cell_start[c0]; m < cell_start[c1 + 1]; ++m) {
+          const std::uint32_t m1 = cell_start[grid.index(x1, cy, cz) + 1];
+          for (std::uint32_t m = cell_start[grid.index(x0, cy, cz)]; m < m1; ++m) {
             const std::uint32_t j = items[m];
-            if (j <= i) continue;
-            const PosRad pj = s.pos[j];
+            const PosRad pj = binned[m];
             const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-            const double cut = pi.r + pj.r + skin;
-            if (dx * dx + dy * dy + dz * dz < cut * cut) out.push_back(j);
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            const double cut = pi.r + pj.r + skin, rs = pi.r + pj.r;
+            const bool keep = (j > i) & (d2 < cut * cut);
+            out[count] = j;
+            count += keep;
+            // 1 + candidates + 6 x contacts at the build (row_work in neighbour_list.hpp).
+            touching += keep & (d2 < rs * rs);
           }
         }
-      std::sort(out.begin() + first, out.end());
-      len.push_back(std::uint32_t(out.size() - first));
+      sort_row(out, count);
+      p.nbr.resize(first + count);
+      p.len.push_back(count);
+      row_work[i] = 1 + count + 6 * touching;
+      built_at[i] = Eigen::Vector3d(pi.x, pi.y, pi.z);
     }
-  }
-  row_start.assign(n_free + 1, 0);
-  nbr.clear();
-  {
-    std::size_t total = 0;
-    for (int t = 0; t < nt; ++t) total += part_nbr[t].size();
-    nbr.reserve(total);
-    std::size_t i = 0;
-    for (int t = 0; t < nt; ++t) {
-      for (std::uint32_t l : part_len[t]) row_start[i + 1] = row_start[i] + l, ++i;
-      nbr.insert(nbr.end(), part_nbr[t].begin(), part_nbr[t].end());
-    }
-  }
-  history.assign(nbr.size(), Vec3{});
-  row_work.assign(n_free, 0);
-  for (std::uint32_t i = 0; i < n_free; ++i) {
-    std::uint32_t w = 1 + (row_start[i + 1] - row_start[i]);
-    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-      const PosRad &a = s.pos[i], &b = s.pos[nbr[k]];
-      const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z, rs = a.r + b.r;
-      w += 6 * (dx * dx + dy * dy + dz * dz < rs * rs);
-    }
-    row_work[i] = w;
-  }
-
-  // Wall candidates.
-  wall_particle.clear();
-  wall_index.clear();
-  wall_clearance.assign(walls.size(), INFINITY);
-  for (std::uint32_t i = 0; i < n_free; ++i) {
-    const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
-    const double reach = s.pos[i].r + skin;
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      const double d = walls[w].distance(x, wall_states[w]);
-      if (d < reach && d > -reach && walls[w].covers(x, wall_states[w], reach)) {
-        wall_particle.push_back(i);
-        wall_index.push_back(std::uint16_t(w));
-      } else {
-        wall_clearance[w] = std::min(wall_clearance[w], std::max(skin, walls[w].gap(x, s.pos[i].r, wall_states[w])));
+    lapt(t0_times.pairs);
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
+      const double reach = s.pos[i].r + skin;
+      for (std::size_t w = 0; w < nw; ++w) {
+        const double d = walls[w].distance(x, wall_states[w]);
+        if (d < reach && d > -reach && walls[w].covers(x, wall_states[w], reach)) {
+          p.wall_particle.push_back(std::uint32_t(i));
+          p.wall_index.push_back(std::uint16_t(w));
+        } else {
+          p.clearance[w] = std::min(p.clearance[w], std::max(skin, walls[w].gap(x, s.pos[i].r, wall_states[w])));
+        }
       }
     }
+    lapt(t0_times.walls);
+  };
+  auto offsets = [&] {
+    std::size_t pairs = 0, wall_entries = 0;
+    for (Part& p : parts_) {
+      p.pair_offset = pairs, p.wall_offset = wall_entries;
+      pairs += p.nbr.size(), wall_entries += p.wall_particle.size();
+    }
+    nbr.resize(pairs);
+    history.resize(pairs);
+    wall_particle.resize(wall_entries);
+    wall_index.resize(wall_entries);
+    wall_history.resize(wall_entries);
+    wall_clearance.assign(nw, INFINITY);
+    for (const Part& p : parts_)
+      for (std::size_t w = 0; w < nw; ++w) wall_clearance[w] = std::min(wall_clearance[w], p.clearance[w]);
+  };
+  auto fill_block = [&](int t) {
+    Clock::time_point c = Clock::now();
+    const Part& p = parts_[t];
+    const std::size_t lo = n_free * t / nt, hi = n_free * (t + 1) / nt;
+    std::uint32_t k = std::uint32_t(p.pair_offset);
+    for (std::size_t i = lo; i < hi; ++i) row_start[i] = k, k += p.len[i - lo];
+    if (t == nt - 1) row_start[n_free] = k;
+    std::copy(p.nbr.begin(), p.nbr.end(), nbr.begin() + std::ptrdiff_t(p.pair_offset));
+    std::copy(p.wall_particle.begin(), p.wall_particle.end(), wall_particle.begin() + std::ptrdiff_t(p.wall_offset));
+    std::copy(p.wall_index.begin(), p.wall_index.end(), wall_index.begin() + std::ptrdiff_t(p.wall_offset));
+    Vec3* hist = history.data();
+    Vec3* whist = wall_history.data();
+    if (!by_row) {
+      std::fill(hist + p.pair_offset, hist + p.pair_offset + p.nbr.size(), Vec3{});
+      std::fill(whist + p.wall_offset, whist + p.wall_offset + p.wall_particle.size(), Vec3{});
+    } else {
+      const std::uint32_t* ors = old_.row_start.data();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const std::uint32_t a = row_start[i], b = a + p.len[i - lo];
+        carry_row_histories(old_.nbr.data() + ors[i], old_.history.data() + ors[i], ors[i + 1] - ors[i],
+                            nbr.data() + a, hist + a, b - a);
+      }
+      // Wall entries, ordered by (particle, wall) in both lists: one merge from the first old
+      // entry of this block's particles.
+      std::size_t q = std::size_t(std::lower_bound(old_.wall_particle.begin(), old_.wall_particle.end(),
+                                                   std::uint32_t(lo)) - old_.wall_particle.begin());
+      const std::size_t oe = old_.wall_particle.size();
+      for (std::size_t e = 0; e < p.wall_particle.size(); ++e) {
+        const std::uint32_t i = p.wall_particle[e];
+        const std::uint16_t w = p.wall_index[e];
+        while (q < oe && (old_.wall_particle[q] < i || (old_.wall_particle[q] == i && old_.wall_index[q] < w))) ++q;
+        const bool same = q < oe && old_.wall_particle[q] == i && old_.wall_index[q] == w;
+        whist[p.wall_offset + e] = same && !is_zero(old_.wall_history[q]) ? old_.wall_history[q] : Vec3{};
+      }
+    }
+    if (t == 0) t0_times.carry += std::chrono::duration<double>(Clock::now() - c).count();
+  };
+
+  if (nt == 1) {
+    build_block(0);
+    offsets();
+    fill_block(0);
+  } else {
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      build_block(t);
+#pragma omp barrier
+#pragma omp single
+      offsets();
+      fill_block(t);
+    }
   }
-  wall_history.assign(wall_particle.size(), Vec3{});
+  timings.pairs += t0_times.pairs;
+  timings.walls += t0_times.walls;
+  lap(timings.carry);  // all of the above, less what it put under pairs and walls
+  timings.carry -= t0_times.pairs + t0_times.walls;
 
-  built_at.resize(n_free);
-  for (std::size_t i = 0; i < n_free; ++i) built_at[i] = Eigen::Vector3d(s.pos[i].x, s.pos[i].y, s.pos[i].z);
-
-  restore(std::move(old_pairs), std::move(old_walls));
+  if (!by_row) restore(std::move(old_pairs), std::move(old_walls));
   partition(threads);
+  lap(timings.carry);
 }
 
 void NeighbourList::partition(int nt) {

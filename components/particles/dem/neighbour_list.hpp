@@ -31,6 +31,15 @@ struct WallHistory {
   Vec3 xi;
 };
 
+// Wall-clock seconds of the rebuilds' phases, summed over rebuilds (where the neighbour time goes).
+struct RebuildTimings {
+  double histories = 0.0;  // collecting the old lists' contact histories (and renumbering them)
+  double binning = 0.0;    // particles into the cell grid
+  double pairs = 0.0;      // the pair rows: candidates within the skin
+  double walls = 0.0;      // the wall entries
+  double carry = 0.0;      // putting the histories into the new lists, reference positions, partition
+};
+
 class NeighbourList {
  public:
   // Rebuilds from the current positions. `renumber` (may be empty = identity) maps each old
@@ -75,6 +84,31 @@ class NeighbourList {
   int threads = 1;
   std::vector<std::uint32_t> row_block, spill_extent, wall_block;
   std::size_t n_free = 0;
+  RebuildTimings timings;
+
+ private:
+  // Kept between rebuilds so that a rebuild allocates nothing in the common case: the previous
+  // lists (to carry the histories from), the cell bins, and each thread's part of the rows.
+  struct Lists {
+    std::vector<std::uint32_t> row_start, nbr, wall_particle;
+    std::vector<std::uint16_t> wall_index;
+    std::vector<Vec3> history, wall_history;
+  };
+  struct Part {
+    std::vector<std::uint32_t> nbr, len, wall_particle;
+    std::vector<std::uint16_t> wall_index;
+    std::vector<double> clearance;
+    std::size_t pair_offset = 0, wall_offset = 0;
+  };
+  Lists old_;
+  CellBins bins_;
+  std::vector<Part> parts_;
 };
+
+// The histories of one rebuilt row from the same particle's previous row: history[k] is the old
+// entry of neighbour nbr[k], or zero if the old row did not hold it (both rows sorted by
+// neighbour index). A linear merge: no lookup structure.
+void carry_row_histories(const std::uint32_t* old_nbr, const Vec3* old_history, std::size_t old_n,
+                         const std::uint32_t* nbr, Vec3* history, std::size_t n);
 
 }  // namespace vb::dem
