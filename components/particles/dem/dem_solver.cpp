@@ -251,6 +251,7 @@ void DemSolver::rebuild(bool sort) {
     ++rebuilds_since_sort_;
   }
   list_.threads = thread_count();
+  reach_centre_.setZero();
   list_.rebuild(store_, grid_, skin_, !settings_.exclude_prescribed_from_search, walls_, wall_now_, renumber);
   wall_built_ = wall_now_;
   t_built_ = time();
@@ -282,16 +283,18 @@ void DemSolver::check_separation() const {
 }
 
 bool DemSolver::rebuild_needed(const DisplacementBox& moved) const {
-  // Every free particle's displacement since the build lies in the box `moved`, centre c and
-  // half-diagonal D, so |dx_i - c| <= D for all i. A pair left out of the list had a gap of at
-  // least `skin`, which can have closed by |dx_i - dx_j| <= 2 D since; a wall's non-candidates
-  // had a gap >= its clearance, closing by at most D + the wall's approach relative to c; and a
+  // Every free particle's displacement since the build lies within D = moved.reach[0] of the
+  // point c the sweep measured from (reach_centre_), |dx_i - c| <= D, and at most one particle
+  // is further than D2 = moved.reach[1]. A pair left out of the list had a gap of at least
+  // `skin`, which can have closed by |dx_i - dx_j| <= D + D2 since; a wall's non-candidates had a
+  // gap >= its clearance, closing by at most D + the wall's approach relative to c; and a
   // prescribed particle (all move by one law) by at most D + |dx_p - c|. A bed that moves as a
-  // whole with its shaker therefore keeps its lists.
-  const Eigen::Vector3d lo(moved.lo[0], moved.lo[1], moved.lo[2]), hi(moved.hi[0], moved.hi[1], moved.hi[2]);
-  const Eigen::Vector3d c = 0.5 * (lo + hi);
-  const double d = 0.5 * (hi - lo).norm();
-  if (2.0 * d > skin_) return true;
+  // whole with its shaker therefore keeps its lists; one fast particle alone does not force a
+  // rebuild until a second one has moved as well. (The bound of the box's half-diagonal that
+  // this replaces rebuilt 1.5-2 times as often in shaken and bubbling beds, bench_dem_moving.)
+  const Eigen::Vector3d& c = reach_centre_;
+  const double d = moved.reach[0];
+  if (d + moved.reach[1] > skin_) return true;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (d + walls_[w].approach_bound(wall_built_[w], wall_now_[w], c) > list_.wall_clearance[w]) return true;
   if (!settings_.exclude_prescribed_from_search && store_.size() > store_.n_free) {
@@ -348,6 +351,7 @@ void DemSolver::step() {
     ++steps_;  // time() is now t
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t, t_half);
     const bool rebuild_now = rebuild_needed(moved);
+    reach_centre_ = box_centre(moved);  // the next step's (a rebuild sets it to zero)
     c2 = Clock::now();
     timings_.neighbour_check += seconds(c1, c2);
     return !rebuild_now;
@@ -366,7 +370,7 @@ void DemSolver::step() {
   const Clock::time_point c0 = Clock::now();
   ContactCounts n;
   if (nt == 1) {
-    moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, 1);
+    moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, reach_centre_, 1);
     if (!between()) {
       fail_if_not_finite();
       rebuild_now();
@@ -381,7 +385,7 @@ void DemSolver::step() {
 #pragma omp parallel num_threads(nt)
     {
       const int th = omp_get_thread_num();
-      parts[th] = verlet_step_block(store_, list_.built_at, dt, g, whole, presc, th, nt);
+      parts[th] = verlet_step_block(store_, list_.built_at, dt, g, whole, presc, reach_centre_, th, nt);
 #pragma omp barrier
 #pragma omp single
       {

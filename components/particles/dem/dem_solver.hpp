@@ -187,6 +187,10 @@ class DemSolver {
   std::vector<std::vector<ForceTorque>> spill_;
   std::vector<WallState> wall_now_, wall_built_;
   Kinematics prescribed_built_;
+  // The point the sweep measures the displacements' reach from (DisplacementBox): the centre of
+  // the previous step's box, zero right after a rebuild. A function of the state (positions and
+  // built_at), so a loaded state recomputes it.
+  Eigen::Vector3d reach_centre_ = Eigen::Vector3d::Zero();
   double skin_ = 0.0;
   double t0_ = 0.0, t_built_ = 0.0;
   std::int64_t steps_ = 0;

@@ -37,17 +37,29 @@ Acc for_each_particle(std::ptrdiff_t lo, std::ptrdiff_t hi, int threads, Acc ini
 namespace {
 struct Box {
   double lo[3], hi[3], bad;  // bad: 0, or NaN once anything was not finite
+  double far[2];             // the two largest squared distances from the centre, far[0] >= far[1]
 };
+// The two largest of {a0, a1, b0, b1} given a0 >= a1 and b0 >= b1 (exact: the fold's order
+// cannot change them).
+VB_DEM_INLINE void top_two(double a0, double a1, double b0, double b1, double out[2]) {
+  const bool a_first = a0 > b0;
+  out[0] = a_first ? a0 : b0;
+  const double other = a_first ? b0 : a0, next = a_first ? a1 : b1;
+  out[1] = other > next ? other : next;
+}
 VB_DEM_INLINE Box merge(const Box& a, const Box& b) {
   Box r;
   for (int c = 0; c < 3; ++c) r.lo[c] = a.lo[c] < b.lo[c] ? a.lo[c] : b.lo[c], r.hi[c] = a.hi[c] > b.hi[c] ? a.hi[c] : b.hi[c];
   r.bad = a.bad + b.bad;
+  top_two(a.far[0], a.far[1], b.far[0], b.far[1], r.far);
   return r;
 }
 
 template <bool WholeStep, bool External>
 Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt, const Eigen::Vector3d& g,
-               const PrescribedState& ps, std::ptrdiff_t lo, std::ptrdiff_t hi, int threads) {
+               const PrescribedState& ps, const Eigen::Vector3d& centre, std::ptrdiff_t lo, std::ptrdiff_t hi,
+               int threads) {
+  const double cx = centre.x(), cy = centre.y(), cz = centre.z();
   const double h = 0.5 * dt;
   PosRad* pos = s.pos.data();
   VelSpin* vel = s.vel.data();
@@ -57,7 +69,7 @@ Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, d
   const Eigen::Vector3d* ext = s.external.data();
   const Eigen::Vector3d* ref = built_at.data();
   const double gx = g.x(), gy = g.y(), gz = g.z();
-  const Box empty{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0.0};
+  const Box empty{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0.0, {0.0, 0.0}};
   const std::ptrdiff_t n_free = std::ptrdiff_t(s.n_free);
   const Eigen::Vector3d pd = ps.displacement * ps.axis, pu = ps.velocity * ps.axis;
   const Eigen::Vector3d* pref = s.reference.data();
@@ -92,8 +104,10 @@ Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, d
           f.fx = m * gx, f.fy = m * gy, f.fz = m * gz;
         }
         f.tx = 0.0, f.ty = 0.0, f.tz = 0.0;
+        const double ex = dx - cx, ey = dy - cy, ez = dz - cz;
         // 0 * x is 0 for finite x and NaN for NaN/Inf (the kicks carry the old forces).
-        return Box{{dx, dy, dz}, {dx, dy, dz}, 0.0 * (p.x + p.y + p.z + v.vx + v.vy + v.vz + v.wx + v.wy + v.wz)};
+        return Box{{dx, dy, dz}, {dx, dy, dz}, 0.0 * (p.x + p.y + p.z + v.vx + v.vy + v.vz + v.wx + v.wy + v.wz),
+                   {ex * ex + ey * ey + ez * ez, 0.0}};
       },
       merge);
 }
@@ -101,41 +115,40 @@ Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, d
 
 namespace {
 Box sweep(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt, const Eigen::Vector3d& g,
-          bool whole_step, const PrescribedState& p, std::ptrdiff_t lo, std::ptrdiff_t hi, int threads) {
+          bool whole_step, const PrescribedState& p, const Eigen::Vector3d& c, std::ptrdiff_t lo, std::ptrdiff_t hi,
+          int threads) {
   if (s.has_external)
-    return whole_step ? kick_drift<true, true>(s, built_at, dt, g, p, lo, hi, threads)
-                      : kick_drift<false, true>(s, built_at, dt, g, p, lo, hi, threads);
-  return whole_step ? kick_drift<true, false>(s, built_at, dt, g, p, lo, hi, threads)
-                    : kick_drift<false, false>(s, built_at, dt, g, p, lo, hi, threads);
+    return whole_step ? kick_drift<true, true>(s, built_at, dt, g, p, c, lo, hi, threads)
+                      : kick_drift<false, true>(s, built_at, dt, g, p, c, lo, hi, threads);
+  return whole_step ? kick_drift<true, false>(s, built_at, dt, g, p, c, lo, hi, threads)
+                    : kick_drift<false, false>(s, built_at, dt, g, p, c, lo, hi, threads);
 }
 
-DisplacementBox to_box(const Box& b, const ParticleStore& s) {
+DisplacementBox to_box(const Box& b) {
   DisplacementBox r;
   for (int c = 0; c < 3; ++c) r.lo[c] = b.lo[c], r.hi[c] = b.hi[c];
+  r.reach[0] = std::sqrt(b.far[0]), r.reach[1] = std::sqrt(b.far[1]);
   r.finite = b.bad == 0.0;
-  if (s.n_free == 0)
-    for (int c = 0; c < 3; ++c) r.lo[c] = r.hi[c] = 0.0;
   return r;
 }
 }  // namespace
 
 DisplacementBox verlet_step(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
                             const Eigen::Vector3d& g, bool whole_step, const PrescribedState& prescribed,
-                            int threads) {
+                            const Eigen::Vector3d& centre, int threads) {
   const std::ptrdiff_t n = std::ptrdiff_t(s.size());
-  return to_box(sweep(s, built_at, dt, g, whole_step, prescribed, 0, n, threads), s);
+  DisplacementBox r = to_box(sweep(s, built_at, dt, g, whole_step, prescribed, centre, 0, n, threads));
+  if (s.n_free == 0)
+    for (int c = 0; c < 3; ++c) r.lo[c] = r.hi[c] = 0.0;
+  return r;
 }
 
 DisplacementBox verlet_step_block(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
                                   const Eigen::Vector3d& g, bool whole_step, const PrescribedState& prescribed,
-                                  int t, int threads) {
+                                  const Eigen::Vector3d& centre, int t, int threads) {
   const std::ptrdiff_t n = std::ptrdiff_t(s.size());
   const std::ptrdiff_t lo = n * t / threads, hi = n * (t + 1) / threads;
-  const Box b = sweep(s, built_at, dt, g, whole_step, prescribed, lo, hi, 1);
-  DisplacementBox r;
-  for (int c = 0; c < 3; ++c) r.lo[c] = b.lo[c], r.hi[c] = b.hi[c];
-  r.finite = b.bad == 0.0;
-  return r;
+  return to_box(sweep(s, built_at, dt, g, whole_step, prescribed, centre, lo, hi, 1));
 }
 
 DisplacementBox merge_boxes(const std::vector<DisplacementBox>& parts) {
@@ -143,10 +156,29 @@ DisplacementBox merge_boxes(const std::vector<DisplacementBox>& parts) {
   for (int c = 0; c < 3; ++c) r.lo[c] = INFINITY, r.hi[c] = -INFINITY;
   for (const DisplacementBox& p : parts) {
     for (int c = 0; c < 3; ++c) r.lo[c] = std::min(r.lo[c], p.lo[c]), r.hi[c] = std::max(r.hi[c], p.hi[c]);
+    double top[2];
+    top_two(r.reach[0], r.reach[1], p.reach[0], p.reach[1], top);
+    r.reach[0] = top[0], r.reach[1] = top[1];
     r.finite = r.finite && p.finite;
   }
   for (int c = 0; c < 3; ++c)
     if (!(r.lo[c] <= r.hi[c])) r.lo[c] = r.hi[c] = 0.0;  // no free particle
+  return r;
+}
+
+DisplacementBox displacement_box(const ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at,
+                                 const Eigen::Vector3d& centre) {
+  Box b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0.0, {0.0, 0.0}};
+  for (std::size_t i = 0; i < s.n_free; ++i) {
+    // The sweep's arithmetic (kick_drift), so a loaded state gives the box its last step gave.
+    const PosRad& p = s.pos[i];
+    const double dx = p.x - built_at[i].x(), dy = p.y - built_at[i].y(), dz = p.z - built_at[i].z();
+    const double ex = dx - centre.x(), ey = dy - centre.y(), ez = dz - centre.z();
+    b = merge(b, Box{{dx, dy, dz}, {dx, dy, dz}, 0.0, {ex * ex + ey * ey + ez * ez, 0.0}});
+  }
+  DisplacementBox r = to_box(b);
+  for (int c = 0; c < 3; ++c)
+    if (!(r.lo[c] <= r.hi[c])) r.lo[c] = r.hi[c] = 0.0;
   return r;
 }
 

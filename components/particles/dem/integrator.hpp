@@ -29,8 +29,13 @@ namespace vb::dem {
 // whole-step value with the same arithmetic. Returns the bounding box of the displacements since
 // `built_at` (for the neighbour lists' rebuild test), with `finite` false if a position,
 // velocity, force or torque was not finite.
+// Also returns the two largest distances of a displacement from `centre` (any point: the
+// solver passes the previous step's box centre), reach[0] >= reach[1]: two particles can have
+// approached each other by at most reach[0] + reach[1] since the build, since no particle moved
+// further from the centre than reach[0] and at most one as far.
 struct DisplacementBox {
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  double reach[2] = {0, 0};
   bool finite = true;
 };
 // The same sweep also places the prescribed particles (set_prescribed below) at `prescribed`.
@@ -40,13 +45,21 @@ struct PrescribedState {
 };
 DisplacementBox verlet_step(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
                             const Eigen::Vector3d& gravity, bool whole_step, const PrescribedState& prescribed,
-                            int threads);
+                            const Eigen::Vector3d& centre, int threads);
 // The same sweep for block t of `threads` (static split of all particles), from inside an
 // OpenMP region; merge the blocks' boxes in thread order with merge_boxes.
 DisplacementBox verlet_step_block(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, double dt,
                                   const Eigen::Vector3d& gravity, bool whole_step, const PrescribedState& prescribed,
-                                  int t, int threads);
+                                  const Eigen::Vector3d& centre, int t, int threads);
 DisplacementBox merge_boxes(const std::vector<DisplacementBox>& parts);
+// The box of the free particles' displacements since `built_at` and their reach from `centre`,
+// without moving anything: what the last sweep returned, recomputed for a loaded state.
+DisplacementBox displacement_box(const ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at,
+                                 const Eigen::Vector3d& centre);
+// The centre of a box (the point the next step measures its reach from).
+inline Eigen::Vector3d box_centre(const DisplacementBox& b) {
+  return {0.5 * (b.lo[0] + b.hi[0]), 0.5 * (b.lo[1] + b.hi[1]), 0.5 * (b.lo[2] + b.hi[2])};
+}
 
 // v + (dt/2) F/m and w + (dt/2) T/I for free particle i: the whole-step velocities.
 inline void whole_step_velocity(const ParticleStore& s, std::size_t i, double dt, Eigen::Vector3d& v, Eigen::Vector3d& w) {
