@@ -179,8 +179,17 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       std::uint32_t count = 0, touching = 0;
       for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
         for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy) {
+          // Cells whose last (largest) index is <= i hold no j > i: skipped before any position
+          // is read. Since the store is sorted by these cells every few rebuilds, that is most
+          // of the layer below a particle and part of its own row of cells.
+          std::uint32_t m0 = cell_start[grid.index(x0, cy, cz)];
           const std::uint32_t m1 = cell_start[grid.index(x1, cy, cz) + 1];
-          for (std::uint32_t m = cell_start[grid.index(x0, cy, cz)]; m < m1; ++m) {
+          for (int cx = x0; cx < x1 && m0 < m1; ++cx) {
+            const std::uint32_t e = cell_start[grid.index(cx, cy, cz) + 1];
+            if (e > m0 && items[e - 1] > i) break;
+            m0 = e;
+          }
+          for (std::uint32_t m = m0; m < m1; ++m) {
             const std::uint32_t j = items[m];
             const PosRad pj = binned[m];
             const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
