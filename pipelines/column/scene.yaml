@@ -1,6 +1,6 @@
 # The column: a bed that fluidizes and bubbles in minutes (issue 11, the demo). The slice
 # (../slice/scene.yaml: the paper's case at half its width) cut to 30 x 10 x 160 mm on the same
-# 2 mm grid (15 x 5 x 80 cells), with a 23 mm fill (66,667 particles) instead of 60 mm; the
+# 2 mm grid (15 x 5 x 80 cells), with a 24 mm fill (66,667 particles) instead of 60 mm; the
 # paper's 10 mm depth, plenum (0-17 mm), virtual distributor (17-47 mm, 79,902 particles of
 # d = 0.49 mm), plate at 47 mm, size distribution, U = 0.30 m/s (1.4 Umf), f = 5 Hz, the case
 # files' tangential damping and square-filter interpolation. Far too narrow for the paper's rows
