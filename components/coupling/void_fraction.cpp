@@ -94,6 +94,12 @@ void deposit_range(const BoundaryLayout& layout, VoidFractionMethod method, doub
       const std::ptrdiff_t step = a == 0 ? 1 : a == 1 ? sx : sxy;
       for (int m = 0; m < count[a]; ++m) at[a][m] = (fold_cell(first[a] + m, g.n(a), periodic[a]) + h) * step;
     }
+    if ((count[0] | count[1] | count[2]) == 1) {
+      // The filter inside one cell (42 % of the particles for 0.5 mm on 2 mm cells): the loop
+      // below would add vol * 1 * 1 * 1, which is vol.
+      out[at[2][0] + at[1][0] + at[0][0]] += vol;
+      continue;
+    }
     for (int c = 0; c < count[2]; ++c) {
       for (int b = 0; b < count[1]; ++b) {
         const double wzy = vol * fr[2][c] * fr[1][b];
