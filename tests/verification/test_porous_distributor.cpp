@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "framework/io/h5.hpp"
+#include "tests/verification/pipeline_runs.hpp"
 
 namespace vb {
 namespace {
@@ -44,40 +45,12 @@ constexpr double kSpanLo = 0.003, kSpanHi = 0.039, kTop = 0.04, kInletCell = 0.0
 constexpr double kMu = 1.8e-5, kMolar = 0.029, kT = 293.15, kPout = 101325.0, kG = 9.81, kR = 8.314462618;
 constexpr double kAmplitude = 0.004, kFrequency = 2.0, kGasDt = 1.0e-4;
 
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& name)
-      : dir(fs::temp_directory_path() / ("vibrobed_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
+using testing::log_of;
+using testing::Scratch;
+using testing::series;
 
 // `vibrobed run` of the column into `out` with `sets`, one thread; its output goes to out.log.
-int run_column(const fs::path& out, const std::vector<std::string>& sets) {
-  std::string cmd = "OMP_NUM_THREADS=1 '" + std::string(VIBROBED_BINARY) + "' run '" + kPipeline + "' -o '" + out.string() +
-                    "' --overwrite";
-  for (const auto& s : sets) cmd += " --set '" + s + "'";
-  cmd += " > '" + out.string() + ".log' 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-std::string log_of(const fs::path& out) {
-  std::ifstream f(out.string() + ".log");
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::vector<double> series(const fs::path& out, const std::string& dataset) {
-  auto f = io::H5File::open_read((out / "probes.h5").string());
-  return io::read_double_dataset(f.id(), dataset);
-}
+int run_column(const fs::path& out, const std::vector<std::string>& sets) { return testing::vibrobed_run(kPipeline, out, sets); }
 
 double density(double p) { return p * kMolar / (kR * kT); }
 
