@@ -17,7 +17,8 @@
 //    void fraction by divided particle volume with the 0.5 mm filter).
 //
 //   bench_dem_moving [shaken|bubbling|all (all)] [thread counts, comma separated (1,2)]
-// Environment overrides for experiments: DEM_SKIN (m), DEM_SORT (rebuilds between sorts),
+// Environment overrides for experiments: DEM_SKIN (m: a fixed skin; unset, the solver chooses it,
+// kernels/skin_choice.hpp, and skin= prints the last one), DEM_SORT (rebuilds between sorts),
 // DEM_SIMD, SHAKEN_TIME (s of shaking, 0.2), BUBBLING_FILL (m of settled bed, 0.015),
 // BUBBLING_TIME (s timed, 0.02), BUBBLING_FLUIDIZE (s of fluidization before timing, 0.05).
 //
@@ -28,6 +29,7 @@
 // DEM's own phase timers (DemTimings); rebuilds counts the lists' builds in the timed part and
 // steps_per_rebuild is the mean interval between them. nbr_*_s split neighbour_s: the test at
 // every step (check), the spatial sorts, and the rebuilds' phases (NeighbourList's RebuildTimings).
+// for_pairs, for_walls, for_prescribed: which test of the rebuild decision fired (DemStats).
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -94,7 +96,7 @@ struct Measured {
   std::int64_t steps = 0, rebuilds = 0;
   double dem_s = 0.0, cpu_s = 0.0, gas_s = 0.0, coupling_s = 0.0;
   DemTimings tm;
-  DemStats stats;
+  DemStats stats, stats0;  // at the end and the start of the timed part
   double skin = 0.0;
   std::string simd;
 };
@@ -106,13 +108,15 @@ void print(const char* scene, int threads, const Measured& m, const std::string&
       "contacts_s=%.3f neighbour_s=%.3f integrate_s=%.3f walls_s=%.3f rebuilds=%lld steps_per_rebuild=%.1f "
       "skin=%.3g pair_candidates=%zu pair_contacts=%zu wall_contacts=%zu cpu_s=%.3f simd=%s nbr_check_s=%.3f "
       "nbr_sort_s=%.3f nbr_histories_s=%.3f nbr_binning_s=%.3f nbr_pairs_s=%.3f nbr_walls_s=%.3f "
-      "nbr_carry_s=%.3f%s\n",
+      "nbr_carry_s=%.3f for_pairs=%lld for_walls=%lld for_prescribed=%lld%s\n",
       scene, threads, m.particles, (long long)m.steps, ps / m.dem_s, m.tm.neighbour / m.dem_s, m.dem_s,
       m.tm.contacts, m.tm.neighbour, m.tm.integrate, m.tm.walls, (long long)m.rebuilds,
       m.rebuilds > 0 ? double(m.steps) / double(m.rebuilds) : double(m.steps), m.skin, m.stats.pair_candidates,
       m.stats.pair_contacts, m.stats.wall_contacts, m.cpu_s, m.simd.c_str(), m.tm.neighbour_check,
       m.tm.neighbour_sort, m.tm.rebuild.histories, m.tm.rebuild.binning, m.tm.rebuild.pairs, m.tm.rebuild.walls,
-      m.tm.rebuild.carry, extra.c_str());
+      m.tm.rebuild.carry, (long long)(m.stats.rebuilds_for_pairs - m.stats0.rebuilds_for_pairs),
+      (long long)(m.stats.rebuilds_for_walls - m.stats0.rebuilds_for_walls),
+      (long long)(m.stats.rebuilds_for_prescribed - m.stats0.rebuilds_for_prescribed), extra.c_str());
   std::fflush(stdout);
 }
 
@@ -148,7 +152,8 @@ void shaken(int threads) {
   Measured r;
   r.particles = packing.n_owned;
   r.steps = std::llround(duration / dt);
-  const std::int64_t rb0 = dem.stats().rebuilds;
+  const DemStats s0 = dem.stats();
+  const std::int64_t rb0 = s0.rebuilds;
   const double cpu0 = cpu_seconds();
   const Clock::time_point t0 = Clock::now();
   dem.run(r.steps);
@@ -156,6 +161,7 @@ void shaken(int threads) {
   r.cpu_s = cpu_seconds() - cpu0;
   r.tm = dem.timings();
   r.stats = dem.stats();
+  r.stats0 = s0;
   r.rebuilds = r.stats.rebuilds - rb0;
   r.skin = dem.skin();
   r.simd = dem.simd_isa();
@@ -296,7 +302,8 @@ void bubbling(const std::vector<int>& thread_counts) {
     omp_set_num_threads(threads);
     Column col(bed, t0, threads);
     col.dem->reset_timings();
-    const std::int64_t rb0 = col.dem->stats().rebuilds;
+    const DemStats s0 = col.dem->stats();
+    const std::int64_t rb0 = s0.rebuilds;
     const double cpu0 = cpu_seconds();
     for (long n = 0; n < gas_steps; ++n) col.gas_step();
     Measured r;
@@ -306,6 +313,7 @@ void bubbling(const std::vector<int>& thread_counts) {
     r.cpu_s = cpu_seconds() - cpu0;
     r.tm = col.dem->timings();
     r.stats = col.dem->stats();
+    r.stats0 = s0;
     r.rebuilds = r.stats.rebuilds - rb0;
     r.skin = col.dem->skin();
     r.simd = col.dem->simd_isa();

@@ -10,6 +10,7 @@
 
 #include "components/particles/dem/diagnostics.hpp"
 #include "components/particles/dem/integrator.hpp"
+#include "components/particles/dem/kernels/skin_choice.hpp"
 #include "components/particles/dem/pair_batch.hpp"
 #include "components/particles/dem/spatial_sort.hpp"
 #include "framework/core/errors.hpp"
@@ -227,6 +228,7 @@ void DemSolver::throw_outside(const std::vector<OutsideParticle>& out) const {
 void DemSolver::finish_setup() {
   double rmax = 0.0;
   for (const PosRad& p : store_.pos) rmax = std::max(rmax, p.r);
+  r_max_ = rmax;
   grid_ = CellGrid(settings_.domain_lo, settings_.domain_hi, 2.0 * rmax + skin_);
   wall_now_.resize(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(time());
@@ -252,6 +254,7 @@ void DemSolver::rebuild(bool sort) {
   }
   list_.threads = thread_count();
   reach_centre_.setZero();
+  steps_built_ = steps_;
   list_.rebuild(store_, grid_, skin_, !settings_.exclude_prescribed_from_search, walls_, wall_now_, renumber);
   wall_built_ = wall_now_;
   t_built_ = time();
@@ -260,6 +263,21 @@ void DemSolver::rebuild(bool sort) {
   if (settings_.exclude_prescribed_from_search) check_separation();
   clearance_ = domain_clearance(store_, settings_.domain_lo, settings_.domain_hi);
   check_domain(DisplacementBox{});
+}
+
+void DemSolver::adapt_skin() {
+  // From the list that just expired (kernels/skin_choice.hpp): all counts, so deterministic.
+  SkinObservation o;
+  o.skin = skin_;
+  o.steps = double(steps_ - steps_built_);
+  o.candidates = double(list_.nbr.size());
+  o.candidates_half_skin = double(list_.candidates_half_skin);
+  o.free_particles = double(store_.n_free);
+  o.largest_diameter = 2.0 * r_max_;
+  const double s = choose_skin(o);
+  if (s == skin_) return;
+  skin_ = s;
+  grid_ = CellGrid(settings_.domain_lo, settings_.domain_hi, 2.0 * r_max_ + skin_);
 }
 
 void DemSolver::check_separation() const {
@@ -282,7 +300,7 @@ void DemSolver::check_separation() const {
   }
 }
 
-bool DemSolver::rebuild_needed(const DisplacementBox& moved) const {
+DemSolver::RebuildCause DemSolver::rebuild_needed(const DisplacementBox& moved) const {
   // Every free particle's displacement since the build lies within D = moved.reach[0] of the
   // point c the sweep measured from (reach_centre_), |dx_i - c| <= D, and at most one particle
   // is further than D2 = moved.reach[1]. A pair left out of the list had a gap of at least
@@ -294,14 +312,15 @@ bool DemSolver::rebuild_needed(const DisplacementBox& moved) const {
   // this replaces rebuilt 1.5-2 times as often in shaken and bubbling beds, bench_dem_moving.)
   const Eigen::Vector3d& c = reach_centre_;
   const double d = moved.reach[0];
-  if (d + moved.reach[1] > skin_) return true;
+  if (d + moved.reach[1] > skin_) return RebuildCause::pairs;
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    if (d + walls_[w].approach_bound(wall_built_[w], wall_now_[w], c) > list_.wall_clearance[w]) return true;
+    if (d + walls_[w].approach_bound(wall_built_[w], wall_now_[w], c) > list_.wall_clearance[w])
+      return RebuildCause::walls;
   if (!settings_.exclude_prescribed_from_search && store_.size() > store_.n_free) {
     const double p = prescribed_.law->at(time()).displacement - prescribed_built_.displacement;
-    if (d + (p * prescribed_.axis - c).norm() > skin_) return true;
+    if (d + (p * prescribed_.axis - c).norm() > skin_) return RebuildCause::prescribed;
   }
-  return false;
+  return RebuildCause::none;
 }
 
 void DemSolver::compute_forces(double t, double history_dt) {
@@ -350,7 +369,9 @@ void DemSolver::step() {
     half_step_ = true;
     ++steps_;  // time() is now t
     for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t, t_half);
-    const bool rebuild_now = rebuild_needed(moved);
+    const RebuildCause cause = rebuild_needed(moved);
+    ++rebuilds_for_[int(cause)];
+    const bool rebuild_now = cause != RebuildCause::none;
     reach_centre_ = box_centre(moved);  // the next step's (a rebuild sets it to zero)
     c2 = Clock::now();
     timings_.neighbour_check += seconds(c1, c2);
@@ -363,6 +384,7 @@ void DemSolver::step() {
   };
   auto rebuild_now = [&] {
     const bool sort = settings_.sort_interval > 0 && rebuilds_since_sort_ + 1 >= settings_.sort_interval;
+    if (settings_.skin < 0.0) adapt_skin();
     rebuild(sort);
     c2 = Clock::now();
   };
@@ -511,7 +533,9 @@ std::size_t DemSolver::count_outside_domain() const {
 }
 
 DemStats DemSolver::stats() const {
-  return {rebuilds_, sorts_, list_.nbr.size(), pair_contacts_, list_.wall_particle.size(), wall_contacts_};
+  return {rebuilds_,          sorts_,           list_.nbr.size(),     pair_contacts_,
+          list_.wall_particle.size(), wall_contacts_, rebuilds_for_[1], rebuilds_for_[2],
+          rebuilds_for_[3]};
 }
 
 }  // namespace vb::dem

@@ -46,7 +46,9 @@ struct DemSettings {
   double dt = 1e-6;                 // s
   Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero();  // the cell grid, and the "outside" count
   Eigen::Vector3d domain_hi = Eigen::Vector3d::Ones();
-  double skin = -1.0;               // m; < 0 picks 0.1 x the largest diameter
+  // m; < 0: chosen by the solver, starting at 0.1 x the largest diameter and chosen again at
+  // every rebuild from how fast the last list expired (kernels/skin_choice.hpp).
+  double skin = -1.0;
   int sort_interval = 10;           // spatial sort every this many rebuilds (0: only at set-up)
   // Leave prescribed particles out of the neighbour search (no contacts at all). Only valid when
   // a wall separates them from the free particles: give its index as `separating_wall` and it is
@@ -94,6 +96,9 @@ struct DemTimings {
 struct DemStats {
   std::int64_t rebuilds = 0, sorts = 0;
   std::size_t pair_candidates = 0, pair_contacts = 0, wall_candidates = 0, wall_contacts = 0;
+  // What made the steps' rebuilds necessary (the first test of rebuild_needed that failed): the
+  // particles' relative displacements, a wall's approach, the prescribed particles' motion.
+  std::int64_t rebuilds_for_pairs = 0, rebuilds_for_walls = 0, rebuilds_for_prescribed = 0;
 };
 
 class DemSolver {
@@ -166,8 +171,10 @@ class DemSolver {
   int thread_count() const;
   void rebuild(bool sort);
   void check_separation() const;
+  void adapt_skin();
   void compute_forces(double t, double history_dt);
-  bool rebuild_needed(const struct DisplacementBox& moved) const;
+  enum class RebuildCause { none, pairs, walls, prescribed };
+  RebuildCause rebuild_needed(const struct DisplacementBox& moved) const;
   void finish_setup();
   void check_domain(const struct DisplacementBox& moved);
   void check_initial_overlaps();
@@ -192,9 +199,12 @@ class DemSolver {
   // built_at), so a loaded state recomputes it.
   Eigen::Vector3d reach_centre_ = Eigen::Vector3d::Zero();
   double skin_ = 0.0;
+  double r_max_ = 0.0;             // the largest radius (free and prescribed), m
+  std::int64_t steps_built_ = 0;   // steps_ at the last build
   double t0_ = 0.0, t_built_ = 0.0;
   std::int64_t steps_ = 0;
   std::int64_t rebuilds_ = 0, sorts_ = 0, rebuilds_since_sort_ = 0;
+  std::int64_t rebuilds_for_[4] = {0, 0, 0, 0};  // by RebuildCause
   std::size_t pair_contacts_ = 0, wall_contacts_ = 0;
   bool rolling_ = false;
   bool half_step_ = false;  // stored velocities are v(t - dt/2) (after a step), see integrator.hpp

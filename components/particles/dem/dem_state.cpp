@@ -146,6 +146,7 @@ void DemSolver::load_state(const StateArchive& a) {
   std::copy(now_pos.begin(), now_pos.end(), store_.pos.begin());
   std::copy(now_vel.begin(), now_vel.end(), store_.vel.begin());
   t_built_ = t_built;
+  steps_built_ = std::llround((t_built - t0_) / settings_.dt);  // the step of the build (time() = t0 + steps dt)
   // The centre the next step measures from, as the last step before the save left it.
   reach_centre_ = box_centre(displacement_box(store_, list_.built_at, Eigen::Vector3d::Zero()));
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(time(), time() - 0.5 * settings_.dt);

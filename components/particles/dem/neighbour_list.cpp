@@ -163,6 +163,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     p.wall_index.clear();
     p.clearance.assign(nw, INFINITY);
     p.len.reserve(hi - lo);
+    std::size_t half = 0;
     for (std::size_t i = lo; i < hi; ++i) {
       const PosRad pi = s.pos[i];
       int ix, iy, iz;
@@ -194,10 +195,11 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
             const PosRad pj = binned[m];
             const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
             const double d2 = dx * dx + dy * dy + dz * dz;
-            const double cut = pi.r + pj.r + skin, rs = pi.r + pj.r;
+            const double cut = pi.r + pj.r + skin, rs = pi.r + pj.r, cut_half = rs + 0.5 * skin;
             const bool keep = (j > i) & (d2 < cut * cut);
             out[count] = j;
             count += keep;
+            half += keep & (d2 < cut_half * cut_half);  // for the skin's choice (kernels/skin_choice.hpp)
             // 1 + candidates + 6 x contacts at the build (row_work in neighbour_list.hpp).
             touching += keep & (d2 < rs * rs);
           }
@@ -208,6 +210,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       row_work[i] = 1 + count + 6 * touching;
       built_at[i] = Eigen::Vector3d(pi.x, pi.y, pi.z);
     }
+    p.half_skin = half;
     lapt(t0_times.pairs);
     for (std::size_t i = lo; i < hi; ++i) {
       const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
@@ -236,6 +239,8 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     wall_index.resize(wall_entries);
     wall_history.resize(wall_entries);
     wall_clearance.assign(nw, INFINITY);
+    candidates_half_skin = 0;
+    for (const Part& p : parts_) candidates_half_skin += p.half_skin;
     for (const Part& p : parts_)
       for (std::size_t w = 0; w < nw; ++w) wall_clearance[w] = std::min(wall_clearance[w], p.clearance[w]);
   };

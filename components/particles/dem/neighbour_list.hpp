@@ -84,6 +84,9 @@ class NeighbourList {
   int threads = 1;
   std::vector<std::uint32_t> row_block, spill_extent, wall_block;
   std::size_t n_free = 0;
+  // Candidates of the last build whose surfaces were closer than half the skin (with nbr.size(),
+  // the two points the skin's choice draws its line through, kernels/skin_choice.hpp).
+  std::size_t candidates_half_skin = 0;
   RebuildTimings timings;
 
  private:
@@ -99,6 +102,7 @@ class NeighbourList {
     std::vector<std::uint16_t> wall_index;
     std::vector<double> clearance;
     std::size_t pair_offset = 0, wall_offset = 0;
+    std::size_t half_skin = 0;
   };
   Lists old_;
   CellBins bins_;
