@@ -208,7 +208,13 @@ std::string job_script(const SweepRun& r, const std::string& binary, const std::
   s += "# Submit with sbatch (Slurm) or qsub, or run with bash. Afterwards gather the sweep with\n";
   s += "#   vibrobed sweep " + sweep_file + " --gather-only\n";
   s += "#SBATCH --job-name=" + r.name + "\n#SBATCH --nodes=1\n#SBATCH --ntasks=1\n";
-  s += "set -euo pipefail\ncd " + shell_quote(working_dir) + "\nexec";
+  s += "set -euo pipefail\ncd " + shell_quote(working_dir) + "\n";
+  // A job that died (time limit, node failure) or was requeued continues from its last
+  // checkpoint when it is submitted again; a run finished already is resumed from its end and
+  // returns at once. Only a first start writes a fresh results directory.
+  s += "out=" + shell_quote(r.results_dir) + "\n";
+  s += "if compgen -G \"$out/checkpoints/checkpoint_*.h5\" >/dev/null; then\n  exec " + shell_quote(binary) +
+       " run --resume \"$out\"\nfi\nexec";
   for (const auto& a : run_arguments(r, binary, overwrite)) s += " " + shell_quote(a);
   return s + "\n";
 }

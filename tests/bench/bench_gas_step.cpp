@@ -301,6 +301,7 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("GAS_NCORR")) c.solver.pressure_correctors = std::atoi(e);
   if (const char* e = std::getenv("GAS_ALPHA_U")) c.solver.momentum_relaxation = std::atof(e);
   if (const char* e = std::getenv("GAS_PTOL")) c.solver.pressure_solver.tolerance = std::atof(e);
+  if (const char* e = std::getenv("GAS_MTOL")) c.solver.momentum_solver.tolerance = std::atof(e);
   if (const char* e = std::getenv("GAS_MG_SCALE"))
     c.solver.pressure_solver.multigrid_correction_scale = std::atof(e);
   if (const char* e = std::getenv("GAS_PRESSURE_SOLVER"))

@@ -44,6 +44,7 @@ grep -q -- "--gather-only" "$work/jobs/GATHER.txt" || fail "gather note"
 bash -n "$work/jobs/method4_A4.5mm.sh" || fail "job script is not valid bash"
 grep -q "components.shaker.amplitude=0.0045" "$work/jobs/method4_A4.5mm.sh" || fail "job script amplitude"
 [ ! -e "$work/j" ] || fail "emit-jobs must not run anything"
+grep -q -- "run --resume" "$work/jobs/method4_A4.5mm.sh" || fail "a resubmitted job must resume from its checkpoint"
 
 # A bad sweep file: file:line:col: key.
 printf 'output_dir: x\nmethods:\n  - {name: m, pipeline: method4.yaml, amplitudes: [0.001], sets: []}\n' >"$work/bad.yaml"
