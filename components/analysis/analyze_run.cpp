@@ -71,6 +71,15 @@ int analyze_run(const AnalyzeOptions& o, std::ostream& log) {
     log << "error: " << probes.string() << ": " << probe << " has no frames yet\n";
     return 2;
   }
+  // Both regions must hold cells of the frames: say so, with the frames' extent, not deep in a kernel.
+  const Field2D& f0 = frames.fields.front();
+  for (const auto& [name, r] : {std::pair<const char*, const Region*>{"the CC region (--z-min/--z-max)", &o.cc.roi},
+                                {"the bubble band (--bubble-z-min/--bubble-z-max)", &o.bubbles.roi}})
+    if (cells_in(f0, *r).empty()) {
+      log << "error: " << name << " z = [" << r->z_min << ", " << r->z_max << "] m holds no cell of the frames of "
+          << probes.string() << ", which span z = [" << f0.z0 << ", " << f0.z0 + f0.nz * f0.dz << "] m\n";
+      return 2;
+    }
   const CcResult cc = correlation_protocol(frames.fields, frames.times, o.cc);
   const BubbleSequenceResult bubbles =
       analyse_bubble_sequence(frames.fields, frames.times, o.cc.t_start, o.cc.t_end, o.bubbles);

@@ -23,7 +23,9 @@ namespace vb::analysis {
 //  - reject_touching_roi: a region with a cell in the first or last row or column of the region
 //    is cut by it (or by a side wall), so its area and centre are wrong.
 //  - roi: detection is restricted to a band of heights (by default the CC region of interest,
-//    z = 64–126 mm; the freeboard above the bed would otherwise read as one huge bubble).
+//    z = 64–126 mm; the freeboard above the bed would otherwise read as one huge bubble; the
+//    paper does not say where it counted bubbles: --bubble-z-min/--bubble-z-max, or the sweep
+//    file's bubble_z_min/bubble_z_max, set another band).
 enum class Connectivity { four, eight };
 
 struct BubbleOptions {

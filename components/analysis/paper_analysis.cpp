@@ -1,5 +1,6 @@
 // The analysis the framework calls (framework/analysis/analysis_provider.hpp): `vibrobed analyze`
 // and the sweep's `analysis:` block, table and figures, all of the paper's measures.
+#include <cmath>
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -32,6 +33,8 @@ AnalyzeOptions options_of(const std::string& run_dir, const nlohmann::json& an) 
   a.cc.roi.z_max = an["z_max"].get<double>();
   a.bubbles.threshold = an["threshold"].get<double>();
   a.bubbles.roi = a.cc.roi;
+  if (an.contains("bubble_z_min")) a.bubbles.roi.z_min = an["bubble_z_min"].get<double>();
+  if (an.contains("bubble_z_max")) a.bubbles.roi.z_max = an["bubble_z_max"].get<double>();
   a.bubbles.connectivity = connectivity_of(an["bubble_connectivity"].get<std::string>());
   a.bubbles.min_cells = an["bubble_min_cells"].get<int>();
   a.bubbles.reject_touching_roi = an["bubble_reject_touching"].get<bool>();
@@ -85,8 +88,14 @@ class PaperAnalysis final : public AnalysisProvider {
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--bubble-reject-touching", an->bubbles.reject_touching_roi,
                   "drop bubbles cut by the region's edge or a side wall (not stated by the paper)");
-    return {cmd, [an, connectivity](std::ostream& out) {
+    auto band = std::make_shared<std::pair<double, double>>(NAN, NAN);
+    cmd->add_option("--bubble-z-min", band->first,
+                    "bottom of the band where bubbles are detected, m (default: --z-min; not stated by the paper)");
+    cmd->add_option("--bubble-z-max", band->second, "top of that band, m (default: --z-max)");
+    return {cmd, [an, connectivity, band](std::ostream& out) {
               an->bubbles.roi = an->cc.roi;
+              if (!std::isnan(band->first)) an->bubbles.roi.z_min = band->first;
+              if (!std::isnan(band->second)) an->bubbles.roi.z_max = band->second;
               an->bubbles.connectivity = connectivity_of(*connectivity);
               return analyze_run(*an, out);
             }};
