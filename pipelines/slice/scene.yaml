@@ -9,7 +9,10 @@
 # Departures from the paper, both for speed: the DEM step is 1e-5 s (README "Speed against
 # error": 0.07 % restitution error pair-particle, 0.14 % particle-wall), and the run is 4 s with
 # CC over t = 2-4 s (two segments), not 8 s.
-# The packings come from pour_distributor.yaml and pour_bed.yaml (run those first; README).
+# The packings come from pour_distributor.yaml and pour_bed.yaml. The bed's is committed
+# (packings/bed.h5: pour_bed.yaml's results/slice_pour_bed/bed.h5, 533,336 beads, stored as float32,
+# 6 MB: positions to 7.5 nm, against overlaps of about a micrometre); the distributor's is not yet
+# (run pour_distributor.yaml first: about an hour; the porous zone needs none, umf.yaml).
 extend: ../paper/scene.yaml
 run:
   end_time: 4.0
@@ -22,7 +25,7 @@ components:
     file: ../../results/slice_pour_distributor/distributor.h5
     stand_in: {lo: [0.0, 0.0, 0.0172], hi: [0.1, 0.01, 0.0465], diameter: {mean: 4.9e-4}, count: 2000}
   bed:
-    file: ../../results/slice_pour_bed/bed.h5
+    file: packings/bed.h5
     stand_in: {lo: [0.0, 0.0, 0.048], hi: [0.1, 0.01, 0.108], diameter: {mean: 5.0e-4, sd: 3.0e-5, min: 4.0e-4, max: 6.0e-4},
                count: 2000}
   dem:
