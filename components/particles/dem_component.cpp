@@ -204,8 +204,9 @@ class DemComponent final : public Component {
     if (!solver_ || seconds <= 0) return {};
     const auto& t = solver_->timings();
     char buf[200];
+    // Free particles only, as the benchmarks count: prescribed ones are placed, not integrated.
     std::snprintf(buf, sizeof buf, "%.3g particle-steps/s; contacts %.0f%%, neighbours %.0f%%, integrate %.0f%%, walls %.0f%%",
-                  double(particles_->n_owned) * double(solver_->steps_done()) / seconds,
+                  double(solver_->free_particles()) * double(solver_->steps_done()) / seconds,
                   100 * t.contacts / seconds, 100 * t.neighbour / seconds, 100 * t.integrate / seconds,
                   100 * t.walls / seconds);
     return buf;

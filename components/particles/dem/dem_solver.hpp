@@ -149,6 +149,8 @@ class DemSolver {
 
   double time() const { return t0_ + double(steps_) * settings_.dt; }
   std::int64_t steps_done() const { return steps_; }
+  // Particles the solver integrates (the prescribed ones are placed by their law, never integrated).
+  std::size_t free_particles() const { return store_.n_free; }
   const DemSettings& settings() const { return settings_; }
   const TimeStepReport& time_step_report() const { return dt_report_; }
   std::size_t count_outside_domain() const;
