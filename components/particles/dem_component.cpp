@@ -198,6 +198,7 @@ class DemComponent final : public Component {
   void save_state(StateArchive& a) const override { solver_->save_state(a); }
   void load_state(const StateArchive& a) override {
     solver_->load_state(a);
+    steps_before_ = solver_->steps_done();  // a resumed run times only its own steps
     publish();
   }
   std::string performance_note(double seconds) const override {
@@ -206,7 +207,7 @@ class DemComponent final : public Component {
     char buf[200];
     // Free particles only, as the benchmarks count: prescribed ones are placed, not integrated.
     std::snprintf(buf, sizeof buf, "%.3g particle-steps/s; contacts %.0f%%, neighbours %.0f%%, integrate %.0f%%, walls %.0f%%",
-                  double(solver_->free_particles()) * double(solver_->steps_done()) / seconds,
+                  double(solver_->free_particles()) * double(solver_->steps_done() - steps_before_) / seconds,
                   100 * t.contacts / seconds, 100 * t.neighbour / seconds, 100 * t.integrate / seconds,
                   100 * t.walls / seconds);
     return buf;
@@ -300,6 +301,7 @@ class DemComponent final : public Component {
   bool wall_contacts_read_ = false;
   bool contacts_read_ = false;
   std::unique_ptr<dem::DemSolver> solver_;
+  std::int64_t steps_before_ = 0;  // steps restored from a checkpoint (not timed by this process)
   std::int64_t publish_ticks_ = 0;
 };
 
