@@ -9,7 +9,12 @@
 # weight). With mu = 0.1 the column settled at eps = 0.37 in its core (0.39 over the fill) and
 # gave Umf = 0.20 m/s, plateau 0.96-0.97 (python -m vibrobed.umf on pipelines/column/umf.yaml;
 # docs/validation/slice.md).
-# Output: results/slice_pour_bed/bed.h5 (read by scene.yaml).
+# On the slice itself (its 56 mm fill is twice the column's) this protocol packed denser: eps =
+# 0.356 at the bottom of the fill (the column: 0.374), Umf = 0.171 m/s, plateau 0.945
+# (docs/validation/slice.md). A looser pour (friction about 0.2) is the next step:
+#   vibrobed run pipelines/slice/pour_bed.yaml --set components.dem.materials.glass.friction=0.2
+# Output: results/slice_pour_bed/bed.h5; the committed copy is packings/bed.h5 (float32), which
+# scene.yaml reads.
 extend: ../paper/pour_bed.yaml
 run: {output_dir: results/slice_pour_bed}
 components:
