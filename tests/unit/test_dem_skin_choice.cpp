@@ -52,10 +52,13 @@ TEST(SkinChoice, StepsAtMostByItsFactorAndStaysInItsBounds) {
   EXPECT_DOUBLE_EQ(choose_skin(slow, unbounded()), 1e-4 / 1.5);
   SkinObservation fast = constant_rebuild_cost(1e-3);
   EXPECT_DOUBLE_EQ(choose_skin(fast, unbounded()), 1e-4 * 1.5);
-  // Bounds: 0.02 d and 0.5 d (here d = 5 mm: the step down from 1e-4 stops at 1e-4).
+  // Bounds: 0.1 d (the fixed default) and 0.5 d. Here d = 0.8 mm: the step down from 1e-4 stops
+  // at 0.1 d = 8e-5; with d = 5 mm the skin is raised to 0.1 d = 5e-4 at once.
   SkinObservation near_lower = slow;
+  near_lower.largest_diameter = 8e-4;
+  EXPECT_DOUBLE_EQ(choose_skin(near_lower), 8e-5);
   near_lower.largest_diameter = 5e-3;
-  EXPECT_DOUBLE_EQ(choose_skin(near_lower), 1e-4);
+  EXPECT_DOUBLE_EQ(choose_skin(near_lower), 5e-4);
   // Unusable observations keep the skin.
   SkinObservation none = slow;
   none.steps = 0.0;
@@ -109,9 +112,10 @@ TEST(SkinChoice, SolverFollowsTheMotionWithoutChangingTheForces) {
   const GasRun fast = granular_gas(-1.0, 0.5, 3000);
   const GasRun slow = granular_gas(-1.0, 0.05, 3000);
   EXPECT_GT(fast.rebuilds, 5);
-  // A fast gas wears its skin out in a few steps: a wider one pays; a slow one narrows it.
+  // A fast gas wears its skin out in a few steps: a wider one pays; a slow one keeps the
+  // default, the lower bound.
   EXPECT_GT(fast.skin, 1.2 * start);
-  EXPECT_LT(slow.skin, start / 1.2);
+  EXPECT_NEAR(slow.skin, start, 0.01 * start);  // 0.1 of the largest diameter drawn, a little under 1.2 kR
   // The lists hold every pair within the skin, whatever it is, and the contact loop sums the
   // touching ones in row order: the same forces, so bitwise the same trajectory as a fixed skin.
   const GasRun fixed = granular_gas(start, 0.5, 3000);

@@ -15,7 +15,8 @@
 //         (d + s)^3 (the grid's cell is d + s).
 // Every input is a count, not a clock, so the choice (and with it the run) is the same on every
 // machine and repeats bitwise. The step from s0 is limited to a factor max_change per rebuild, so
-// one unusual interval cannot swing the skin, and the result stays in [s_min, s_max].
+// one unusual interval cannot swing the skin, and the result stays in [s_min, s_max] (from the
+// default skin, 0.1 d, up to 0.5 d).
 // rebuild_cost = 60: bench_dem_moving, shaken and bubbling beds, one rebuild costs 290-330 ns
 // per particle and a candidate in the pair loop 5-6 ns (2026-12-17, AVX-512, one thread).
 #include <algorithm>
@@ -35,7 +36,10 @@ struct SkinObservation {
 
 struct SkinModel {
   double rebuild_cost = 60.0;  // candidate tests per free particle per rebuild at s = d / 10
-  double min_fraction = 0.02, max_fraction = 0.5;  // bounds on s, as fractions of d
+  // Bounds on s, as fractions of d. Never below the fixed default (0.1 d): in the settled peer
+  // scene the model's thinner skin (0.05 d) rebuilt 1.7 times as often and ran 12 % slower on
+  // one thread (bench_dem_peer), so thin shells save less than the model counts.
+  double min_fraction = 0.1, max_fraction = 0.5;
   double max_change = 1.5;     // per rebuild
   int trials = 33;             // skins tried, geometrically spaced over the allowed range
 };
