@@ -12,6 +12,7 @@
 #include "components/coupling/kernels/interpolation.hpp"
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
+#include "coupling_test_grid.hpp"
 
 using namespace vb::gas;
 
@@ -48,13 +49,9 @@ void reference_deposit(const BoundaryLayout& layout, double width, const std::ve
 }  // namespace
 
 TEST(CouplingDeposit, OneCellPathIsTheGeneralLoopBitwise) {
-  GasConfig c;
-  c.grid.cells = {7, 4, 9};
-  c.grid.spacing = Eigen::Vector3d(2e-3, 1.5e-3, 2e-3);
-  c.grid.origin = Eigen::Vector3d(-1e-3, 0.0, 2e-3);
+  GasConfig c = vb::test_support::skewed_coupling_grid();
   c.boundaries.x_walls = SideWall::no_slip;
   c.boundaries.y_walls = SideWall::periodic;
-  c.boundaries.inlet_superficial_velocity = [](double) { return 0.3; };
   GasSolver gas(c);
   const StaggeredGrid& g = gas.grid();
   const Eigen::Vector3d o = g.cells().origin, h = g.cells().spacing;

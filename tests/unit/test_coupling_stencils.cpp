@@ -8,6 +8,7 @@
 
 #include "components/coupling/interpolation.hpp"
 #include "components/gas/gas_solver.hpp"
+#include "coupling_test_grid.hpp"
 
 using namespace vb::gas;
 
@@ -23,11 +24,7 @@ void expect_same(const Stencil8& a, LatticeStrides d, const FlatStencil& b) {
 }  // namespace
 
 TEST(CouplingStencils, StencilMakerIsLatticeWeightsBitwise) {
-  GasConfig c;
-  c.grid.cells = {7, 4, 9};
-  c.grid.spacing = Eigen::Vector3d(2e-3, 1.5e-3, 2e-3);
-  c.grid.origin = Eigen::Vector3d(-1e-3, 0.0, 2e-3);
-  c.boundaries.inlet_superficial_velocity = [](double) { return 0.3; };
+  GasConfig c = vb::test_support::skewed_coupling_grid();
   GasSolver gas(c);
   const StaggeredGrid& g = gas.grid();
   const GasFields& f = gas.fields();

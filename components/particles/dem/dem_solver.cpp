@@ -229,7 +229,7 @@ void DemSolver::finish_setup() {
   double rmax = 0.0;
   for (const PosRad& p : store_.pos) rmax = std::max(rmax, p.r);
   r_max_ = rmax;
-  grid_ = CellGrid(settings_.domain_lo, settings_.domain_hi, 2.0 * rmax + skin_);
+  build_cell_grid();
   wall_now_.resize(walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(time());
   if (settings_.exclude_prescribed_from_search &&
@@ -277,6 +277,12 @@ void DemSolver::adapt_skin() {
   const double s = choose_skin(o);
   if (s == skin_) return;
   skin_ = s;
+  build_cell_grid();
+}
+
+void DemSolver::build_cell_grid() {
+  // Cells one cutoff wide (the largest diameter plus the skin): every pair within the cutoff
+  // lies in neighbouring cells.
   grid_ = CellGrid(settings_.domain_lo, settings_.domain_hi, 2.0 * r_max_ + skin_);
 }
 

@@ -174,6 +174,7 @@ class DemSolver {
   void rebuild(bool sort);
   void check_separation() const;
   void adapt_skin();
+  void build_cell_grid();
   void compute_forces(double t, double history_dt);
   enum class RebuildCause { none, pairs, walls, prescribed };
   RebuildCause rebuild_needed(const struct DisplacementBox& moved) const;
