@@ -187,6 +187,11 @@ GasSolver::GasSolver(GasConfig config)
         mr.fixed[l] = u.index(nd[0], nd[1], nd[2]);
       }
     }
+    // The node of every stored entry's column, for the residual of the rows that are not plain.
+    const SparseMatrix& A = m.momentum[c].matrix();
+    const int nnz = A.outerIndexPtr()[A.rows()];
+    m.entry_node[c].resize(std::size_t(nnz));
+    for (int q = 0; q < nnz; ++q) m.entry_node[c][std::size_t(q)] = m.mrows[c][std::size_t(A.innerIndexPtr()[q])].u;
   }
   m.pcell.resize(ncell);
   m.pfaces.assign(ncell, {});
@@ -494,21 +499,34 @@ class GasSolver::Step {
   // The momentum system of lattice c at the current iterate (matrix, right-hand side, a_P, the
   // iterate as the solver's guess); returns max |b - A u| / (a_P u_ref) over its rows.
   double assemble_momentum(int c, double u_ref) {
+    switch (c) {
+      case 0:
+        return assemble_momentum_lattice<0>(u_ref);
+      case 1:
+        return assemble_momentum_lattice<1>(u_ref);
+      default:
+        return assemble_momentum_lattice<2>(u_ref);
+    }
+  }
+  // The lattice and the scheme as template arguments: the link loop unrolls with every axis
+  // test decided at compile time (the arithmetic, and so the result, is the same).
+  template <int C>
+  double assemble_momentum_lattice(double u_ref) {
     switch (st_.convection) {
       case ConvectionScheme::upwind:
-        return assemble_momentum_rows<ConvectionScheme::upwind>(c, u_ref);
+        return assemble_momentum_rows<ConvectionScheme::upwind, C>(u_ref);
       case ConvectionScheme::van_leer:
-        return assemble_momentum_rows<ConvectionScheme::van_leer>(c, u_ref);
+        return assemble_momentum_rows<ConvectionScheme::van_leer, C>(u_ref);
       case ConvectionScheme::smart:
-        return assemble_momentum_rows<ConvectionScheme::smart>(c, u_ref);
+        return assemble_momentum_rows<ConvectionScheme::smart, C>(u_ref);
       case ConvectionScheme::minmod:
-        return assemble_momentum_rows<ConvectionScheme::minmod>(c, u_ref);
+        return assemble_momentum_rows<ConvectionScheme::minmod, C>(u_ref);
     }
     return 0.0;
   }
 
-  template <ConvectionScheme Scheme>
-  double assemble_momentum_rows(int c, double u_ref) {
+  template <ConvectionScheme Scheme, int c>
+  double assemble_momentum_rows(double u_ref) {
     StencilMatrix& M = m_.momentum[c];
     const double* eps = f_.void_fraction.values.data();
     const double* rho = f_.density.values.data();
@@ -520,51 +538,64 @@ class GasSolver::Step {
     const double* u0 = m_.u_old[c].values.data();
     const double* K = s_.exchange_.coefficient[c].values.data();
     const double* S = s_.exchange_.source[c].values.data();
-    const double* Fc = m_.flux[c].values.data();
+    const double* const F[3] = {m_.flux[0].values.data(), m_.flux[1].values.data(), m_.flux[2].values.data()};
     const double Ac = grid_.face_area(c);
     const std::ptrdiff_t csc = cs_[c];
-    Eigen::VectorXd& b = M.rhs();
-    Eigen::VectorXd& x = m_.x[c];
-    const auto& rows = m_.mrows[c];
-    const auto& links = m_.links[c];
+    double* b = M.rhs().data();
+    double* x = m_.x[c].data();
+    const MomentumRow* rows = m_.mrows[c].data();
+    const std::size_t nrows = m_.mrows[c].size();
+    const auto* links = m_.links[c].data();
     const unsigned char* interior = m_.interior[c].data();
-    std::vector<double>& a_diag = m_.a_diag[c];
+    double* a_diag = m_.a_diag[c].data();
     const double gc = g_[c];
+    const double V = V_, inv_dt = inv_dt_, mu = mu_, uwall = uwall_;
+    const double dcoef[3] = {dcoef_[0], dcoef_[1], dcoef_[2]};
     SparseMatrix& A = M.matrix_values();
     const int* outer = A.outerIndexPtr();
-    const int* inner = A.innerIndexPtr();
+    const std::size_t* entry_node = m_.entry_node[c].data();
     double* val = A.valuePtr();
-    // Node offsets of the six neighbours on lattice c, and the compressed-row position of each
-    // link of an interior row (-z, -y, -x, diagonal, +x, +y, +z).
+    // Node offsets of the six neighbours on lattice c; for each flux lattice d, its own stride
+    // along d and along c.
     std::ptrdiff_t nb[6];
     for (int l = 0; l < 6; ++l) nb[l] = kLinkSide[l] * fs_[c][kLinkAxis[l]];
+    std::ptrdiff_t fdd[3], fdc[3];
+    for (int d = 0; d < 3; ++d) {
+      fdd[d] = fs_[d][d];
+      fdc[d] = fs_[d][c];
+    }
+    // The compressed-row position of each link of an interior row (-z, -y, -x, diagonal, +x,
+    // +y, +z).
     constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
-    return max_over_rows(nt_, rows.size(), [&](std::size_t r) {
+    return max_over_rows(nt_, nrows, [&](std::size_t r) {
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
       const double eps_f = fv::face_mean(eps[L], eps[R]);
       const double rho_f = fv::face_mean(rho[L], rho[R]);
-      const double a0 = fv::momentum_time_coefficient(eps0[L] * rho0[L], eps0[R] * rho0[R], V_, inv_dt_);
-      double ap = a0 + K[mr.u] * V_;
-      double rhs = a0 * u0[mr.u] + S[mr.u] * V_;
-      rhs = fv::momentum_explicit_source(rhs, eps_f, rho_f, Ac, V_, p[L], p[R], gc, mu_, dv[L], dv[R]);
+      const double a0 = fv::momentum_time_coefficient(eps0[L] * rho0[L], eps0[R] * rho0[R], V, inv_dt);
+      double ap = a0 + K[mr.u] * V;
+      double rhs = a0 * u0[mr.u] + S[mr.u] * V;
+      rhs = fv::momentum_explicit_source(rhs, eps_f, rho_f, Ac, V, p[L], p[R], gc, mu, dv[L], dv[R]);
       const bool plain = interior[r] != 0;
       double* row = val + outer[r];
       if (!plain) std::fill(row, val + outer[r + 1], 0.0);
       double anb[6];
       double diag_fold = 0.0;
+      const std::ptrdiff_t n0 = std::ptrdiff_t(mr.u);
+#pragma GCC unroll 6
       for (int l = 0; l < 6; ++l) {
         const int d = kLinkAxis[l];
         const int side = kLinkSide[l];
         double Fout;
         if (d == c) {
+          const double* Fc = F[c];
           Fout = fv::outward_flux(side, Fc[mr.flux[c]], Fc[std::size_t(std::ptrdiff_t(mr.flux[c]) + nb[l])]);
         } else {
-          const double* Fd = m_.flux[d].values.data();
-          const std::size_t a = mr.flux[d] + (side > 0 ? std::size_t(fs_[d][d]) : 0);
-          Fout = fv::outward_flux(side, Fd[a], Fd[a - std::size_t(fs_[d][c])]);
+          const double* Fd = F[d];
+          const std::size_t a = mr.flux[d] + (side > 0 ? std::size_t(fdd[d]) : 0);
+          Fout = fv::outward_flux(side, Fd[a], Fd[a - std::size_t(fdc[d])]);
         }
-        anb[l] = fv::momentum_link(dcoef_[d], Fout);
+        anb[l] = fv::momentum_link(dcoef[d], Fout);
         ap += anb[l];
         if (plain) {
           row[kPos[l]] = -anb[l];
@@ -572,31 +603,29 @@ class GasSolver::Step {
           const MomentumLink& lk = links[r][l];
           if (lk.column == int(r)) {
             diag_fold += lk.sign * anb[l];
-            rhs += anb[l] * lk.wall_factor * uwall_;
+            rhs += anb[l] * lk.wall_factor * uwall;
           } else if (lk.column >= 0) {
             M.add_link(r, l, -lk.sign * anb[l]);
-            rhs += anb[l] * lk.wall_factor * uwall_;
+            rhs += anb[l] * lk.wall_factor * uwall;
           } else {
-            rhs += anb[l] * (lk.sign * u[mr.fixed[l]] + lk.wall_factor * uwall_);
+            rhs += anb[l] * (lk.sign * u[mr.fixed[l]] + lk.wall_factor * uwall);
           }
         }
-        // Deferred correction towards the limited higher-order face value.
+        // Deferred correction towards the limited higher-order face value; the upwind side
+        // chosen by selects, not a branch (the flow's direction changes from face to face).
         if (Scheme != ConvectionScheme::upwind && Fout != 0.0) {
           const std::ptrdiff_t sd = nb[l];
-          const std::ptrdiff_t n0 = std::ptrdiff_t(mr.u);
-          std::ptrdiff_t C = n0, D = n0 + sd, U = n0 - sd;
-          if (Fout < 0.0) {
-            C = n0 + sd;
-            D = n0;
-            U = n0 + 2 * sd;
-          }
+          const bool inflow = Fout < 0.0;
+          const std::ptrdiff_t C = inflow ? n0 + sd : n0;
+          const std::ptrdiff_t D = inflow ? n0 : n0 + sd;
+          const std::ptrdiff_t U = inflow ? n0 + 2 * sd : n0 - sd;
           rhs += fv::deferred_correction(Scheme, Fout, u[U], u[C], u[D]);
         }
       }
       ap -= diag_fold;
-      b[Eigen::Index(r)] = rhs;
+      b[r] = rhs;
       a_diag[r] = ap;
-      x[Eigen::Index(r)] = u[mr.u];
+      x[r] = u[mr.u];
       // Residual of the current iterate, in column order (as a compressed-row product would).
       double ax = 0.0;
       if (plain) {
@@ -611,7 +640,7 @@ class GasSolver::Step {
         ax += row[6] * un[nb[5]];
       } else {
         M.add_diagonal(r, ap);
-        for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[rows[std::size_t(inner[q])].u];
+        for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[entry_node[q]];
       }
       return std::fabs(rhs - ax) / (ap * u_ref);
     });

@@ -57,6 +57,7 @@ struct GasSolver::Impl {
   std::array<std::vector<std::array<int, 3>>, 3> rows;  // active nodes of each lattice
   std::array<std::vector<std::array<detail::MomentumLink, 6>>, 3> links;
   std::array<std::vector<unsigned char>, 3> interior;  // 1: a row of seven plain links
+  std::array<std::vector<std::size_t>, 3> entry_node;  // the lattice node of each stored entry's column
   std::array<StencilMatrix, 3> momentum;
   std::array<std::vector<double>, 3> a_diag, d_coef;
   std::array<Eigen::VectorXd, 3> x;
