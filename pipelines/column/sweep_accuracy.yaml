@@ -25,3 +25,16 @@ runs:
   # Void fraction and interpolation schemes.
   - {name: eps_centroid, method: schemes, pipeline: method3.yaml, set: ["components.coupling.void_fraction_method.method=centroid"]}
   - {name: interp_trilinear, method: schemes, pipeline: method3.yaml, set: ["components.coupling.interpolation.method=trilinear"]}
+  # The distributor as a porous zone (Ergun with the packed layer's voidage and bead size) instead
+  # of the packed layer of beads (issue 12 item 3); compare it with dem_dt_1e-5, its packed twin.
+  - {name: distributor_porous, method: distributor, pipeline: method3_porous.yaml}
+  # The settings the table points to for long runs: porous distributor, DEM step 1e-5 s, gas
+  # step and coupling 2e-4 s (20 DEM steps per gas step).
+  - {name: chosen_porous_gas_2e-4, method: chosen, pipeline: method3_porous.yaml, set: ["components.gas.dt=2.0e-4", "components.coupling.dt=2.0e-4"]}
+  # The same with the zone's voidage set so that its Ergun drop matches the packed layer's
+  # measured one (0.415 instead of the packing's mean 0.426: README "The distributor as a porous
+  # zone").
+  - {name: chosen_porous_0.415_gas_2e-4, method: chosen, pipeline: method3_porous.yaml, set: ["components.gas.dt=2.0e-4", "components.coupling.dt=2.0e-4", "components.distributor.voidage=0.415"]}
+  # The gas step's convergence tolerances loosened (mass 1e-6 -> 1e-5, momentum 1e-4 -> 3e-4):
+  # fewer outer iterations per step.
+  - {name: gas_tolerances_loose, method: gas_tolerance, pipeline: method3.yaml, set: ["components.gas.solver.mass_tolerance=1.0e-5", "components.gas.solver.momentum_tolerance=3.0e-4"]}

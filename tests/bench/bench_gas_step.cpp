@@ -9,7 +9,8 @@
 // loop's solver; default multigrid), GAS_SOLVERS (the gas-alone passes, below), GAS_MG_SCALE
 // (multigrid coarse-correction scale), GAS_PRECOND=diagonal|ilut|dilu|multigrid (eigen), GAS_PTOL,
 // GAS_ILUT_FILL, GAS_ILUT_DROP, GAS_NCORR (pressure correctors), GAS_ALPHA_U (momentum
-// relaxation), GAS_LOG_ITERATIONS (print residuals).
+// relaxation), GAS_MTOL (the momentum linear solves' tolerance), GAS_OUTER_MOMENTUM_TOL and
+// GAS_OUTER_MASS_TOL (the step's convergence tolerances), GAS_LOG_ITERATIONS (print residuals).
 //
 // The particles form a packed layer (eps ~ 0.4, floor 0.37) 11 mm thick above z = 17 mm with the
 // paper's d = 0.5 mm; U = 0.3 m/s; the fluid step is the paper's 1e-4 s. Each step: void fraction
@@ -302,6 +303,8 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("GAS_ALPHA_U")) c.solver.momentum_relaxation = std::atof(e);
   if (const char* e = std::getenv("GAS_PTOL")) c.solver.pressure_solver.tolerance = std::atof(e);
   if (const char* e = std::getenv("GAS_MTOL")) c.solver.momentum_solver.tolerance = std::atof(e);
+  if (const char* e = std::getenv("GAS_OUTER_MOMENTUM_TOL")) c.solver.momentum_tolerance = std::atof(e);
+  if (const char* e = std::getenv("GAS_OUTER_MASS_TOL")) c.solver.mass_tolerance = std::atof(e);
   if (const char* e = std::getenv("GAS_MG_SCALE"))
     c.solver.pressure_solver.multigrid_correction_scale = std::atof(e);
   if (const char* e = std::getenv("GAS_PRESSURE_SOLVER"))
