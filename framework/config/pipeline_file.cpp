@@ -46,11 +46,11 @@ ResolvedPipeline resolve_loaded(LoadedYaml loaded, const std::string& file, std:
       chain.insert(key);
       ResolvedPipeline parent = resolve_loaded(load_yaml_file(base.string()), base.string(), chain, files);
       chain.erase(key);
-      merge_into(out.value, out.marks, parent.value, parent.marks);
+      merge_into(out.value, out.marks, parent.value, parent.marks, "", true);
     }
     loaded.value.erase("extend");
   }
-  merge_into(out.value, out.marks, loaded.value, loaded.marks);
+  merge_into(out.value, out.marks, loaded.value, loaded.marks, "", true);
   files.push_back(file);
   return out;
 }
@@ -170,7 +170,7 @@ void emit(YAML::Emitter& out, const nlohmann::json& v) {
 }  // namespace
 
 void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::json& over, const SourceMap& over_marks,
-                const std::string& path) {
+                const std::string& path, bool keep_deletions) {
   if (!over.is_object() || !base.is_object()) {
     base_marks.erase_subtree(path);
     base = over;
@@ -183,6 +183,10 @@ void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::jso
     if (it.value().is_null()) {  // null deletes: a method can drop a scene's component
       base.erase(it.key());
       base_marks.erase_subtree(child);
+      // Inside a file that is itself extended, the deletion must also reach the files merged
+      // before it (its siblings in the extending file's list): keep it as a null until the
+      // whole chain is merged (strip_deletions).
+      if (keep_deletions) base[it.key()] = nullptr;
       continue;
     }
     if (!base.contains(it.key())) {
@@ -190,16 +194,35 @@ void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::jso
       base_marks.erase_subtree(child);
       copy_marks(base_marks, over_marks, child);
     } else {
-      merge_into(base[it.key()], base_marks, it.value(), over_marks, child);
+      merge_into(base[it.key()], base_marks, it.value(), over_marks, child, keep_deletions);
     }
   }
 }
+
+namespace {
+
+// The nulls merge_into kept for deletions, removed once every file is merged (a null in the
+// final pipeline would read as a key that is there).
+void strip_deletions(nlohmann::json& v) {
+  if (!v.is_object()) return;
+  for (auto it = v.begin(); it != v.end();) {
+    if (it.value().is_null()) {
+      it = v.erase(it);
+    } else {
+      strip_deletions(it.value());
+      ++it;
+    }
+  }
+}
+
+}  // namespace
 
 ResolvedPipeline resolve_pipeline(const std::string& file, const std::vector<std::string>& overrides) {
   if (!fs::exists(file)) throw ConfigError(file + ": pipeline file not found");
   std::set<std::string> chain{fs::weakly_canonical(file).string()};
   std::vector<std::string> files;
   ResolvedPipeline p = resolve_loaded(load_yaml_file(file), file, chain, files);
+  strip_deletions(p.value);
   p.files = files;
   for (const auto& o : overrides) apply_override(p, o);
   return p;
@@ -210,6 +233,7 @@ ResolvedPipeline resolve_pipeline_text(const std::string& text, const std::strin
   std::set<std::string> chain;
   std::vector<std::string> files;
   ResolvedPipeline p = resolve_loaded(parse_yaml(text, name), name, chain, files);
+  strip_deletions(p.value);
   p.files = files;
   for (const auto& o : overrides) apply_override(p, o);
   return p;

@@ -83,6 +83,27 @@ TEST_F(ConfigExtend, ChildOverridesSceneAndKeepsOrigins) {
   EXPECT_EQ(p.files.size(), 2u);
 }
 
+// A null deletes the key from every file merged before it, also when the null sits in a file
+// that is itself extended and whose own bases define the same component: here the fragment
+// extends a base that defines `d`, and its null must remove the `file` that the scene (merged
+// before the fragment) gave `d`. Before the deletions were kept through the chain, the null was
+// spent on the fragment's own base and the scene's key survived.
+TEST_F(ConfigExtend, NullInAnExtendedFragmentDeletesFromEarlierFiles) {
+  write("scene.yaml", "components:\n  d: {type: packed, file: layer.h5, material: glass}\n  e: {type: y}\n");
+  write("base.yaml", "components:\n  d: {type: porous, material: ~}\n");
+  write("fragment.yaml", "extend: base.yaml\ncomponents:\n  d: {file: ~, voidage: 0.4}\n  e: ~\n");
+  const auto main = write("main.yaml", "extend: [scene.yaml, fragment.yaml]\n");
+  const auto p = resolve_pipeline(main);
+  const auto& d = p.value["components"]["d"];
+  EXPECT_EQ(d["type"], "porous");
+  EXPECT_FALSE(d.contains("file")) << d.dump();
+  EXPECT_FALSE(d.contains("material")) << d.dump();
+  EXPECT_EQ(d["voidage"], 0.4);
+  EXPECT_FALSE(p.value["components"].contains("e"));
+  // No deletion marker is left in the resolved pipeline.
+  EXPECT_EQ(p.value.dump().find("null"), std::string::npos) << p.value.dump();
+}
+
 TEST_F(ConfigExtend, SetOverridesAnyKeyAndIsLocated) {
   const auto f = write("p.yaml", "run:\n  end_time: 1.0\ncomponents:\n  a: {type: x, pts: [1, 2]}\n");
   auto p = resolve_pipeline(f, {"run.end_time=3e-3", "components.a.pts[1]=7", "components.a.new.deep=[1,2]"});
