@@ -138,6 +138,26 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
   const int plot_bottom = L.plot_top + L.plot_height;  // first row below the cells (the border)
   const int height = plot_bottom + 1 + tick + pad + line_h + pad + line_h + pad;
 
+  // The times over the plots, all in one form that fits every plot's pitch, so that on narrow
+  // plots neighbours' times do not run together: "t = 0.12 s", then "0.12 s", then smaller.
+  bool time_brief = false;
+  int time_scale = 1;
+  {
+    const int room = L.plot_width + gap - 2 * s;
+    auto fits = [&](bool brief, int k) {
+      for (double t : times) {
+        const std::string label = brief ? time_label(t).substr(4) : time_label(t);
+        if (text_width(label, k) > room) return false;
+      }
+      return true;
+    };
+    bool found = false;
+    for (int k = s; k >= 1 && !found; --k)
+      for (bool brief : {false, true})
+        if (!found && fits(brief, k)) time_brief = brief, time_scale = k, found = true;
+    if (!found) time_brief = true, time_scale = 1;
+  }
+
   RgbImage img(width, height, kWhite);
   for (std::size_t n = 0; n < frames.size(); ++n) {
     const int left = L.plot_left[n];
@@ -148,7 +168,8 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
         fill_rect(img, x0, y0, x0 + L.upscale, y0 + L.upscale, grey(grey_level(f(k, i), o.eps_min)));
       }
     stroke_rect(img, left - 1, L.plot_top - 1, left + L.plot_width + 1, plot_bottom + 1, kBlack);
-    draw_text(img, left + L.plot_width / 2, pad, time_label(times[n]), kBlack, s, Align::centre);
+    draw_text(img, left + L.plot_width / 2, pad + (s - time_scale) * kCapHeight,
+              time_brief ? time_label(times[n]).substr(4) : time_label(times[n]), kBlack, time_scale, Align::centre);
     for (double v : L.x_ticks_mm) {
       const int c = left + axis_offset(v, L.x_lo_mm, L.x_hi_mm, L.plot_width);
       fill_rect(img, c, plot_bottom + 1, c + 1, plot_bottom + 1 + tick, kBlack);

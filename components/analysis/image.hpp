@@ -56,7 +56,8 @@ struct FrameFigureLayout {
   std::vector<double> x_ticks_mm, z_ticks_mm, bar_ticks;
 };
 
-// Frames side by side on white, each with the time over it ("t = 0.12 s") and x ticks in mm
+// Frames side by side on white, each with the time over it ("t = 0.12 s", or "0.12 s" where the
+// plots are too narrow for the long form; one form for all) and x ticks in mm
 // under it, z ticks in mm left of the first, one colour bar (void fraction, eps_min to 1)
 // right of the last. Frames must share one grid. Pure grey, so it is stored as greyscale.
 GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> times,

@@ -297,6 +297,23 @@ TEST(AnalysisImage, EachFrameCarriesItsTime) {
   EXPECT_GT(ink_count(a, L.plot_left[0], 0, L.plot_left[0] + L.plot_width, L.plot_top - 1), 20);
 }
 
+// On narrow plots (the column's 15 cells across) the times stay within their plots' pitch: a
+// white column of pixels separates every two neighbours' times, and each still has its ink.
+TEST(AnalysisImage, TimesOfNarrowFramesDoNotRunTogether) {
+  std::vector<Field2D> frames(8, Field2D::filled(15, 80, 0.0, 0.0, 0.002, 0.002, 0.5));
+  const std::vector<double> times = {0.0, 0.02, 0.04, 0.08, 0.1, 0.12, 0.16, 0.18};
+  FrameFigureLayout L;
+  const GreyImage s = frame_figure(frames, times, {}, &L);
+  for (std::size_t n = 0; n < frames.size(); ++n)
+    EXPECT_GT(ink_count(s, L.plot_left[n], 0, L.plot_left[n] + L.plot_width, L.plot_top - 1), 10) << n;
+  for (std::size_t n = 1; n < frames.size(); ++n) {
+    bool white_column = false;
+    for (int c = L.plot_left[n - 1] + L.plot_width / 2; c < L.plot_left[n] + L.plot_width / 2 && !white_column; ++c)
+      white_column = ink_count(s, c, 0, c + 1, L.plot_top - 1) == 0;
+    EXPECT_TRUE(white_column) << "the times over frames " << n - 1 << " and " << n << " touch";
+  }
+}
+
 TEST(AnalysisImage, StripPutsFramesSideBySideEachWithItsCellsAndTime) {
   std::vector<Field2D> frames = {ramp(), ramp(), ramp()};
   for (auto& v : frames[1].values) v = 1.0;  // white
