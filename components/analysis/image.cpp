@@ -38,12 +38,14 @@ GreyImage greyscale_image(const Field2D& f, const GreyscaleOptions& o) {
   return img;
 }
 
-std::string time_label(double t) {
+std::string time_value_label(double t) {
   char buf[48];
   // Rounded to 1e-9 s so 0.1 + 0.02 prints as 0.12, not 0.12000000000000001.
-  std::snprintf(buf, sizeof buf, "t = %.9g s", std::round(t * 1e9) / 1e9 + 0.0);
+  std::snprintf(buf, sizeof buf, "%.9g s", std::round(t * 1e9) / 1e9 + 0.0);
   return buf;
 }
+
+std::string time_label(double t) { return "t = " + time_value_label(t); }
 
 namespace {
 
@@ -139,23 +141,24 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
   const int height = plot_bottom + 1 + tick + pad + line_h + pad + line_h + pad;
 
   // The times over the plots, all in one form that fits every plot's pitch, so that on narrow
-  // plots neighbours' times do not run together: "t = 0.12 s", then "0.12 s", then smaller.
-  bool time_brief = false;
+  // plots neighbours' times do not run together: "t = 0.12 s", then "0.12 s", each at the text
+  // scale and then smaller; the last form is used if none fits.
+  std::string (*time_text)(double) = &time_label;
   int time_scale = 1;
   {
     const int room = L.plot_width + gap - 2 * s;
-    auto fits = [&](bool brief, int k) {
-      for (double t : times) {
-        const std::string label = brief ? time_label(t).substr(4) : time_label(t);
-        if (text_width(label, k) > room) return false;
-      }
+    auto fits = [&](std::string (*form)(double), int k) {
+      for (double t : times)
+        if (text_width(form(t), k) > room) return false;
       return true;
     };
     bool found = false;
     for (int k = s; k >= 1 && !found; --k)
-      for (bool brief : {false, true})
-        if (!found && fits(brief, k)) time_brief = brief, time_scale = k, found = true;
-    if (!found) time_brief = true, time_scale = 1;
+      for (auto form : {&time_label, &time_value_label})
+        if (!found) {
+          time_text = form, time_scale = k;
+          found = fits(form, k);
+        }
   }
 
   RgbImage img(width, height, kWhite);
@@ -169,7 +172,7 @@ GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> 
       }
     stroke_rect(img, left - 1, L.plot_top - 1, left + L.plot_width + 1, plot_bottom + 1, kBlack);
     draw_text(img, left + L.plot_width / 2, pad + (s - time_scale) * kCapHeight,
-              time_brief ? time_label(times[n]).substr(4) : time_label(times[n]), kBlack, time_scale, Align::centre);
+              time_text(times[n]), kBlack, time_scale, Align::centre);
     for (double v : L.x_ticks_mm) {
       const int c = left + axis_offset(v, L.x_lo_mm, L.x_hi_mm, L.plot_width);
       fill_rect(img, c, plot_bottom + 1, c + 1, plot_bottom + 1 + tick, kBlack);

@@ -63,8 +63,9 @@ struct FrameFigureLayout {
 GreyImage frame_figure(std::span<const Field2D> frames, std::span<const double> times,
                        const FrameFigureOptions& options = {}, FrameFigureLayout* layout = nullptr);
 
-// "t = 0.12 s": the time to 1e-9 s, shortest form.
+// "t = 0.12 s": the time to 1e-9 s, shortest form; time_value_label without the "t = ".
 std::string time_label(double t);
+std::string time_value_label(double t);
 
 // The bytes of a PNG file (zlib-compressed IDAT).
 std::vector<std::uint8_t> encode_png(const GreyImage& image);

@@ -46,11 +46,11 @@ ResolvedPipeline resolve_loaded(LoadedYaml loaded, const std::string& file, std:
       chain.insert(key);
       ResolvedPipeline parent = resolve_loaded(load_yaml_file(base.string()), base.string(), chain, files);
       chain.erase(key);
-      merge_into(out.value, out.marks, parent.value, parent.marks, "", true);
+      merge_into(out.value, out.marks, parent.value, parent.marks);
     }
     loaded.value.erase("extend");
   }
-  merge_into(out.value, out.marks, loaded.value, loaded.marks, "", true);
+  merge_into(out.value, out.marks, loaded.value, loaded.marks);
   files.push_back(file);
   return out;
 }
@@ -170,7 +170,7 @@ void emit(YAML::Emitter& out, const nlohmann::json& v) {
 }  // namespace
 
 void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::json& over, const SourceMap& over_marks,
-                const std::string& path, bool keep_deletions) {
+                const std::string& path) {
   if (!over.is_object() || !base.is_object()) {
     base_marks.erase_subtree(path);
     base = over;
@@ -181,12 +181,11 @@ void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::jso
   for (auto it = over.begin(); it != over.end(); ++it) {
     const std::string child = SourceMap::join(path, it.key());
     if (it.value().is_null()) {  // null deletes: a method can drop a scene's component
-      base.erase(it.key());
+      // The null stays as the deletion's marker: inside a file that is itself extended, the
+      // deletion must also reach the files merged before it (its siblings in the extending
+      // file's list). strip_deletions removes the markers once the whole chain is merged.
+      base[it.key()] = nullptr;
       base_marks.erase_subtree(child);
-      // Inside a file that is itself extended, the deletion must also reach the files merged
-      // before it (its siblings in the extending file's list): keep it as a null until the
-      // whole chain is merged (strip_deletions).
-      if (keep_deletions) base[it.key()] = nullptr;
       continue;
     }
     if (!base.contains(it.key())) {
@@ -194,7 +193,7 @@ void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::jso
       base_marks.erase_subtree(child);
       copy_marks(base_marks, over_marks, child);
     } else {
-      merge_into(base[it.key()], base_marks, it.value(), over_marks, child, keep_deletions);
+      merge_into(base[it.key()], base_marks, it.value(), over_marks, child);
     }
   }
 }
@@ -215,28 +214,30 @@ void strip_deletions(nlohmann::json& v) {
   }
 }
 
+// The merged chain as the run sees it: no deletion markers, the files read, then the overrides.
+ResolvedPipeline finish(ResolvedPipeline p, std::vector<std::string> files, const std::vector<std::string>& overrides) {
+  strip_deletions(p.value);
+  p.files = std::move(files);
+  for (const auto& o : overrides) apply_override(p, o);
+  return p;
+}
+
 }  // namespace
 
 ResolvedPipeline resolve_pipeline(const std::string& file, const std::vector<std::string>& overrides) {
   if (!fs::exists(file)) throw ConfigError(file + ": pipeline file not found");
   std::set<std::string> chain{fs::weakly_canonical(file).string()};
   std::vector<std::string> files;
-  ResolvedPipeline p = resolve_loaded(load_yaml_file(file), file, chain, files);
-  strip_deletions(p.value);
-  p.files = files;
-  for (const auto& o : overrides) apply_override(p, o);
-  return p;
+  ResolvedPipeline p = resolve_loaded(load_yaml_file(file), file, chain, files);  // fills `files`
+  return finish(std::move(p), std::move(files), overrides);
 }
 
 ResolvedPipeline resolve_pipeline_text(const std::string& text, const std::string& name,
                                        const std::vector<std::string>& overrides) {
   std::set<std::string> chain;
   std::vector<std::string> files;
-  ResolvedPipeline p = resolve_loaded(parse_yaml(text, name), name, chain, files);
-  strip_deletions(p.value);
-  p.files = files;
-  for (const auto& o : overrides) apply_override(p, o);
-  return p;
+  ResolvedPipeline p = resolve_loaded(parse_yaml(text, name), name, chain, files);  // fills `files`
+  return finish(std::move(p), std::move(files), overrides);
 }
 
 std::string to_yaml(const nlohmann::json& value) {

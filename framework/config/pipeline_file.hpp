@@ -25,11 +25,11 @@ ResolvedPipeline resolve_pipeline(const std::string& file, const std::vector<std
 ResolvedPipeline resolve_pipeline_text(const std::string& text, const std::string& name,
                                        const std::vector<std::string>& overrides = {});
 
-// Deep merge of `over` into `base`; marks follow the values. A null in `over` deletes the key
-// from `base`; with keep_deletions the null stays in `base` too, so that the deletion also
-// applies to what is merged under `base` later (resolving an `extend` chain).
+// Deep merge of `over` into `base`; marks follow the values. A null in `over` deletes the key's
+// value from `base` and stays there as a null, so that the deletion also applies to what is
+// merged under `base` later (resolving an `extend` chain); resolve_pipeline removes the nulls.
 void merge_into(nlohmann::json& base, SourceMap& base_marks, const nlohmann::json& over,
-                const SourceMap& over_marks, const std::string& path = "", bool keep_deletions = false);
+                const SourceMap& over_marks, const std::string& path = "");
 
 // The resolved pipeline as YAML text, for the copy stored in every output file.
 std::string to_yaml(const nlohmann::json& value);

@@ -23,13 +23,25 @@ import numpy as np
 
 
 def read(path):
-    import h5py
-    with h5py.File(path, "r") as f:
-        missing = [k for k in ("x", "y", "z", "d") if k not in f]
-        if missing:
-            raise ValueError(f"{path}: not a packing file: no dataset {', '.join(missing)} "
-                             "(a packing holds x, y, z and d in m)")
-        return {k: f[k][()].astype(float) for k in ("x", "y", "z", "d")}
+    """x, y, z, d (m) of a particle file as particles/group reads it: HDF5 datasets, or a CSV
+    file with a header row naming the columns (lines starting with # are comments)."""
+    names = ("x", "y", "z", "d")
+    if path.endswith(".h5"):
+        from .run import _open_h5
+        with _open_h5(path) as f:
+            missing = [k for k in names if k not in f]
+            if missing:
+                raise ValueError(f"{path}: not a packing file: no dataset {', '.join(missing)} "
+                                 "(a packing holds x, y, z and d in m)")
+            return {k: np.asarray(f[k][()], dtype=float) for k in names}
+    import csv
+    with open(path) as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
+    header = [h.strip() for h in rows[0]] if rows else []
+    missing = [k for k in names if k not in header]
+    if missing:
+        raise ValueError(f"{path}: not a packing file: no column {', '.join(missing)} in its header")
+    return {k: np.array([float(r[header.index(k)]) for r in rows[1:]]) for k in names}
 
 
 def fill_top(p, highest=200):

@@ -102,16 +102,8 @@ def bed_weight_per_area(run):
     bed = c["bed"]
     dem = c["dem"]
     rho_p = float(dem["materials"][bed["material"]]["density"])
-    path = bed["file"]
-    if path.endswith(".h5"):
-        with _open_h5(path) as f:
-            d = np.asarray(f["d"][...])
-    else:
-        import csv
-        with open(path) as f:
-            rows = [r for r in csv.reader(f) if r and not r[0].lstrip().startswith("#")]
-        col = [h.strip() for h in rows[0]].index("d")
-        d = np.array([float(r[col]) for r in rows[1:]])
+    from .packing import read
+    d = read(bed["file"])["d"]
     gas = c.get("gas", {})
     rho_g = float(gas.get("outlet_pressure", 101325.0)) * float(gas.get("molar_mass", 0.029)) / (
         R_GAS * float(gas.get("temperature", 293.15)))
