@@ -46,6 +46,7 @@ std::size_t pair_block(ParticleStore& s, NeighbourList& nl, const ContactContext
     }
   }
   if (b.count > 0) contacts += std::size_t(b.count), evaluate(b, L, rolling, uniform);
+  flush_row(b, s.ft.data());
   return contacts;
 }
 

@@ -98,12 +98,14 @@ void evaluate(Batch& b, const PairLoop& L) {
     for (int o = 0; o < 12; ++o) *reinterpret_cast<typename P::V*>(&b.out[o][base]) = outs[o]->v;
   }
   // Apply in list order. The batch is in row order, so the contacts of one particle i come in a
-  // run: their sum is kept in registers and added once (a j is never the current i: j > i).
-  std::uint32_t cur = b.i[0];
-  double fi[6] = {0, 0, 0, 0, 0, 0};
+  // run: their sum is kept in registers and added once (a j is never the current i: j > i), also
+  // across batches (Batch::row).
+  std::uint32_t cur = b.row;
+  double fi[6];
+  for (int o = 0; o < 6; ++o) fi[o] = b.row_sum[o];
   for (int q = 0; q < n; ++q) {
     if (b.i[q] != cur) {
-      add_to(L.ft[cur], fi[0], fi[1], fi[2], fi[3], fi[4], fi[5]);
+      if (cur != Batch::kNoRow) add_to(L.ft[cur], fi[0], fi[1], fi[2], fi[3], fi[4], fi[5]);
       for (double& v : fi) v = 0.0;
       cur = b.i[q];
     }
@@ -114,7 +116,8 @@ void evaluate(Batch& b, const PairLoop& L) {
              b.out[7][q], b.out[8][q]);
     L.hist[b.k[q]] = {b.out[9][q], b.out[10][q], b.out[11][q]};
   }
-  add_to(L.ft[cur], fi[0], fi[1], fi[2], fi[3], fi[4], fi[5]);
+  b.row = cur;
+  for (int o = 0; o < 6; ++o) b.row_sum[o] = fi[o];
   b.count = 0;
 }
 

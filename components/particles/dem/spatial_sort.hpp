@@ -1,7 +1,9 @@
 #pragma once
 // Periodic spatial sorting for cache locality: particles are reordered by cell (z slowest), the
 // free block and the prescribed block each on their own so the free particles stay first.
-// A stable counting sort, so equal cells keep their previous relative order (deterministic).
+// A counting sort by cell, and by global id within a cell: the order depends on the positions
+// and ids only, never on the order before, so a rank holding part of the particles orders them
+// as the whole set would be ordered (issue 13: bitwise across rank counts).
 #include <cstdint>
 #include <vector>
 
