@@ -1,5 +1,6 @@
 #include "components/particles/dem/dem_solver.hpp"
 
+#include <mpi.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "components/particles/dem/pair_batch.hpp"
 #include "components/particles/dem/spatial_sort.hpp"
 #include "framework/core/errors.hpp"
+#include "framework/parallel/ranks.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -47,6 +49,10 @@ DemSolver::DemSolver(DemSettings settings, MaterialTable materials)
     throw ConfigError("DEM: a start-up relaxation (relax_time > 0) needs relax_max_speed > 0");
   materials_.finalise();
   rolling_ = materials_.any_rolling_friction();
+  // Over ranks (issue 13, dem_ranks.cpp): each rank owns a slab of the particles.
+  distributed_ = parallel::active();
+  rank_ = parallel::rank();
+  ranks_ = parallel::size();
   const BatchKernel k = batch_kernel(settings_.simd);
   kernel_ = k.evaluate;
   kernel_isa_ = k.isa;
@@ -141,7 +147,10 @@ void DemSolver::initialise(const ParticleSet& ps, double t0) {
   steps_ = 0;
   rebuilds_ = sorts_ = rebuilds_since_sort_ = 0;
   half_step_ = false;
-  finish_setup();
+  finish_setup();  // r_max_ and the grid from the whole set, alike on every rank
+  total_particles_ = n;
+  owned_free_ = store_.n_free;
+  if (distributed_) keep_own_slab();
   rebuild(true);
   check_initial_overlaps();
   compute_forces(t0, 0.0);
@@ -150,7 +159,21 @@ void DemSolver::initialise(const ParticleSet& ps, double t0) {
 
 void DemSolver::check_initial_overlaps() {
   relaxing_ = settings_.relax_time > 0.0 && time() < settings_.relax_time;
-  const OverlapSummary o = find_deep_overlaps(store_, list_, walls_, wall_now_, settings_.max_initial_overlap);
+  OverlapSummary o = find_deep_overlaps(store_, list_, walls_, wall_now_, settings_.max_initial_overlap);
+  if (distributed_) {
+    // Decided alike on every rank (a pair at a slab face is seen by two ranks: the count is an
+    // upper bound); the details are those of this rank's deepest, if it has one.
+    std::uint64_t local = o.count, total = 0;
+    MPI_Allreduce(&local, &total, 1, MPI_UINT64_T, MPI_SUM, parallel::comm());
+    if (total == 0) return;
+    if (o.count == 0) {
+      const std::string msg = "DEM: initial overlaps deeper than " + std::to_string(100.0 * settings_.max_initial_overlap) +
+                              " % of a diameter in other ranks' slabs";
+      if (relaxing_) return;
+      throw RunError(msg + "; fix the packing (e.g. pour it), or set relax_time and relax_max_speed");
+    }
+    o.count = std::size_t(total);
+  }
   if (o.count == 0) return;
   std::ostringstream os;
   os << o.count << " initial overlaps deeper than " << 100.0 * settings_.max_initial_overlap
@@ -240,10 +263,23 @@ void DemSolver::finish_setup() {
 
 void DemSolver::rebuild(bool sort) {
   std::vector<std::uint32_t> renumber;
-  if (sort) {
+  std::vector<IdPairHistory> carried_pairs;
+  std::vector<IdWallHistory> carried_walls;
+  if (distributed_) {
+    // Migration, ghosts and the order (dem_ranks.cpp); the lists start empty and get their
+    // histories by id.
+    const Clock::time_point c0 = Clock::now();
+    redistribute(sort, carried_pairs, carried_walls);
+    list_ = NeighbourList{};
+    if (sort) ++sorts_, rebuilds_since_sort_ = 0;
+    else ++rebuilds_since_sort_;
+    timings_.neighbour_sort += seconds(c0, Clock::now());
+  } else if (sort) {
     const Clock::time_point c0 = Clock::now();
     const std::vector<std::uint32_t> order = spatial_order(store_, grid_);
     store_.permute(order);
+    for (std::size_t k = 0; k < store_.size(); ++k)
+      store_.sort_cell[k] = grid_.cell_of(store_.pos[k].x, store_.pos[k].y, store_.pos[k].z);
     renumber.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) renumber[order[k]] = std::uint32_t(k);
     ++sorts_;
@@ -256,12 +292,17 @@ void DemSolver::rebuild(bool sort) {
   reach_centre_.setZero();
   steps_built_ = steps_;
   list_.rebuild(store_, grid_, skin_, !settings_.exclude_prescribed_from_search, walls_, wall_now_, renumber);
+  if (distributed_) finish_distributed_build(carried_pairs, carried_walls);
   wall_built_ = wall_now_;
   t_built_ = time();
   prescribed_built_ = prescribed_.law->at(t_built_);
   ++rebuilds_;
   if (settings_.exclude_prescribed_from_search) check_separation();
   clearance_ = domain_clearance(store_, settings_.domain_lo, settings_.domain_hi);
+  if (distributed_) {
+    MPI_Allreduce(MPI_IN_PLACE, clearance_.lo, 3, MPI_DOUBLE, MPI_MIN, parallel::comm());
+    MPI_Allreduce(MPI_IN_PLACE, clearance_.hi, 3, MPI_DOUBLE, MPI_MIN, parallel::comm());
+  }
   check_domain(DisplacementBox{});
 }
 
@@ -270,9 +311,10 @@ void DemSolver::adapt_skin() {
   SkinObservation o;
   o.skin = skin_;
   o.steps = double(steps_ - steps_built_);
-  o.candidates = double(list_.nbr.size());
-  o.candidates_half_skin = double(list_.candidates_half_skin);
-  o.free_particles = double(store_.n_free);
+  // Over ranks: the sums over all ranks (finish_distributed_build), so every rank chooses alike.
+  o.candidates = double(distributed_ ? global_candidates_ : list_.nbr.size());
+  o.candidates_half_skin = double(distributed_ ? global_half_skin_ : list_.candidates_half_skin);
+  o.free_particles = double(distributed_ ? global_free_ : store_.n_free);
   o.largest_diameter = 2.0 * r_max_;
   const double s = choose_skin(o);
   if (s == skin_) return;
@@ -330,6 +372,7 @@ DemSolver::RebuildCause DemSolver::rebuild_needed(const DisplacementBox& moved) 
 }
 
 void DemSolver::compute_forces(double t, double history_dt) {
+  if (distributed_) exchange_ghosts();
   const int nt = thread_count();
   if (nt != list_.threads) list_.partition(nt);
   reset_forces(store_, gravity_(t), nt);
@@ -397,13 +440,20 @@ void DemSolver::step() {
 
   const Clock::time_point c0 = Clock::now();
   ContactCounts n;
-  if (nt == 1) {
-    moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, reach_centre_, 1);
+  if (nt == 1 || distributed_) {
+    // Over ranks the ghosts' states and the global box come between the sweep and the contacts,
+    // outside any OpenMP region.
+    moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, reach_centre_, nt);
+    if (distributed_) {
+      exchange_ghosts();
+      reduce_box(moved);
+    }
     if (!between()) {
       fail_if_not_finite();
       rebuild_now();
     }
-    n = contact_forces_in_region(0, store_, list_, walls_, wall_now_, ctx, spill_);
+    n = nt == 1 ? contact_forces_in_region(0, store_, list_, walls_, wall_now_, ctx, spill_)
+                : add_contact_forces(store_, list_, walls_, wall_now_, ctx, spill_);
   } else {
     // One OpenMP region per step in the common case (the sweep, then the contacts), so the team
     // is woken once; a step that rebuilds its lists leaves the region to do so.
@@ -476,6 +526,7 @@ void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
 }
 
 void DemSolver::copy_to(ParticleSet& ps) const {
+  if (distributed_) return copy_to_from_ranks(ps);
   const std::size_t n = store_.size();
   if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
     throw RunError("DEM: copy_to() into a particle set of a different size");
@@ -507,6 +558,7 @@ void DemSolver::copy_to(ParticleSet& ps) const {
 }
 
 void DemSolver::count_contacts(std::vector<std::uint16_t>& out) const {
+  if (distributed_) return count_contacts_over_ranks(out);
   std::vector<std::uint32_t> n(store_.size(), 0);
   const PosRad* pos = store_.pos.data();
   // The same touching tests, in the same arithmetic, as the force loop (contact_forces.cpp), so
@@ -535,6 +587,7 @@ void DemSolver::count_contacts(std::vector<std::uint16_t>& out) const {
 }
 
 std::size_t DemSolver::count_outside_domain() const {
+  if (distributed_) return count_outside_over_ranks();
   return count_outside(store_, settings_.domain_lo, settings_.domain_hi);
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "components/particles/dem/contact_forces.hpp"
+#include "components/particles/dem/decomposition.hpp"
 #include "components/particles/dem/diagnostics.hpp"
 #include "components/particles/dem/material.hpp"
 #include "components/particles/dem/neighbour_list.hpp"
@@ -149,8 +150,16 @@ class DemSolver {
 
   double time() const { return t0_ + double(steps_) * settings_.dt; }
   std::int64_t steps_done() const { return steps_; }
-  // Particles the solver integrates (the prescribed ones are placed by their law, never integrated).
-  std::size_t free_particles() const { return store_.n_free; }
+  // Particles the solver integrates (the prescribed ones are placed by their law, never integrated);
+  // over ranks, this rank's.
+  std::size_t free_particles() const { return distributed_ ? owned_free_ : store_.n_free; }
+  // Over ranks (issue 13): this rank, the rank count, the ghosts held here, and how often the
+  // slabs' cuts were moved to even out the counts.
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  std::size_t ghost_particles() const { return distributed_ ? store_.n_free - owned_free_ : 0; }
+  std::int64_t rebalances() const { return rebalances_; }
+  const SlabCuts& slab_cuts() const { return cuts_; }
   const DemSettings& settings() const { return settings_; }
   const TimeStepReport& time_step_report() const { return dt_report_; }
   std::size_t count_outside_domain() const;
@@ -183,6 +192,48 @@ class DemSolver {
   void check_initial_overlaps();
   void end_of_relaxation();
   [[noreturn]] void throw_outside(const std::vector<OutsideParticle>& out) const;
+
+  // Over ranks (dem_ranks.cpp; decomposition.hpp for the slabs). A history keyed by global ids,
+  // as it travels to the ranks that own either particle after a rebuild.
+  struct IdPairHistory {
+    std::uint64_t a, b;
+    Vec3 xi;  // of a relative to b
+  };
+  struct IdWallHistory {
+    std::uint64_t id;
+    std::uint64_t wall;
+    Vec3 xi;
+  };
+  bool is_owned(std::size_t k) const { return k < store_.n_free && (store_.ghost.empty() || !store_.ghost[k]); }
+  // Keeps only this rank's slab of the whole particle set that initialise() read.
+  void keep_own_slab();
+  // The rebuild's part over ranks: new cuts if the counts drifted apart, particles to their new
+  // owners with the histories of their pairs and walls, ghosts to the ranks that need them, and
+  // the store in (sort_cell, id) order (after computing new sort cells when `sort`).
+  void redistribute(bool sort, std::vector<IdPairHistory>& pairs, std::vector<IdWallHistory>& walls);
+  // After the lists are built: the histories put back, and what every rank must decide alike
+  // (wall clearances, domain clearance, the skin's counts) reduced over ranks.
+  void finish_distributed_build(std::vector<IdPairHistory>& pairs, std::vector<IdWallHistory>& walls);
+  // Every step: the owners' positions and velocities into the ghosts.
+  void exchange_ghosts();
+  // The whole particle set's state on every rank (a collective), for copy_to and the counts.
+  void copy_to_from_ranks(ParticleSet& particles) const;
+  void count_contacts_over_ranks(std::vector<std::uint16_t>& out) const;
+  std::size_t count_outside_over_ranks() const;
+  void reduce_box(struct DisplacementBox& box) const;
+  // The whole state as one rank would hold it (same order, same history lists), on every rank.
+  void gather_state(ParticleStore& store, std::vector<Eigen::Vector3d>& built_at, std::vector<PairHistory>& pairs,
+                    std::vector<WallHistory>& walls) const;  // this rank's box in, the global box out
+
+  bool distributed_ = false;
+  int rank_ = 0, ranks_ = 1;
+  SlabCuts cuts_;
+  std::size_t owned_free_ = 0;          // free particles this rank owns
+  std::size_t total_particles_ = 0;     // in the whole ParticleSet (all ranks)
+  std::size_t global_candidates_ = 0, global_half_skin_ = 0, global_free_ = 0;
+  std::int64_t rebalances_ = 0;
+  std::vector<std::vector<std::uint32_t>> ghost_send_, ghost_recv_;  // per rank, store indices in order
+  std::vector<std::vector<double>> send_buffer_, recv_buffer_;
 
   DemSettings settings_;
   MaterialTable materials_;

@@ -73,6 +73,7 @@ Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, d
   const std::ptrdiff_t n_free = std::ptrdiff_t(s.n_free);
   const Eigen::Vector3d pd = ps.displacement * ps.axis, pu = ps.velocity * ps.axis;
   const Eigen::Vector3d* pref = s.reference.data();
+  const std::uint8_t* ghost = s.ghost.empty() ? nullptr : s.ghost.data();
   return for_each_particle(
       lo, hi, threads, empty,
       [=](std::ptrdiff_t i) {
@@ -84,6 +85,7 @@ Box kick_drift(ParticleStore& s, const std::vector<Eigen::Vector3d>& built_at, d
           v.wx = 0.0, v.wy = 0.0, v.wz = 0.0;
           return empty;
         }
+        if (ghost && ghost[i]) return empty;  // another rank's: its state arrives after the sweep
         ForceTorque& f = ft[i];
         const double a = h * v.inv_mass, b = h * ii[i];
         const double kx = a * f.fx, ky = a * f.fy, kz = a * f.fz;
@@ -170,6 +172,7 @@ DisplacementBox displacement_box(const ParticleStore& s, const std::vector<Eigen
                                  const Eigen::Vector3d& centre) {
   Box b{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}, 0.0, {0.0, 0.0}};
   for (std::size_t i = 0; i < s.n_free; ++i) {
+    if (!s.ghost.empty() && s.ghost[i]) continue;
     // The sweep's arithmetic (kick_drift), so a loaded state gives the box its last step gave.
     const PosRad& p = s.pos[i];
     const double dx = p.x - built_at[i].x(), dy = p.y - built_at[i].y(), dz = p.z - built_at[i].z();

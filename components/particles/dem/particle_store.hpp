@@ -42,6 +42,12 @@ struct ParticleStore {
   std::vector<Eigen::Vector3d> reference; // prescribed: position at zero displacement
   std::vector<std::uint64_t> id;
   std::vector<std::uint32_t> source;     // index in the ParticleSet
+  // The grid cell each particle was in at the last spatial sort: with the id, its place in the
+  // order, (sort_cell, id) ascending in each block between sorts, on one rank as on many.
+  std::vector<std::uint32_t> sort_cell;
+  // Over ranks only (issue 13; empty on one rank): 1 for a free particle that is a ghost copy of
+  // another rank's, never integrated here, its state received every step.
+  std::vector<std::uint8_t> ghost;
 
   std::size_t size() const { return pos.size(); }
   void resize(std::size_t n);

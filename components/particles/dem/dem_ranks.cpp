@@ -1,0 +1,535 @@
+// The DEM over ranks (issue 13): slabs along x (decomposition.hpp), ghosts, migration.
+//
+// Why the particles come out bitwise the same on any rank count (with one thread per rank):
+//   - every rank orders its particles by (sort_cell, id), a restriction of the one order a single
+//     rank has (spatial_sort.hpp), and a rank holds, for each particle it owns, every particle
+//     within a cutoff of it (ghosts within 2 r_max + skin of its slab at the build);
+//   - so an owned particle's neighbour row, and the rows before it that hold it, are the
+//     single-rank ones, entry for entry, and its force is summed in the same order (a row's sum
+//     is carried across batches, pair_batch.hpp);
+//   - every decision that changes the lists (rebuild, skin, sort) is taken from global values
+//     reduced exactly (minima, maxima, integer sums), so all ranks rebuild at the same steps;
+//   - ghost-owned pairs are computed on both ranks from identical states, so both keep the same
+//     tangential history; each rank applies forces only to the particles it owns.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstring>
+#include <cmath>
+#include <numeric>
+#include <unordered_map>
+
+#include "components/particles/dem/dem_solver.hpp"
+#include "components/particles/dem/diagnostics.hpp"
+#include "components/particles/dem/integrator.hpp"
+#include "framework/core/errors.hpp"
+#include "framework/parallel/ranks.hpp"
+
+namespace vb::dem {
+
+namespace {
+
+// Everything a particle takes to another rank.
+struct ParticleRecord {
+  PosRad pos;
+  VelSpin vel;
+  ForceTorque ft;
+  double mass, inv_inertia;
+  double external[3], reference[3];
+  std::uint64_t id;
+  std::uint32_t source, sort_cell;
+};
+
+// All-to-all of per-destination lists of trivially copyable records; the result is the
+// concatenation in source-rank order, with each entry's source rank in `from` if given.
+template <class T>
+std::vector<T> exchange_all(const std::vector<std::vector<T>>& send, std::vector<int>* from = nullptr) {
+  const int P = int(send.size());
+  std::vector<int> sc(P), rc(P), sd(P, 0), rd(P, 0);
+  for (int r = 0; r < P; ++r) sc[r] = int(send[r].size() * sizeof(T));
+  MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, parallel::comm());
+  std::size_t st = 0, rt = 0;
+  for (int r = 0; r < P; ++r) sd[r] = int(st), st += std::size_t(sc[r]), rd[r] = int(rt), rt += std::size_t(rc[r]);
+  std::vector<char> sbuf(st), rbuf(rt);
+  for (int r = 0; r < P; ++r)
+    if (!send[r].empty()) std::memcpy(sbuf.data() + sd[r], send[r].data(), std::size_t(sc[r]));
+  MPI_Alltoallv(sbuf.data(), sc.data(), sd.data(), MPI_BYTE, rbuf.data(), rc.data(), rd.data(), MPI_BYTE,
+                parallel::comm());
+  std::vector<T> out(rt / sizeof(T));
+  if (rt) std::memcpy(static_cast<void*>(out.data()), rbuf.data(), rt);
+  if (from) {
+    from->clear();
+    for (int r = 0; r < P; ++r) from->insert(from->end(), std::size_t(rc[r]) / sizeof(T), r);
+  }
+  return out;
+}
+
+std::int64_t sum_over_ranks(std::int64_t v) {
+  std::int64_t out = 0;
+  MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, parallel::comm());
+  return out;
+}
+
+ParticleRecord record_of(const ParticleStore& s, std::size_t k) {
+  ParticleRecord r;
+  r.pos = s.pos[k], r.vel = s.vel[k], r.ft = s.ft[k];
+  r.mass = s.mass[k], r.inv_inertia = s.inv_inertia[k];
+  for (int c = 0; c < 3; ++c) r.external[c] = s.external[k][c], r.reference[c] = s.reference[k][c];
+  r.id = s.id[k], r.source = s.source[k], r.sort_cell = s.sort_cell[k];
+  return r;
+}
+
+void put_record(ParticleStore& s, std::size_t k, const ParticleRecord& r) {
+  s.pos[k] = r.pos, s.vel[k] = r.vel, s.ft[k] = r.ft;
+  s.mass[k] = r.mass, s.inv_inertia[k] = r.inv_inertia;
+  s.external[k] = {r.external[0], r.external[1], r.external[2]};
+  s.reference[k] = {r.reference[0], r.reference[1], r.reference[2]};
+  s.id[k] = r.id, s.source[k] = r.source, s.sort_cell[k] = r.sort_cell;
+}
+
+constexpr int kHistogramBins = 4096;
+
+}  // namespace
+
+void DemSolver::keep_own_slab() {
+  // Every rank holds the whole set here (initialise read it): the cuts from its counts need no
+  // communication, and each rank keeps its slab's free particles and every prescribed one.
+  std::vector<double> x;
+  x.reserve(store_.n_free);
+  for (std::size_t k = 0; k < store_.n_free; ++k) x.push_back(store_.pos[k].x);
+  cuts_ = balanced_cuts(x_histogram(x, settings_.domain_lo.x(), settings_.domain_hi.x(), kHistogramBins),
+                        settings_.domain_lo.x(), settings_.domain_hi.x(), ranks_);
+  std::vector<std::uint32_t> keep;
+  for (std::size_t k = 0; k < store_.n_free; ++k)
+    if (cuts_.owner_of(store_.pos[k].x) == rank_) keep.push_back(std::uint32_t(k));
+  const std::size_t n_owned = keep.size();
+  for (std::size_t k = store_.n_free; k < store_.size(); ++k) keep.push_back(std::uint32_t(k));
+  store_.permute(keep);  // permute takes any selection: new k <- old keep[k]
+  store_.resize(keep.size());
+  store_.n_free = n_owned;
+  store_.ghost.assign(store_.size(), 0);
+  owned_free_ = n_owned;
+}
+
+void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, std::vector<IdWallHistory>& walls_out) {
+  ParticleStore& s = store_;
+  const int P = ranks_, me = rank_;
+  const std::size_t nf = s.n_free;
+
+  // 1. The histories this rank knows to be right: those of pairs and walls of its own particles.
+  struct LocalPair {
+    std::uint32_t i, j;
+    Vec3 xi;
+  };
+  std::vector<LocalPair> pairs;
+  if (list_.row_start.size() == nf + 1)
+    for (std::uint32_t i = 0; i < nf; ++i)
+      for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k)
+        if (!is_zero(list_.history[k]) && (is_owned(i) || is_owned(list_.nbr[k])))
+          pairs.push_back({i, list_.nbr[k], list_.history[k]});
+  std::vector<WallHistory> walls;
+  for (const WallHistory& h : list_.wall_histories())
+    if (h.particle < nf && is_owned(h.particle)) walls.push_back(h);
+
+  // 2. New cuts when the owned counts drifted more than 10 % apart (any cuts give the same
+  //    particles; they only set the balance).
+  std::vector<std::int64_t> counts(static_cast<std::size_t>(P));
+  const std::int64_t mine = std::int64_t(owned_free_);
+  MPI_Allgather(&mine, 1, MPI_INT64_T, counts.data(), 1, MPI_INT64_T, parallel::comm());
+  if (cuts_.ranks() != P || imbalanced(counts)) {
+    std::vector<double> x;
+    for (std::size_t k = 0; k < nf; ++k)
+      if (is_owned(k)) x.push_back(s.pos[k].x);
+    std::vector<std::int64_t> h = x_histogram(x, settings_.domain_lo.x(), settings_.domain_hi.x(), kHistogramBins);
+    MPI_Allreduce(MPI_IN_PLACE, h.data(), int(h.size()), MPI_INT64_T, MPI_SUM, parallel::comm());
+    cuts_ = balanced_cuts(h, settings_.domain_lo.x(), settings_.domain_hi.x(), P);
+    ++rebalances_;
+  }
+  auto owner = [&](std::size_t k) { return cuts_.owner_of(s.pos[k].x); };
+
+  // 3. Particles to their owners, histories to the owners of either particle.
+  std::vector<std::vector<ParticleRecord>> send(static_cast<std::size_t>(P));
+  std::vector<ParticleRecord> own;
+  for (std::size_t k = 0; k < nf; ++k) {
+    if (!is_owned(k)) continue;
+    const int r = owner(k);
+    (r == me ? own : send[std::size_t(r)]).push_back(record_of(s, k));
+  }
+  {
+    std::vector<ParticleRecord> got = exchange_all(send);
+    own.insert(own.end(), got.begin(), got.end());
+  }
+  std::vector<std::vector<IdPairHistory>> psend(static_cast<std::size_t>(P));
+  pairs_out.clear();
+  for (const LocalPair& p : pairs) {
+    const IdPairHistory h{s.id[p.i], s.id[p.j], p.xi};
+    const int a = owner(p.i), b = p.j < nf ? owner(p.j) : -1;
+    (a == me ? pairs_out : psend[std::size_t(a)]).push_back(h);
+    if (b >= 0 && b != a) (b == me ? pairs_out : psend[std::size_t(b)]).push_back(h);
+  }
+  {
+    std::vector<IdPairHistory> got = exchange_all(psend);
+    pairs_out.insert(pairs_out.end(), got.begin(), got.end());
+  }
+  std::vector<std::vector<IdWallHistory>> wsend(static_cast<std::size_t>(P));
+  walls_out.clear();
+  for (const WallHistory& w : walls) {
+    const int a = owner(w.particle);
+    (a == me ? walls_out : wsend[std::size_t(a)]).push_back({s.id[w.particle], w.wall, w.xi});
+  }
+  {
+    std::vector<IdWallHistory> got = exchange_all(wsend);
+    walls_out.insert(walls_out.end(), got.begin(), got.end());
+  }
+
+  // 4. Ghosts: copies of the owned particles for every rank whose slab lies within a cutoff.
+  const double reach = 2.0 * r_max_ + skin_;
+  std::vector<std::vector<ParticleRecord>> gsend(static_cast<std::size_t>(P));
+  std::vector<int> near;
+  for (const ParticleRecord& r : own) {
+    near.clear();
+    cuts_.ranks_within(r.pos.x, reach, me, near);
+    for (int q : near) gsend[std::size_t(q)].push_back(r);
+  }
+  std::vector<int> ghost_from;
+  const std::vector<ParticleRecord> ghosts = exchange_all(gsend, &ghost_from);
+
+  // 5. The new store: owned and ghosts in (sort_cell, id) order, then the prescribed block.
+  std::vector<ParticleRecord> all = own;
+  all.insert(all.end(), ghosts.begin(), ghosts.end());
+  if (sort)
+    for (ParticleRecord& r : all) r.sort_cell = grid_.cell_of(r.pos.x, r.pos.y, r.pos.z);
+  std::vector<std::uint32_t> order(all.size());
+  std::iota(order.begin(), order.end(), 0u);
+  auto before = [&](std::uint32_t a, std::uint32_t b) {
+    return all[a].sort_cell != all[b].sort_cell ? all[a].sort_cell < all[b].sort_cell : all[a].id < all[b].id;
+  };
+  std::sort(order.begin(), order.end(), before);
+
+  ParticleStore ns;
+  ns.ghost.assign(1, 0);  // marks the array as present, so resize() sizes it
+  const std::size_t n_presc = s.size() - nf;
+  ns.resize(all.size() + n_presc);
+  ns.n_free = all.size();
+  ns.has_external = s.has_external;
+  ghost_recv_.assign(std::size_t(P), {});
+  ghost_send_.assign(std::size_t(P), {});
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const std::uint32_t o = order[k];
+    put_record(ns, k, all[o]);
+    const bool is_ghost = o >= own.size();
+    ns.ghost[k] = is_ghost ? 1 : 0;
+    if (is_ghost) {
+      ghost_recv_[std::size_t(ghost_from[o - own.size()])].push_back(std::uint32_t(k));
+    } else {
+      near.clear();
+      cuts_.ranks_within(all[o].pos.x, reach, me, near);
+      for (int q : near) ghost_send_[std::size_t(q)].push_back(std::uint32_t(k));
+    }
+  }
+  // The prescribed particles: every rank has all of them, placed by their law.
+  std::vector<std::uint32_t> presc(n_presc);
+  std::iota(presc.begin(), presc.end(), std::uint32_t(nf));
+  if (sort) {
+    for (std::size_t k = nf; k < s.size(); ++k) s.sort_cell[k] = grid_.cell_of(s.pos[k].x, s.pos[k].y, s.pos[k].z);
+    std::sort(presc.begin(), presc.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return s.sort_cell[a] != s.sort_cell[b] ? s.sort_cell[a] < s.sort_cell[b] : s.id[a] < s.id[b];
+    });
+  }
+  for (std::size_t q = 0; q < n_presc; ++q) {
+    const std::size_t k = ns.n_free + q;
+    put_record(ns, k, record_of(s, presc[q]));
+    ns.ghost[k] = 0;
+  }
+  store_ = std::move(ns);
+  owned_free_ = own.size();
+  send_buffer_.assign(std::size_t(P), {});
+  recv_buffer_.assign(std::size_t(P), {});
+}
+
+void DemSolver::finish_distributed_build(std::vector<IdPairHistory>& pairs, std::vector<IdWallHistory>& walls) {
+  const ParticleStore& s = store_;
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  index.reserve(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) index.emplace(s.id[k], std::uint32_t(k));
+  std::vector<PairHistory> ph;
+  ph.reserve(pairs.size());
+  for (const IdPairHistory& h : pairs) {
+    auto a = index.find(h.a), b = index.find(h.b);
+    if (a != index.end() && b != index.end()) ph.push_back({a->second, b->second, h.xi});
+  }
+  std::vector<WallHistory> wh;
+  wh.reserve(walls.size());
+  for (const IdWallHistory& h : walls)
+    if (auto a = index.find(h.id); a != index.end()) wh.push_back({a->second, std::uint16_t(h.wall), h.xi});
+  list_.restore(std::move(ph), std::move(wh));
+
+  // What all ranks decide from: exact reductions.
+  if (!list_.wall_clearance.empty())
+    MPI_Allreduce(MPI_IN_PLACE, list_.wall_clearance.data(), int(list_.wall_clearance.size()), MPI_DOUBLE, MPI_MIN,
+                  parallel::comm());
+  // The skin's counts over the rows of owned particles (each pair's row is its first particle's,
+  // which one rank owns), with the build's own distance test (neighbour_list.cpp).
+  std::int64_t cand = 0, half = 0;
+  for (std::uint32_t i = 0; i < s.n_free; ++i) {
+    if (!is_owned(i)) continue;
+    const PosRad pi = s.pos[i];
+    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
+      const PosRad pj = s.pos[list_.nbr[k]];
+      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double cut_half = pi.r + pj.r + 0.5 * skin_;
+      ++cand;
+      half += d2 < cut_half * cut_half;
+    }
+  }
+  std::int64_t v[3] = {cand, half, std::int64_t(owned_free_)};
+  MPI_Allreduce(MPI_IN_PLACE, v, 3, MPI_INT64_T, MPI_SUM, parallel::comm());
+  global_candidates_ = std::size_t(v[0]), global_half_skin_ = std::size_t(v[1]), global_free_ = std::size_t(v[2]);
+}
+
+void DemSolver::exchange_ghosts() {
+  // Positions and velocities (9 doubles) of the owned particles that are ghosts elsewhere, in store
+  // order, which is the receiver's order of its ghosts too.
+  const int P = ranks_;
+  std::vector<MPI_Request> req;
+  req.reserve(static_cast<std::size_t>(2 * P));
+  for (int r = 0; r < P; ++r) {
+    const auto& idx = ghost_recv_[std::size_t(r)];
+    if (idx.empty()) continue;
+    recv_buffer_[std::size_t(r)].resize(9 * idx.size());
+    req.emplace_back();
+    MPI_Irecv(recv_buffer_[std::size_t(r)].data(), int(9 * idx.size()), MPI_DOUBLE, r, 71, parallel::comm(), &req.back());
+  }
+  for (int r = 0; r < P; ++r) {
+    const auto& idx = ghost_send_[std::size_t(r)];
+    if (idx.empty()) continue;
+    std::vector<double>& b = send_buffer_[std::size_t(r)];
+    b.resize(9 * idx.size());
+    for (std::size_t q = 0; q < idx.size(); ++q) {
+      const PosRad& p = store_.pos[idx[q]];
+      const VelSpin& v = store_.vel[idx[q]];
+      const double e[9] = {p.x, p.y, p.z, v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
+      std::copy_n(e, 9, &b[9 * q]);
+    }
+    req.emplace_back();
+    MPI_Isend(b.data(), int(b.size()), MPI_DOUBLE, r, 71, parallel::comm(), &req.back());
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (int r = 0; r < P; ++r) {
+    const auto& idx = ghost_recv_[std::size_t(r)];
+    const std::vector<double>& b = recv_buffer_[std::size_t(r)];
+    for (std::size_t q = 0; q < idx.size(); ++q) {
+      PosRad& p = store_.pos[idx[q]];
+      VelSpin& v = store_.vel[idx[q]];
+      const double* e = &b[9 * q];
+      p.x = e[0], p.y = e[1], p.z = e[2];
+      v.vx = e[3], v.vy = e[4], v.vz = e[5], v.wx = e[6], v.wy = e[7], v.wz = e[8];
+      store_.ft[idx[q]] = {0, 0, 0, 0, 0, 0};  // what the pair loop adds to a ghost is never used
+    }
+  }
+}
+
+void DemSolver::reduce_box(DisplacementBox& box) const {
+  if (owned_free_ == 0) {  // nothing of this rank's in the box (one rank's empty box is zero)
+    for (int c = 0; c < 3; ++c) box.lo[c] = INFINITY, box.hi[c] = -INFINITY;
+    box.reach[0] = box.reach[1] = 0.0;
+  }
+  double mine[9] = {box.lo[0], box.lo[1], box.lo[2], box.hi[0], box.hi[1], box.hi[2], box.reach[0], box.reach[1],
+                    box.finite ? 1.0 : 0.0};
+  std::vector<double> all(static_cast<std::size_t>(9 * ranks_));
+  MPI_Allgather(mine, 9, MPI_DOUBLE, all.data(), 9, MPI_DOUBLE, parallel::comm());
+  std::vector<DisplacementBox> parts(static_cast<std::size_t>(ranks_));
+  for (int r = 0; r < ranks_; ++r) {
+    const double* e = &all[std::size_t(9 * r)];
+    DisplacementBox& p = parts[std::size_t(r)];
+    for (int c = 0; c < 3; ++c) p.lo[c] = e[c], p.hi[c] = e[3 + c];
+    p.reach[0] = e[6], p.reach[1] = e[7];
+    p.finite = e[8] != 0.0;
+  }
+  box = merge_boxes(parts);  // exact: minima, maxima and the two largest reaches
+}
+
+}  // namespace vb::dem
+
+namespace vb::dem {
+
+void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
+  const std::size_t n = total_particles_;
+  if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
+    throw RunError("DEM: copy_to() into a particle set of a different size");
+  ps.force.resize(std::max(ps.force.size(), n));
+  ps.torque.resize(std::max(ps.torque.size(), n));
+  // Own free particles: 16 doubles each (the ParticleSet index first, exact in a double).
+  constexpr int kW = 16;
+  std::vector<double> mine;
+  mine.reserve(kW * owned_free_);
+  for (std::size_t k = 0; k < store_.n_free; ++k) {
+    if (!is_owned(k)) continue;
+    const PosRad& p = store_.pos[k];
+    Eigen::Vector3d v, w;
+    if (half_step_) {
+      whole_step_velocity(store_, k, settings_.dt, v, w);
+    } else {
+      const VelSpin& u = store_.vel[k];
+      v = {u.vx, u.vy, u.vz}, w = {u.wx, u.wy, u.wz};
+    }
+    const ForceTorque& f = store_.ft[k];
+    const double e[kW] = {double(store_.source[k]), p.x, p.y, p.z, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(),
+                          f.fx, f.fy, f.fz, f.tx, f.ty, f.tz};
+    mine.insert(mine.end(), e, e + kW);
+  }
+  std::vector<int> counts(static_cast<std::size_t>(ranks_)), offsets(std::size_t(ranks_), 0);
+  const int my_count = int(mine.size());
+  MPI_Allgather(&my_count, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
+  int total = 0;
+  for (int r = 0; r < ranks_; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
+  std::vector<double> all(static_cast<std::size_t>(total));
+  MPI_Allgatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                 parallel::comm());
+  for (std::size_t q = 0; q + kW <= all.size(); q += kW) {
+    const double* e = &all[q];
+    const std::size_t i = std::size_t(e[0]);
+    ps.position[i] = {e[1], e[2], e[3]};
+    ps.velocity[i] = {e[4], e[5], e[6]};
+    ps.angular_velocity[i] = {e[7], e[8], e[9]};
+    ps.force[i] = {e[10], e[11], e[12]};
+    ps.torque[i] = {e[13], e[14], e[15]};
+  }
+  // Every rank holds every prescribed particle.
+  const Eigen::Vector3d prescribed_velocity = prescribed_.law->at(time()).velocity * prescribed_.axis;
+  for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
+    const std::size_t i = store_.source[k];
+    ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
+    ps.velocity[i] = prescribed_velocity;
+    ps.angular_velocity[i].setZero();
+    ps.force[i].setZero();
+    ps.torque[i].setZero();
+  }
+}
+
+void DemSolver::count_contacts_over_ranks(std::vector<std::uint16_t>& out) const {
+  // An owned particle's pairs are all here (each once); a prescribed particle's are counted from
+  // the rows of owned particles only, then summed over ranks.
+  std::vector<std::uint32_t> n(total_particles_, 0);
+  const PosRad* pos = store_.pos.data();
+  for (std::size_t i = 0; i + 1 < list_.row_start.size(); ++i) {
+    const PosRad pi = pos[i];
+    const bool own_i = is_owned(i);
+    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
+      const std::uint32_t j = list_.nbr[k];
+      const PosRad pj = pos[j];
+      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+      const double rsum = pi.r + pj.r;
+      if (!(dx * dx + dy * dy + dz * dz < rsum * rsum)) continue;
+      if (own_i) ++n[store_.source[i]];
+      if (is_owned(j) || (j >= store_.n_free && own_i)) ++n[store_.source[j]];
+    }
+  }
+  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k) {
+    const std::uint32_t i = list_.wall_particle[k];
+    if (!is_owned(i)) continue;
+    const std::uint16_t w = list_.wall_index[k];
+    const WallState& ws = wall_now_[w];
+    const PosRad p = pos[i];
+    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
+    if (d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws))) continue;
+    ++n[store_.source[i]];
+  }
+  MPI_Allreduce(MPI_IN_PLACE, n.data(), int(n.size()), MPI_UINT32_T, MPI_SUM, parallel::comm());
+  out.assign(total_particles_, 0);
+  for (std::size_t i = 0; i < n.size(); ++i) out[i] = std::uint16_t(std::min<std::uint32_t>(n[i], 65535));
+}
+
+std::size_t DemSolver::count_outside_over_ranks() const {
+  std::int64_t c = 0;
+  const Eigen::Vector3d& lo = settings_.domain_lo;
+  const Eigen::Vector3d& hi = settings_.domain_hi;
+  // As count_outside: free and prescribed particles (the prescribed ones, on every rank, counted by rank 0).
+  for (std::size_t k = 0; k < store_.size(); ++k) {
+    if (k < store_.n_free ? !is_owned(k) : rank_ != 0) continue;
+    const PosRad& p = store_.pos[k];
+    const bool inside = p.x >= lo.x() && p.x <= hi.x() && p.y >= lo.y() && p.y <= hi.y() && p.z >= lo.z() && p.z <= hi.z();
+    c += !inside;
+  }
+  return std::size_t(sum_over_ranks(c));
+}
+
+}  // namespace vb::dem
+
+namespace vb::dem {
+
+namespace {
+// Every rank's list, concatenated in rank order, on every rank.
+template <class T>
+std::vector<T> gather_all(const std::vector<T>& mine) {
+  const int P = parallel::size();
+  std::vector<int> counts(static_cast<std::size_t>(P)), offsets(static_cast<std::size_t>(P), 0);
+  const int bytes = int(mine.size() * sizeof(T));
+  MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
+  int total = 0;
+  for (int r = 0; r < P; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
+  std::vector<char> buf(std::size_t(total) + 1);
+  MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, buf.data(), counts.data(), offsets.data(), MPI_BYTE, parallel::comm());
+  std::vector<T> out(std::size_t(total) / sizeof(T));
+  if (total) std::memcpy(static_cast<void*>(out.data()), buf.data(), std::size_t(total));
+  return out;
+}
+}  // namespace
+
+void DemSolver::gather_state(ParticleStore& g, std::vector<Eigen::Vector3d>& built, std::vector<PairHistory>& pairs,
+                             std::vector<WallHistory>& walls) const {
+  struct Saved {
+    ParticleRecord r;
+    double built[3];
+  };
+  std::vector<Saved> mine;
+  mine.reserve(owned_free_);
+  for (std::size_t k = 0; k < store_.n_free; ++k)
+    if (is_owned(k)) {
+      Saved v;
+      v.r = record_of(store_, k);
+      for (int c = 0; c < 3; ++c) v.built[c] = list_.built_at[k][c];
+      mine.push_back(v);
+    }
+  std::vector<Saved> all = gather_all(mine);
+  std::sort(all.begin(), all.end(), [](const Saved& a, const Saved& b) {
+    return a.r.sort_cell != b.r.sort_cell ? a.r.sort_cell < b.r.sort_cell : a.r.id < b.r.id;
+  });
+  const std::size_t n_presc = store_.size() - store_.n_free;
+  g = ParticleStore{};
+  g.resize(all.size() + n_presc);
+  g.n_free = all.size();
+  built.resize(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    put_record(g, k, all[k].r);
+    built[k] = {all[k].built[0], all[k].built[1], all[k].built[2]};
+    g.has_external = g.has_external || !g.external[k].isZero(0.0);
+  }
+  for (std::size_t q = 0; q < n_presc; ++q) put_record(g, g.n_free + q, record_of(store_, store_.n_free + q));
+
+  // Histories from the rows of owned particles (each pair's row is its first particle's): each
+  // pair once, oriented as on one rank.
+  std::vector<IdPairHistory> hp;
+  for (std::uint32_t i = 0; i < store_.n_free; ++i)
+    if (is_owned(i))
+      for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k)
+        if (!is_zero(list_.history[k])) hp.push_back({store_.id[i], store_.id[list_.nbr[k]], list_.history[k]});
+  std::vector<IdWallHistory> hw;
+  for (const WallHistory& h : list_.wall_histories())
+    if (is_owned(h.particle)) hw.push_back({store_.id[h.particle], h.wall, h.xi});
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  index.reserve(g.size());
+  for (std::size_t k = 0; k < g.size(); ++k) index.emplace(g.id[k], std::uint32_t(k));
+  pairs.clear();
+  for (const IdPairHistory& h : gather_all(hp)) pairs.push_back({index.at(h.a), index.at(h.b), h.xi});
+  std::sort(pairs.begin(), pairs.end(),
+            [](const PairHistory& a, const PairHistory& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  walls.clear();
+  for (const IdWallHistory& h : gather_all(hw)) walls.push_back({index.at(h.id), std::uint16_t(h.wall), h.xi});
+  std::sort(walls.begin(), walls.end(), [](const WallHistory& a, const WallHistory& b) {
+    return a.particle != b.particle ? a.particle < b.particle : a.wall < b.wall;
+  });
+}
+
+}  // namespace vb::dem
