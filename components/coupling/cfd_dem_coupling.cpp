@@ -22,6 +22,7 @@
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_view.hpp"
 #include "framework/core/component.hpp"
+#include "framework/parallel/ranks.hpp"
 
 namespace vb {
 namespace {
@@ -53,6 +54,7 @@ class CfdDemCoupling final : public Component {
         gas_(input<GasView>(cfg.string("gas"), Read::lagged)), forces_(output<ParticleForces>(cfg.string("forces"))),
         eps_out_(output<GridField>(cfg.string("void_fraction"))),
         exchange_(output<gas::InterphaseExchange>(cfg.string("exchange"))) {
+    parallel::refuse_gas_over_ranks(cfg);
     drag_.law = cfg.choice("drag_law", kDragLaws);
     drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
     drag_.near_walls = cfg.choice("near_walls", kNearWalls);

@@ -210,6 +210,14 @@ class DemComponent final : public Component {
                   double(solver_->free_particles()) * double(solver_->steps_done() - steps_before_) / seconds,
                   100 * t.contacts / seconds, 100 * t.neighbour / seconds, 100 * t.integrate / seconds,
                   100 * t.walls / seconds);
+    if (solver_->ranks() > 1) {
+      // Over ranks (this rank's line): its slab's particles, the ghosts it holds, the cut moves.
+      char more[160];
+      std::snprintf(more, sizeof more, "; rank %d of %d: %zu owned, %zu ghosts, cuts moved %lld times",
+                    solver_->rank(), solver_->ranks(), solver_->free_particles(), solver_->ghost_particles(),
+                    (long long)solver_->rebalances());
+      return std::string(buf) + more;
+    }
     return buf;
   }
 

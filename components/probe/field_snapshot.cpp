@@ -4,6 +4,7 @@
 
 #include "framework/core/component.hpp"
 #include "framework/io/field_snapshot.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/output_files.hpp"
 
 namespace vb {
@@ -13,6 +14,7 @@ class FieldSnapshot final : public Component {
  public:
   FieldSnapshot(const std::string&, const ConfigView& cfg)
       : every_(cfg.number("every")), file_(cfg.string("file")) {
+    parallel::refuse_gas_over_ranks(cfg);
     for (const auto& f : cfg.strings("fields")) fields_.push_back(input<GridField>(f));
   }
   Role role() const override { return Role::observer; }

@@ -9,6 +9,7 @@
 #include "components/gas/gas_view.hpp"
 #include "framework/core/component.hpp"
 #include "framework/io/time_series.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/output_files.hpp"
 
 namespace vb {
@@ -22,6 +23,7 @@ std::unique_ptr<io::TimeSeriesWriter> open_series(SetupContext& ctx, const std::
 class PointMonitor final : public Component {
  public:
   PointMonitor(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), gas_(input<GasView>(cfg.string("gas"))) {
+    parallel::refuse_gas_over_ranks(cfg);
     const auto pts = cfg.child("points");
     for (const auto& key : pts.keys()) {
       const auto v = pts.numbers(key);
@@ -71,6 +73,7 @@ class PointMonitor final : public Component {
 class PressureDrop final : public Component {
  public:
   PressureDrop(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))) {
+    parallel::refuse_gas_over_ranks(cfg);
     const auto spans = cfg.child("spans");
     for (const auto& key : spans.keys()) {
       const auto v = spans.numbers(key);

@@ -12,6 +12,7 @@
 #include "components/analysis/image.hpp"
 #include "framework/core/component.hpp"
 #include "framework/io/time_series.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/output_files.hpp"
 
 namespace vb {
@@ -21,7 +22,9 @@ class VoidFractionMap final : public Component {
  public:
   VoidFractionMap(const std::string& name, const ConfigView& cfg)
       : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))), png_(cfg.boolean("png")),
-        eps_min_(cfg.number("png_eps_min")), upscale_(int(cfg.integer("png_upscale"))) {}
+        eps_min_(cfg.number("png_eps_min")), upscale_(int(cfg.integer("png_upscale"))) {
+    parallel::refuse_gas_over_ranks(cfg);
+  }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }
   void setup(SetupContext& ctx) override {

@@ -1,9 +1,12 @@
 // test/node: a configurable component for testing the framework itself. It reads and writes
 // any scalars named in its configuration and logs the exact step times and input values it
-// saw, so scheduler tests can check order, sub-stepping and lagging.
+// saw, so scheduler tests can check order, sub-stepping and lagging. With fail_at it fails there,
+// on every rank or on fail_rank only (a failure one rank meets must stop every rank: issue 13).
 #include "components/test/test_node.hpp"
 
 #include <filesystem>
+
+#include "framework/parallel/ranks.hpp"
 
 namespace vb::testing {
 namespace {
@@ -20,6 +23,8 @@ TestNode::TestNode(const std::string&, const ConfigView& cfg)
   role_ = cfg.choice("role", kRoles);
   if (cfg.has("input_file") && !std::filesystem::exists(cfg.resolve_path("input_file")))
     cfg.fail("input_file", "file '" + cfg.resolve_path("input_file") + "' not found");
+  if (cfg.has("fail_at") && (!cfg.has("fail_rank") || cfg.integer("fail_rank") == parallel::rank()))
+    fail_at_ = cfg.number("fail_at");
 }
 
 void TestNode::setup(SetupContext&) {
@@ -27,6 +32,7 @@ void TestNode::setup(SetupContext&) {
 }
 
 void TestNode::advance(const StepInfo& step) {
+  if (fail_at_ >= 0.0 && step.t_end >= fail_at_) throw RunError("the failure asked for by fail_at");
   Record r{step.t_begin, step.t_end, step.step, {}};
   double sum = offset_;
   for (const auto& v : in_) {

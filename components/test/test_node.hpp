@@ -25,6 +25,7 @@ class TestNode final : public Component {
   Role role_;
   double period_;
   double offset_;
+  double fail_at_ = -1.0;  // a RunError in the step that reaches this time (< 0: never)
   std::vector<Input<double>> in_;
   std::vector<Output<double>> out_;
   std::vector<Record> log_;

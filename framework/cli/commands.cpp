@@ -16,6 +16,7 @@
 #include "framework/config/schema_validation.hpp"
 #include "framework/core/component.hpp"
 #include "framework/core/errors.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/run_driver.hpp"
 #include "framework/scheduler/simulation.hpp"
 #include "framework/sweep/sweep.hpp"
@@ -73,6 +74,13 @@ int components(const std::string& type) {
   std::printf("%s: %s\n(schema: schemas/%s)\n  type: \"%s\", required\n%s", type.c_str(), info->summary.c_str(),
               info->schema.c_str(), type.c_str(), document_schema(load_schema(info->schema)).c_str());
   return 0;
+}
+
+// Over ranks, an error other than a ConfigError may be this rank's alone: it stops them all, so
+// that none waits for it in a collective.
+void stop_every_rank_if_many(const std::string& what, int code) {
+  if (parallel::active())
+    parallel::abort_all("run stopped (rank " + std::to_string(parallel::rank()) + "): " + what, code);
 }
 
 }  // namespace
@@ -133,9 +141,18 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  // `vibrobed run` under a launcher is one run over its ranks (framework/parallel/ranks.hpp);
+  // `sweep --mpi` shares out whole runs instead and sets MPI up itself (framework/sweep/sweep.cpp).
+  struct Finalize {
+    ~Finalize() { parallel::finalize(); }
+  } finalize_at_exit;
+  if (*run_cmd) {
+    parallel::init_if_launched(&argc, &argv);
+    if (!parallel::is_root()) spdlog::set_level(spdlog::level::warn);  // the root alone says how it goes
+  }
   try {
     if (*run_cmd && run_args.file.empty() && run_opts.resume_dir.empty()) {
-      std::cerr << "error: vibrobed run needs a pipeline FILE (or --resume RUN_DIR)\n";
+      if (parallel::is_root()) std::cerr << "error: vibrobed run needs a pipeline FILE (or --resume RUN_DIR)\n";
       return 2;
     }
     if (*run_cmd) return run_pipeline(run_args.file, run_args.sets, run_opts);
@@ -149,12 +166,14 @@ int main(int argc, char** argv) {
     }
     if (analyze_cmd.command && *analyze_cmd.command) return analyze_cmd.run(std::cout);
   } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    if (parallel::is_root()) std::cerr << "error: " << e.what() << "\n";  // every rank has it (ranks.hpp)
     return 2;
   } catch (const RunError& e) {
+    stop_every_rank_if_many(e.what(), 2);
     std::cerr << "run stopped: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    stop_every_rank_if_many(std::string("internal error: ") + e.what(), 3);
     std::cerr << "internal error: " << e.what() << "\n";
     return 3;
   }

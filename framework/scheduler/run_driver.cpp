@@ -6,6 +6,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 #include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -16,11 +17,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "framework/config/pipeline_file.hpp"
 #include "framework/io/checkpoint_io.hpp"
 #include "framework/io/diff.hpp"
 #include "framework/io/h5.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/output_files.hpp"
 #include "framework/scheduler/simulation.hpp"
 
@@ -136,7 +140,15 @@ std::string failure_checkpoint_name(std::int64_t tick) {
 }  // namespace
 
 int run_pipeline(const std::string& file_arg, const std::vector<std::string>& overrides, const RunOptions& opts) {
+  // Over ranks (framework/parallel/ranks.hpp) every rank goes through all of this and builds the
+  // whole pipeline. The root alone touches the results directory: the checks on it are the root's
+  // and their verdict every rank's (on_root), the other ranks set their components up without an
+  // OutputFiles (components write nothing without one) and save state without writing it.
+  const bool root = parallel::is_root();
+  const bool over_ranks = parallel::active();
+
   // Where a restart comes from, and therefore which pipeline and results directory it uses.
+  // Every rank reads this for itself: nothing is written before the first on_root below.
   std::string checkpoint = opts.restart_file;
   std::string file = file_arg;
   if (!opts.resume_dir.empty()) {
@@ -151,42 +163,61 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
 
   // 1. Validate and build everything once without an output directory: a pipeline that fails
   //    here leaves no trace on disk.
-  {
+  parallel::all_or_none([&] {
     Simulation dry(resolve_pipeline(file, overrides));
     dry.setup(nullptr);
-  }
+  });
   Simulation sim(resolve_pipeline(file, overrides));
   fs::path dir = opts.output_dir.empty() ? fs::path(sim.run_settings()["output_dir"].get<std::string>())
                                          : fs::path(opts.output_dir);
   if (restarting && opts.output_dir.empty()) dir = fs::path(checkpoint).parent_path().parent_path();
   const std::string yaml = to_yaml(sim.pipeline().value);
   io::CheckpointData state;
+  std::optional<RunDirLock> dir_lock;  // the root's, held until the run returns
+  std::ofstream log;
+  auto open_log = [&] {
+    dir_lock.emplace(dir / "run.log");
+    if (dir_lock->busy()) refuse_if_in_use(dir);
+    log.open(dir / "run.log", restarting ? std::ios::app : std::ios::trunc);
+  };
   if (restarting) {
-    refuse_if_in_use(dir);
+    parallel::on_root([&] { refuse_if_in_use(dir); });
     state = io::read_checkpoint(checkpoint);
     sim.restart_at(Simulation::checkpoint_tick(state));
-    fs::create_directories(dir);
+    parallel::on_root([&] {
+      fs::create_directories(dir);
+      open_log();
+    });
   } else {
-    if (fs::exists(dir)) {
-      if (!opts.overwrite)
-        throw ConfigError("results directory '" + dir.string() +
-                          "' already exists; choose another with -o DIR, pass --overwrite to replace it, or "
-                          "--resume it");
-      refuse_if_in_use(dir);
-      fs::remove_all(dir);
-    }
-    fs::create_directories(dir);
-    std::ofstream(dir / "pipeline.yaml") << "# resolved pipeline of " << file << " (extends and --set applied)\n" << yaml;
+    parallel::on_root([&] {
+      if (fs::exists(dir)) {
+        if (!opts.overwrite)
+          throw ConfigError("results directory '" + dir.string() +
+                            "' already exists; choose another with -o DIR, pass --overwrite to replace it, or "
+                            "--resume it");
+        refuse_if_in_use(dir);
+        fs::remove_all(dir);
+      }
+      fs::create_directories(dir);
+      std::ofstream(dir / "pipeline.yaml") << "# resolved pipeline of " << file << " (extends and --set applied)\n" << yaml;
+      open_log();
+    });
   }
 
-  const RunDirLock dir_lock(dir / "run.log");  // held until the run returns
-  if (dir_lock.busy()) refuse_if_in_use(dir);
-  std::ofstream log(dir / "run.log", restarting ? std::ios::app : std::ios::trunc);
+  // The root's lines go to the terminal and run.log; the other ranks print only the warnings and
+  // errors of their components, marked with their rank.
   TeeBuf tee(std::cout.rdbuf(), log.rdbuf());
-  std::ostream out(&tee);
+  std::ostream out(root ? &tee : nullptr);
   // Component warnings (time-step checks, diagnostics) land in the same terminal and log.
-  auto logger = std::make_shared<spdlog::logger>("vibrobed", std::make_shared<spdlog::sinks::ostream_sink_mt>(out, true));
-  logger->set_pattern("[%l] %v");
+  std::shared_ptr<spdlog::logger> logger;
+  if (root) {
+    logger = std::make_shared<spdlog::logger>("vibrobed", std::make_shared<spdlog::sinks::ostream_sink_mt>(out, true));
+    logger->set_pattern("[%l] %v");
+  } else {
+    logger = std::make_shared<spdlog::logger>("vibrobed", std::make_shared<spdlog::sinks::stdout_sink_mt>());
+    logger->set_pattern("[%l] (rank " + std::to_string(parallel::rank()) + ") %v");
+    logger->set_level(spdlog::level::warn);
+  }
   auto previous_logger = spdlog::default_logger();
   spdlog::set_default_logger(logger);
   struct RestoreLogger {
@@ -196,8 +227,8 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
 
   const int threads = sim.run_settings().value("threads", 0);
   if (threads > 0) omp_set_num_threads(threads);
-  out << "vibrobed " << VIBROBED_VERSION << ": " << file << " -> " << dir.string() << " (" << omp_get_max_threads()
-      << " threads)\n";
+  out << "vibrobed " << VIBROBED_VERSION << ": " << file << " -> " << dir.string() << " (ranks: " << parallel::size()
+      << ", threads per rank: " << omp_get_max_threads() << ")\n";
   if (restarting) out << "restarting from " << checkpoint << " at t = " << sim.time() << " s\n";
   out << sim.schedule().describe() << std::flush;
 
@@ -215,18 +246,23 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
 
   OutputFiles outputs(dir, yaml);
   try {
-    sim.setup(&outputs);
-    if (restarting) sim.load_state(state);
+    // The set-up gathers every component's ConfigError before it throws, so every rank gets here.
+    parallel::all_or_none([&] {
+      sim.setup(root ? &outputs : nullptr);
+      if (restarting) sim.load_state(state);
+    });
   } catch (const std::exception& e) {
     log_escaping(e);
     throw;
   }
 
   const fs::path ckpt_dir = dir / "checkpoints";
-  fs::create_directories(ckpt_dir);
+  if (root) fs::create_directories(ckpt_dir);
   const int keep = sim.run_settings()["checkpoint"].value("keep", 3);
   auto write_checkpoint = [&] {
-    io::write_checkpoint((ckpt_dir / checkpoint_name(sim.tick())).string(), sim.save_state());
+    const io::CheckpointData now = sim.save_state();  // on every rank: a component may gather its state
+    if (!root) return;
+    io::write_checkpoint((ckpt_dir / checkpoint_name(sim.tick())).string(), now);
     auto all = list_checkpoints(dir.string());
     for (std::size_t i = 0; i + std::size_t(keep) < all.size(); ++i) fs::remove(all[i]);
   };
@@ -235,22 +271,34 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   auto old_int = std::signal(SIGINT, on_signal);
   auto old_term = std::signal(SIGTERM, on_signal);
   RunHooks hooks;
-  hooks.stop_requested = [] { return g_signal.load() != 0; };
+  // Over ranks the ranks stop at the same tick, whichever of them got the signal.
+  if (over_ranks) hooks.stop_requested = [] { return parallel::max_over_ranks(g_signal.load()) != 0; };
+  else hooks.stop_requested = [] { return g_signal.load() != 0; };
   hooks.checkpoint_ticks = checkpoint_ticks(sim);
   hooks.checkpoint = write_checkpoint;
   // The last good state, kept in memory (a copy of what a checkpoint holds), so that a run that
-  // fails leaves the state just before the failure on disk for debugging and restart.
+  // fails leaves the state just before the failure on disk for debugging and restart. Over ranks
+  // there is no failure checkpoint for now (issue 13): the rank that fails stops every rank at once
+  // (abort_all), before the root could write one, so no snapshot is kept either.
   io::CheckpointData last_good;
   std::int64_t last_good_tick = -1;
-  hooks.snapshot_ticks = snapshot_ticks(sim);
+  hooks.snapshot_ticks = over_ranks ? 0 : snapshot_ticks(sim);
   hooks.snapshot = [&] {
     last_good = sim.save_state();
     last_good_tick = sim.tick();
   };
   int code = 0;
   try {
-    sim.run(&out, hooks);
+    sim.run(root ? &out : nullptr, hooks);
   } catch (const RunError& e) {
+    if (over_ranks) {
+      std::ostringstream line;
+      line << "run stopped (rank " << parallel::rank() << ") at t = " << sim.time() << " s: " << e.what();
+      log << line.str() << "\n";  // the root's run.log; the terminal gets it from abort_all
+      log_hdf5_stack(e.what());
+      log.flush();
+      parallel::abort_all(line.str(), 2);
+    }
     out << "run stopped at t = " << sim.time() << " s: " << e.what() << "\n";
     log_hdf5_stack(e.what());
     code = 2;
@@ -272,15 +320,20 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
+  const int stop_signal = parallel::max_over_ranks(g_signal.load());
+  // Whether the final state still needs its checkpoint: the root sees the directory.
+  auto final_state_unsaved = [&] {
+    const auto all = list_checkpoints(dir.string());
+    return all.empty() || all.back() != (ckpt_dir / checkpoint_name(sim.tick())).string();
+  };
   try {
-    if (g_signal) {
+    if (stop_signal) {
       write_checkpoint();
-      out << "stopped by signal " << g_signal << " at t = " << sim.time()
+      out << "stopped by signal " << stop_signal << " at t = " << sim.time()
           << " s; outputs so far and a checkpoint are in " << dir.string()
           << " (continue with: vibrobed run --resume " << dir.string() << ")\n";
-      code = 128 + g_signal;
-    } else if (code == 0 && (list_checkpoints(dir.string()).empty() ||
-                             list_checkpoints(dir.string()).back() != (ckpt_dir / checkpoint_name(sim.tick())).string())) {
+      code = 128 + stop_signal;
+    } else if (code == 0 && parallel::broadcast_from_root(root && final_state_unsaved())) {
       write_checkpoint();  // the final state, so a finished run can be extended with --resume
     }
     sim.finish();
@@ -288,7 +341,8 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
     log_escaping(e);
     throw;
   }
-  out << sim.timing_table() << std::flush;
+  const std::string timing = sim.timing_table();  // over ranks, a reduction on every rank
+  out << timing << std::flush;
   return code;
 }
 

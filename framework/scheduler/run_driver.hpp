@@ -21,7 +21,9 @@ struct RunOptions {
 std::vector<std::string> list_checkpoints(const std::string& results_dir);
 
 // Validates and builds the whole pipeline first (a run that fails validation writes nothing),
-// then creates the results directory, runs, and prints the timing table. Exit code.
+// then creates the results directory, runs, and prints the timing table. Exit code. Under a
+// launcher every rank calls it: one run over the ranks, whose files the root alone writes
+// (framework/parallel/ranks.hpp).
 int run_pipeline(const std::string& file, const std::vector<std::string>& overrides, const RunOptions& opts);
 
 struct DiffArgs {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "framework/config/schema_validation.hpp"
+#include "framework/parallel/ranks.hpp"
 
 namespace vb {
 namespace {
@@ -331,6 +332,7 @@ void Simulation::load_state(const std::map<std::string, StateArchive>& state) {
 }
 
 std::string Simulation::timing_table() const {
+  if (parallel::active()) return timing_table_over_ranks();
   std::ostringstream o;
   double total = 0.0;
   for (const auto& t : timing_) total += t.seconds;
@@ -348,6 +350,39 @@ std::string Simulation::timing_table() const {
   }
   o << "total in components " << std::fixed << std::setprecision(3) << total << " s; stepping loop " << wall_seconds_
     << " s\n";
+  return o.str();
+}
+
+// As LAMMPS prints it over ranks: each row's seconds as min, mean and max over the ranks; % and
+// us/call of the mean. Every rank calls this (a reduction); the root's text is the table.
+std::string Simulation::timing_table_over_ranks() const {
+  std::vector<double> seconds;
+  for (std::size_t i : schedule_.order) seconds.push_back(timing_[i].seconds);
+  double local_total = 0.0;
+  for (const auto& t : timing_) local_total += t.seconds;
+  seconds.push_back(local_total);
+  seconds.push_back(wall_seconds_);
+  const std::vector<parallel::Spread> s = parallel::spread_over_ranks(seconds);
+  const double total = s[s.size() - 2].mean;
+  std::ostringstream o;
+  o << "Timing breakdown over " << parallel::size()
+    << " ranks (wall time in each component, set-up included; min, mean and max over the ranks):\n";
+  o << std::left << std::setw(22) << "component" << std::setw(22) << "type" << std::right << std::setw(12) << "calls"
+    << std::setw(12) << "min s" << std::setw(12) << "mean s" << std::setw(12) << "max s" << std::setw(9) << "%"
+    << std::setw(14) << "us/call" << "  note\n";
+  for (std::size_t k = 0; k < schedule_.order.size(); ++k) {
+    const std::size_t i = schedule_.order[k];
+    const auto& c = *schedule_.components[i].component;
+    const auto& t = timing_[i];
+    o << std::left << std::setw(22) << c.name() << std::setw(22) << c.type() << std::right << std::setw(12) << t.calls
+      << std::fixed << std::setprecision(3) << std::setw(12) << s[k].min << std::setw(12) << s[k].mean << std::setw(12)
+      << s[k].max << std::setw(9) << std::setprecision(1) << (total > 0 ? 100.0 * s[k].mean / total : 0.0)
+      << std::setw(14) << std::setprecision(2) << (t.calls ? 1e6 * s[k].mean / double(t.calls) : 0.0) << "  "
+      << c.performance_note(s[k].mean) << "\n";
+    o.unsetf(std::ios::fixed);
+  }
+  o << "total in components " << std::fixed << std::setprecision(3) << total << " s (mean over the ranks); stepping loop "
+    << s.back().max << " s (the slowest rank)\n";
   return o.str();
 }
 

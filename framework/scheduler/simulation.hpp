@@ -64,10 +64,12 @@ class Simulation {
   void load_state(const std::map<std::string, StateArchive>& state);
   static std::int64_t checkpoint_tick(const std::map<std::string, StateArchive>& state);
 
-  // LAMMPS-style breakdown of where the wall time went.
+  // LAMMPS-style breakdown of where the wall time went. Over ranks (framework/parallel) it is a
+  // reduction that every rank must call; the root's text gives min, mean and max over the ranks.
   std::string timing_table() const;
 
  private:
+  std::string timing_table_over_ranks() const;
   void advance_component(std::size_t i, std::int64_t tick_begin, std::int64_t tick_end);
   void bind_ports();
   void take_snapshots(std::int64_t tick);  // copies for lagged reads whose step begins at `tick`

@@ -22,6 +22,7 @@
 #include "framework/config/pipeline_file.hpp"
 #include "framework/core/component.hpp"
 #include "framework/core/errors.hpp"
+#include "framework/parallel/ranks.hpp"
 #include "framework/scheduler/simulation.hpp"
 
 namespace vb::sweep {
@@ -61,6 +62,9 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, int th
       close(fd);
     }
     if (threads > 0) setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+    // Under mpirun (sweep --mpi) the launcher's variables would make each run think it is one
+    // rank of a run over many (framework/parallel/ranks.hpp): every run here is a run of its own.
+    parallel::leave_launcher_environment();
     std::vector<char*> argv;
     for (const auto& s : args) argv.push_back(const_cast<char*>(s.c_str()));
     argv.push_back(nullptr);
@@ -168,6 +172,9 @@ std::map<std::string, int> execute(const SweepPlan& plan, const SweepOptions& o,
 }
 
 // MPI for `sweep --mpi`: initialised only in that mode, so a plain vibrobed never touches MPI.
+// `vibrobed run` over ranks initialises MPI through framework/parallel instead; the two never
+// meet in one process (the command line does that for `run` only), and each finalises only what
+// it initialised.
 class MpiWorld {
  public:
   MpiWorld() {

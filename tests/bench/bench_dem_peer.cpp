@@ -3,6 +3,9 @@
 // short warm-up, for 1 and 2 threads. Prints one machine-readable line per thread count.
 //
 //   bench_dem_peer [packing (.h5 or .csv)] [steps] [thread counts, comma separated]
+//   mpirun -n N bench_dem_peer ...   one run over N ranks (issue 13; threads per rank default 1);
+//                                    rank 0 prints the line, with ranks=N and the slowest rank's wall
+//                                    time, and the pair counts summed over ranks
 // Environment overrides for experiments: DEM_SKIN (m), DEM_SORT (rebuilds between sorts),
 // DEM_SIMD (auto|sse2|avx2|avx512), DEM_WARMUP (steps, default 200).
 // particle_steps_per_s is the figure to report (wall clock of the stepping loop); cpu_s and
@@ -20,6 +23,7 @@
 
 #include "components/particles/dem/dem_solver.hpp"
 #include "components/particles/packing/packing_file.hpp"
+#include "framework/parallel/ranks.hpp"
 
 using namespace vb;
 using namespace vb::dem;
@@ -63,7 +67,8 @@ ParticleSet load_scene(const std::string& path, double density) {
 int bench_main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : VIBROBED_SOURCE_DIR "/pipelines/dem/packings/peer_scene.h5";
   const long steps = argc > 2 ? std::stol(argv[2]) : 5000;
-  std::string thread_list = argc > 3 ? argv[3] : "1,2";
+  const int ranks = parallel::size();
+  std::string thread_list = argc > 3 ? argv[3] : ranks > 1 ? "1" : "1,2";
   const long warmup = std::getenv("DEM_WARMUP") ? std::stol(std::getenv("DEM_WARMUP")) : 200;
   spdlog::set_level(spdlog::level::warn);
 
@@ -103,21 +108,33 @@ int bench_main(int argc, char** argv) {
     dem.run(warmup);
     dem.reset_timings();
     const DemStats s0 = dem.stats();
+    if (ranks > 1) MPI_Barrier(parallel::comm());
     const double cpu0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     dem.run(steps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu = cpu_seconds() - cpu0;
-    const DemStats s1 = dem.stats();
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double cpu = cpu_seconds() - cpu0;
+    DemStats s1 = dem.stats();
+    const std::size_t outside = dem.count_outside_domain();
+    if (ranks > 1) {
+      // The slowest rank's wall time and all ranks' CPU time; the last list's pairs of all ranks
+      // (each rank's candidates are those of the rows of the particles it owns).
+      MPI_Allreduce(MPI_IN_PLACE, &wall, 1, MPI_DOUBLE, MPI_MAX, parallel::comm());
+      MPI_Allreduce(MPI_IN_PLACE, &cpu, 1, MPI_DOUBLE, MPI_SUM, parallel::comm());
+      unsigned long long c[2] = {s1.pair_contacts, s1.wall_contacts};
+      MPI_Allreduce(MPI_IN_PLACE, c, 2, MPI_UNSIGNED_LONG_LONG, MPI_SUM, parallel::comm());
+      s1.pair_contacts = std::size_t(c[0]), s1.wall_contacts = std::size_t(c[1]);
+    }
+    if (!parallel::is_root()) continue;
     const DemTimings& tm = dem.timings();
     std::printf(
-        "bench=dem_peer threads=%d particles=%zu steps=%ld particle_steps_per_s=%.4g contacts_s=%.3f "
+        "bench=dem_peer ranks=%d threads=%d particles=%zu steps=%ld particle_steps_per_s=%.4g contacts_s=%.3f "
         "neighbour_s=%.3f integrate_s=%.3f walls_s=%.3f total_s=%.3f rebuilds=%lld pair_candidates=%zu "
         "pair_contacts=%zu wall_contacts=%zu skin=%.3g outside=%zu cpu_s=%.3f particle_steps_per_cpu_s=%.4g simd=%s\n",
-        threads, packing.n_owned, steps, double(packing.n_owned) * double(steps) / wall, tm.contacts,
+        ranks, threads, packing.n_owned, steps, double(packing.n_owned) * double(steps) / wall, tm.contacts,
         tm.neighbour, tm.integrate, tm.walls, wall, (long long)(s1.rebuilds - s0.rebuilds),
-        s1.pair_candidates, s1.pair_contacts, s1.wall_contacts, dem.skin(), dem.count_outside_domain(), cpu,
-        double(packing.n_owned) * double(steps) * threads / cpu, dem.simd_isa().c_str());
+        s1.pair_candidates, s1.pair_contacts, s1.wall_contacts, dem.skin(), outside, cpu,
+        double(packing.n_owned) * double(steps) * threads * ranks / cpu, dem.simd_isa().c_str());
     std::fflush(stdout);
   }
   return 0;
@@ -125,10 +142,13 @@ int bench_main(int argc, char** argv) {
 
 // A missing or bad packing file is reported, not left to std::terminate.
 int main(int argc, char** argv) {
+  parallel::init_if_launched(&argc, &argv);
+  int rc = 0;
   try {
-    return bench_main(argc, argv);
+    rc = bench_main(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_dem_peer: %s\n", e.what());
-    return 2;
+    parallel::abort_all(std::string("bench_dem_peer: ") + e.what(), 2);
   }
+  parallel::finalize();
+  return rc;
 }

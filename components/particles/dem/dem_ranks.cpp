@@ -533,3 +533,31 @@ void DemSolver::gather_state(ParticleStore& g, std::vector<Eigen::Vector3d>& bui
 }
 
 }  // namespace vb::dem
+
+namespace vb::dem {
+
+void DemSolver::owned_contacts(std::size_t& pairs, std::size_t& walls) const {
+  pairs = walls = 0;
+  const PosRad* pos = store_.pos.data();
+  for (std::size_t i = 0; i + 1 < list_.row_start.size(); ++i) {
+    if (!is_owned(i)) continue;
+    const PosRad pi = pos[i];
+    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
+      const PosRad pj = pos[list_.nbr[k]];
+      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
+      const double rsum = pi.r + pj.r;
+      pairs += dx * dx + dy * dy + dz * dz < rsum * rsum;
+    }
+  }
+  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k) {
+    const std::uint32_t i = list_.wall_particle[k];
+    if (!is_owned(i)) continue;
+    const std::uint16_t w = list_.wall_index[k];
+    const WallState& ws = wall_now_[w];
+    const PosRad p = pos[i];
+    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
+    walls += !(d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws)));
+  }
+}
+
+}  // namespace vb::dem

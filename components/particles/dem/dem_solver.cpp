@@ -592,6 +592,14 @@ std::size_t DemSolver::count_outside_domain() const {
 }
 
 DemStats DemSolver::stats() const {
+  if (distributed_) {
+    // This rank's share: the pairs in the rows of the particles it owns, the wall contacts of
+    // those particles (sum them over ranks for the run's); the candidates are the run's.
+    std::size_t pairs = 0, walls = 0;
+    owned_contacts(pairs, walls);
+    return {rebuilds_, sorts_,           global_candidates_, pairs,           list_.wall_particle.size(),
+            walls,     rebuilds_for_[1], rebuilds_for_[2],   rebuilds_for_[3]};
+  }
   return {rebuilds_,          sorts_,           list_.nbr.size(),     pair_contacts_,
           list_.wall_particle.size(), wall_contacts_, rebuilds_for_[1], rebuilds_for_[2],
           rebuilds_for_[3]};

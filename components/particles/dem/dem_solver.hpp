@@ -220,6 +220,7 @@ class DemSolver {
   void copy_to_from_ranks(ParticleSet& particles) const;
   void count_contacts_over_ranks(std::vector<std::uint16_t>& out) const;
   std::size_t count_outside_over_ranks() const;
+  void owned_contacts(std::size_t& pairs, std::size_t& walls) const;  // this rank's, no communication
   void reduce_box(struct DisplacementBox& box) const;
   // The whole state as one rank would hold it (same order, same history lists), on every rank.
   void gather_state(ParticleStore& store, std::vector<Eigen::Vector3d>& built_at, std::vector<PairHistory>& pairs,

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# The DEM over ranks (issue 13), as MFiX-Exa checks a split: the same DEM-only run on 1, 2 and 3
+# ranks (tests/cli/data/dem_ranks.yaml: 300 beads on a vibrating floor, 1000 steps, probes of the
+# DEM's scalars and of particle reductions, particle snapshots, the final packing) must give the
+# same probes to the bit, and a run over ranks must write one set of outputs, the root's.
+#   bash tests/cli/mpi_dem_ranks.sh build/vibrobed .
+# Exit 0: passed; 1: failed (says what); 77: mpirun cannot start 3 processes here.
+set -u
+vb="$1"; src="$2"; pipeline="$src/tests/cli/data/dem_ranks.yaml"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+# Root in CI containers: Open MPI refuses root unless told; --oversubscribe for 2-core machines.
+# One thread per rank: results are deterministic for a fixed thread count, and the comparison
+# is between rank counts.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+on() { local n=$1; shift; timeout 60 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
+if ! on 3 "$vb" --version >"$work/probe.txt" 2>&1; then
+  echo "SKIPPED: mpirun cannot start 3 processes here:"; cat "$work/probe.txt"; exit 77
+fi
+count() { grep -cF -- "$1" "$2"; }
+# What a run wrote, less the names that carry its tick counts (checkpoints).
+listing() { (cd "$1" && find . -type f ! -path './checkpoints/*' | sort); }
+
+"$vb" run "$pipeline" -o "$work/r1" >"$work/r1.txt" 2>&1 || { cat "$work/r1.txt"; fail "the run on 1 rank exited $?"; }
+for n in 2 3; do
+  on "$n" "$vb" run "$pipeline" -o "$work/r$n" >"$work/r$n.txt" 2>&1
+  code=$?
+  [ "$code" != 124 ] || { cat "$work/r$n.txt"; fail "$n ranks: mpirun hung (killed after 60 s)"; }
+  [ "$code" = 0 ] || { cat "$work/r$n.txt"; fail "$n ranks: exited $code"; }
+  # One set of outputs: one header, one [done] line and one timing table, on the terminal and
+  # in run.log, and the files of the run on one rank, no more.
+  for log in "$work/r$n.txt" "$work/r$n/run.log"; do
+    [ "$(count "(ranks: $n, threads per rank: 1)" "$log")" = 1 ] || { cat "$log"; fail "$n ranks: $log does not say 'ranks: $n' once"; }
+    [ "$(count "[done]" "$log")" = 1 ] || { cat "$log"; fail "$n ranks: $log has not one [done] line"; }
+    [ "$(count "Timing breakdown over $n ranks" "$log")" = 1 ] || { cat "$log"; fail "$n ranks: $log has not one timing table"; }
+  done
+  [ "$(listing "$work/r1")" = "$(listing "$work/r$n")" ] ||
+    fail "$n ranks wrote other files than 1 rank: $(diff <(listing "$work/r1") <(listing "$work/r$n"))"
+  [ -n "$(ls "$work/r$n/checkpoints")" ] || fail "$n ranks: no checkpoint"
+  # The same numbers to the bit (zero tolerances: |a - b| <= 0, and NaN never agrees).
+  for f in probes.h5 particles.h5; do
+    "$vb" diff "$work/r1/$f" "$work/r$n/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "$n ranks: $f differs from the run on 1 rank"; }
+  done
+  cmp -s "$work/r1/final.csv" "$work/r$n/final.csv" || fail "$n ranks: the final packing differs from the run on 1 rank"
+  cmp -s "$work/r1/particles.dump" "$work/r$n/particles.dump" || fail "$n ranks: the LAMMPS dump differs from the run on 1 rank"
+  # The checkpoints too: the whole DEM state gathered in the one order a single rank has.
+  last=$(ls "$work/r1/checkpoints" | tail -1)
+  "$vb" diff "$work/r1/checkpoints/$last" "$work/r$n/checkpoints/$last" --rtol 0 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "$n ranks: checkpoint $last differs from the run on 1 rank"; }
+done
+
+# A checkpoint restarts on another rank count, bitwise: the 3-rank run's first checkpoint
+# resumed on 2 ranks, the 1-rank run's on 3, each must end as the uninterrupted 1-rank run.
+for pair in "3 2" "1 3"; do
+  set -- $pair
+  from=$1 to=$2
+  rm -rf "$work/re"; cp -r "$work/r$from" "$work/re"
+  ls "$work/re/checkpoints" | tail -n +2 | while read -r c; do rm "$work/re/checkpoints/$c"; done
+  on "$to" "$vb" run --resume "$work/re" >"$work/re.txt" 2>&1 || { cat "$work/re.txt"; fail "resuming a $from-rank run on $to ranks exited $?"; }
+  for f in probes.h5 particles.h5; do
+    "$vb" diff "$work/r1/$f" "$work/re/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "a $from-rank run resumed on $to ranks: $f differs from the uninterrupted run"; }
+  done
+done
+
+# The mini scene's DEM shaken as Method 2 shakes it (tests/cli/data/dem_ranks_distributor.yaml):
+# 2616 prescribed particles on every rank, walls, a bed of 4356 over slabs that follow it.
+d="$src/tests/cli/data/dem_ranks_distributor.yaml"
+"$vb" run "$d" -o "$work/d1" >"$work/d1.txt" 2>&1 || { cat "$work/d1.txt"; fail "the distributor scene on 1 rank exited $?"; }
+on 3 "$vb" run "$d" -o "$work/d3" >"$work/d3.txt" 2>&1 || { cat "$work/d3.txt"; fail "the distributor scene on 3 ranks exited $?"; }
+for f in probes.h5 particles.h5; do
+  "$vb" diff "$work/d1/$f" "$work/d3/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "the distributor scene on 3 ranks: $f differs from 1 rank"; }
+done
+echo "cli mpi_dem_ranks: 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks"

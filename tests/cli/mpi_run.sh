@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# `mpirun -np 2 vibrobed run` is one run over two ranks (issue 13). Checked here without the DEM,
+# so it holds whatever the DEM's decomposition does (tests/cli/mpi_dem_ranks.sh checks that):
+#   - a gas pipeline is refused, once, in words that say why and what to do, and no rank hangs;
+#   - a results directory that exists is refused for every rank by the root's verdict;
+#   - a run writes one set of outputs (the root's), says its ranks, times them (min/mean/max),
+#     and records what a single-rank run records;
+#   - a failure that one rank alone meets stops every rank, names the rank, and writes no failure
+#     checkpoint (not over ranks for now).
+set -u
+vb="$1"; src="$2"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+# Root in CI containers: Open MPI refuses root unless told; --oversubscribe for 2-core machines.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+on_two() { timeout 60 mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }
+# A machine where mpirun itself cannot start two processes (no MPI runtime, a sandbox without
+# shared memory or loopback) cannot run this test: report it as skipped (exit 77), not passed.
+if ! on_two "$vb" --version >"$work/probe.txt" 2>&1; then
+  echo "SKIPPED: mpirun cannot start 2 processes here:"; cat "$work/probe.txt"; exit 77
+fi
+# Runs "$@" over two ranks into $work/<name>.txt; its exit code in $code (124: it hung).
+run_two() { local name=$1; shift; on_two "$vb" run "$@" >"$work/$name.txt" 2>&1; code=$?; [ "$code" != 124 ] || { cat "$work/$name.txt"; fail "$name: mpirun hung (killed after 60 s)"; }; }
+count() { grep -cF -- "$1" "$2"; }
+
+# 1. The gas is not decomposed yet: every gas component is refused, each once (not once a rank).
+run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas"
+[ "$code" != 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline ran over 2 ranks"; }
+why="runs on one rank only for now (issue 13): the gas is not decomposed yet; run DEM-only pipelines over ranks, or use one rank with OpenMP threads (this run has 2 ranks)"
+for c in "gas.type: 'gas/vans'" "coupling.type: 'coupling/cfd_dem'" "frames.type: 'probe/void_fraction_map'" \
+         "fields.type: 'probe/field_snapshot'"; do
+  [ "$(count "components.$c $why" "$work/gas.txt")" = 1 ] || { cat "$work/gas.txt"; fail "the refusal of $c is not printed exactly once"; }
+done
+[ "$(grep -c "^error: " "$work/gas.txt")" = 1 ] || { cat "$work/gas.txt"; fail "the error is not printed exactly once"; }
+[ ! -e "$work/gas" ] || fail "a refused run created its results directory"
+
+# A pipeline of test components: a value each step and a probe that records it.
+cat >"$work/node.yaml" <<'EOF'
+run: {end_time: 0.05, progress_interval: 100}
+components:
+  node: {type: test/node, dt: 0.001, writes: [x]}
+  record: {type: probe/scalar_series, every: 0.001, quantities: {x: {data: x, units: "1"}}}
+EOF
+
+# 2. The root looks at the results directory; every rank gets its verdict.
+mkdir "$work/exists" && touch "$work/exists/mine"
+run_two exists "$work/node.yaml" -o "$work/exists"
+[ "$code" != 0 ] || fail "a run over 2 ranks replaced an existing results directory"
+[ "$(count "already exists" "$work/exists.txt")" = 1 ] || { cat "$work/exists.txt"; fail "'already exists' not printed exactly once"; }
+[ -e "$work/exists/mine" ] || fail "the existing results directory was touched"
+
+# 3. One run, one set of outputs, the same probes as on one rank.
+"$vb" run "$work/node.yaml" -o "$work/one" >"$work/one.txt" 2>&1 || { cat "$work/one.txt"; fail "the run on one rank exited $?"; }
+grep -q "(ranks: 1, threads per rank: 1)" "$work/one/run.log" || fail "run.log on one rank lacks 'ranks: 1, threads per rank: 1'"
+run_two two "$work/node.yaml" -o "$work/two"
+[ "$code" = 0 ] || { cat "$work/two.txt"; fail "the run over 2 ranks exited $code"; }
+for log in "$work/two.txt" "$work/two/run.log"; do
+  [ "$(count "(ranks: 2, threads per rank: 1)" "$log")" = 1 ] || { cat "$log"; fail "$log does not say 'ranks: 2, threads per rank: 1' once"; }
+  [ "$(count "[done]" "$log")" = 1 ] || { cat "$log"; fail "$log has not one [done] line"; }
+  [ "$(count "Timing breakdown over 2 ranks" "$log")" = 1 ] || { cat "$log"; fail "$log has not one timing table over 2 ranks"; }
+done
+grep -q "^component  *type  *calls  *min s  *mean s  *max s " "$work/two.txt" || { cat "$work/two.txt"; fail "no min/mean/max columns"; }
+grep -q "^record  *probe/scalar_series  *51  *[0-9.]*  *[0-9.]*  *[0-9.]* " "$work/two.txt" || fail "no min/mean/max row for the probe"
+[ "$(cd "$work/one" && ls -R | grep -v '^checkpoint_')" = "$(cd "$work/two" && ls -R | grep -v '^checkpoint_')" ] ||
+  fail "the outputs over 2 ranks differ from those on one: $(ls -R "$work/two")"
+"$vb" diff "$work/one/probes.h5" "$work/two/probes.h5" --rtol 0 --atol 0 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "probes over 2 ranks differ from those on one"; }
+
+# 4. A failure on rank 1 alone stops both ranks.
+"$vb" run "$work/node.yaml" -o "$work/rank0" --set components.node.fail_at=0.02 --set components.node.fail_rank=1 \
+  >"$work/rank0.txt" 2>&1 || { cat "$work/rank0.txt"; fail "fail_rank 1 failed a run on one rank (rank 0)"; }
+run_two fails "$work/node.yaml" -o "$work/fails" --set components.node.fail_at=0.02 --set components.node.fail_rank=1
+[ "$code" != 0 ] || { cat "$work/fails.txt"; fail "a run whose rank 1 failed exited 0"; }
+[ "$(count "run stopped (rank 1) at t = 0.019 s: component 'node' (test/node) failed in its step from t = 0.019 s to t = 0.02 s: the failure asked for by fail_at" "$work/fails.txt")" = 1 ] ||
+  { cat "$work/fails.txt"; fail "rank 1's failure is not printed exactly once"; }
+! grep -q "run stopped (rank 0)" "$work/fails.txt" || { cat "$work/fails.txt"; fail "rank 0 reported a failure of its own"; }
+! ls "$work/fails/checkpoints" 2>/dev/null | grep -q before_failure || fail "a failure checkpoint was written over ranks"
+echo "cli mpi_run: gas refused once, directory verdict shared, one set of outputs, a one-rank failure stops both"
