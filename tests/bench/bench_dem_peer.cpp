@@ -130,11 +130,11 @@ int bench_main(int argc, char** argv) {
     std::printf(
         "bench=dem_peer ranks=%d threads=%d particles=%zu steps=%ld particle_steps_per_s=%.4g contacts_s=%.3f "
         "neighbour_s=%.3f integrate_s=%.3f walls_s=%.3f total_s=%.3f rebuilds=%lld pair_candidates=%zu "
-        "pair_contacts=%zu wall_contacts=%zu skin=%.3g outside=%zu cpu_s=%.3f particle_steps_per_cpu_s=%.4g simd=%s\n",
+        "pair_contacts=%zu wall_contacts=%zu skin=%.3g outside=%zu cpu_s=%.3f particle_steps_per_cpu_s=%.4g simd=%s exchange_s=%.3f redistribute_s=%.3f ghosts=%zu\n",
         ranks, threads, packing.n_owned, steps, double(packing.n_owned) * double(steps) / wall, tm.contacts,
         tm.neighbour, tm.integrate, tm.walls, wall, (long long)(s1.rebuilds - s0.rebuilds),
         s1.pair_candidates, s1.pair_contacts, s1.wall_contacts, dem.skin(), outside, cpu,
-        double(packing.n_owned) * double(steps) * threads * ranks / cpu, dem.simd_isa().c_str());
+        double(packing.n_owned) * double(steps) * threads * ranks / cpu, dem.simd_isa().c_str(), tm.exchange, tm.redistribute, dem.ghost_particles());
     std::fflush(stdout);
   }
   return 0;

@@ -273,6 +273,7 @@ void DemSolver::rebuild(bool sort) {
     list_ = NeighbourList{};
     if (sort) ++sorts_, rebuilds_since_sort_ = 0;
     else ++rebuilds_since_sort_;
+    timings_.redistribute += seconds(c0, Clock::now());
     timings_.neighbour_sort += seconds(c0, Clock::now());
   } else if (sort) {
     const Clock::time_point c0 = Clock::now();
@@ -445,8 +446,10 @@ void DemSolver::step() {
     // outside any OpenMP region.
     moved = verlet_step(store_, list_.built_at, dt, g, whole, presc, reach_centre_, nt);
     if (distributed_) {
+      const Clock::time_point e0 = Clock::now();
       exchange_ghosts();
       reduce_box(moved);
+      timings_.exchange += seconds(e0, Clock::now());
     }
     if (!between()) {
       fail_if_not_finite();

@@ -91,6 +91,10 @@ struct DemTimings {
   // rebuild), the spatial sorts, and the rebuilds' own phases; the rest of it is the checks
   // after a rebuild (separation, domain clearance).
   double neighbour_check = 0.0, neighbour_sort = 0.0;
+  // Over ranks (part of `integrate`): the ghosts' exchange and the box's reduction each step,
+  // waiting for the slowest rank included; and the rebuilds' redistribution (part of
+  // neighbour_sort): migration, ghosts, the new order.
+  double exchange = 0.0, redistribute = 0.0;
   RebuildTimings rebuild;
 };
 
