@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--check", sw.check, "resolve and validate every run; run nothing");
   sweep_cmd->add_flag("--gather-only", sw.gather_only, "analyse and tabulate the results that exist; run nothing");
   sweep_cmd->add_option("--emit-jobs", sw.emit_jobs, "write one job script per run into DIR (cluster); run nothing");
+  sweep_cmd->add_option("--ranks", sw.job_ranks, "with --emit-jobs: each job one run over N MPI ranks (default 1)");
+  sweep_cmd->add_option("--threads", sw.job_threads, "with --emit-jobs: OpenMP threads per rank (default: the scheduler's)");
+  sweep_cmd->add_option("--launcher", sw.job_launcher, "with --emit-jobs --ranks N > 1: what starts the ranks (default srun)");
   sweep_cmd->add_flag("--mpi", sw.mpi, "under mpirun: spread the runs over the ranks (rank r runs r, r+N, ...); rank 0 gathers");
   std::function<void(nlohmann::json&)> sweep_analysis_options;
   if (analysis) sweep_analysis_options = analysis->add_sweep_options(*sweep_cmd);

@@ -106,7 +106,7 @@ int emit_jobs(const SweepPlan& plan, const SweepOptions& o, std::ostream& out) {
   for (const auto& r : plan.runs) {
     const fs::path script = dir / (r.name + ".sh");
     std::ofstream f(script, std::ios::trunc);
-    f << job_script(r, binary, cwd, plan.file, o.overwrite);
+    f << job_script(r, binary, cwd, plan.file, o.overwrite, o.job_ranks, o.job_threads, o.job_launcher);
     if (!f) throw RunError("sweep: cannot write " + script.string());
     f.close();
     fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
@@ -209,19 +209,28 @@ SweepPlan share_of(const SweepPlan& plan, int rank, int size) {
 }  // namespace
 
 std::string job_script(const SweepRun& r, const std::string& binary, const std::string& working_dir,
-                       const std::string& sweep_file, bool overwrite) {
+                       const std::string& sweep_file, bool overwrite, int ranks, int threads,
+                       const std::string& launcher) {
+  if (ranks < 1) throw ConfigError("sweep: --ranks must be at least 1");
+  if (threads < 0) throw ConfigError("sweep: --threads must be at least 0");
   std::string s = "#!/usr/bin/env bash\n";
   s += "# vibrobed sweep job: run " + r.name + " (method " + r.method + ") of " + sweep_file + ".\n";
   s += "# Submit with sbatch (Slurm) or qsub, or run with bash. Afterwards gather the sweep with\n";
   s += "#   vibrobed sweep " + sweep_file + " --gather-only\n";
-  s += "#SBATCH --job-name=" + r.name + "\n#SBATCH --nodes=1\n#SBATCH --ntasks=1\n";
+  s += "#SBATCH --job-name=" + r.name + "\n";
+  if (ranks == 1) s += "#SBATCH --nodes=1\n";
+  s += "#SBATCH --ntasks=" + std::to_string(ranks) + "\n";
+  if (threads > 0) s += "#SBATCH --cpus-per-task=" + std::to_string(threads) + "\n";
   s += "set -euo pipefail\ncd " + shell_quote(working_dir) + "\n";
+  if (threads > 0) s += "export OMP_NUM_THREADS=" + std::to_string(threads) + "\n";
+  // One run over the job's ranks (issue 13): the launcher starts them, vibrobed splits the run.
+  const std::string launch = ranks > 1 ? " " + launcher + " -n " + std::to_string(ranks) : std::string();
   // A job that died (time limit, node failure) or was requeued continues from its last
   // checkpoint when it is submitted again; a run finished already is resumed from its end and
   // returns at once. Only a first start writes a fresh results directory.
   s += "out=" + shell_quote(r.results_dir) + "\n";
-  s += "if compgen -G \"$out/checkpoints/checkpoint_*.h5\" >/dev/null; then\n  exec " + shell_quote(binary) +
-       " run --resume \"$out\"\nfi\nexec";
+  s += "if compgen -G \"$out/checkpoints/checkpoint_*.h5\" >/dev/null; then\n  exec" + launch + " " + shell_quote(binary) +
+       " run --resume \"$out\"\nfi\nexec" + launch;
   for (const auto& a : run_arguments(r, binary, overwrite)) s += " " + shell_quote(a);
   return s + "\n";
 }

@@ -28,6 +28,11 @@ struct SweepOptions {
   // `vibrobed run` process, -j at a time per rank), so one sweep spans the nodes of an
   // allocation; rank 0 then analyses and tabulates all of them (the file system is shared).
   bool mpi = false;
+  // --emit-jobs: each job one run over this many ranks (issue 13; the launcher starts them) and
+  // this many OpenMP threads per rank (0: leave OMP_NUM_THREADS to the scheduler).
+  int job_ranks = 1;
+  int job_threads = 0;
+  std::string job_launcher = "srun";
   // Keys replacing those of the file's `analysis:` (for short runs; the analysis's command-line
   // options fill them).
   nlohmann::json analysis_overrides = nlohmann::json::object();
@@ -39,6 +44,7 @@ int run_sweep(const SweepOptions& options, std::ostream& out);
 
 // The shell script of one run for a cluster scheduler (plain bash; #SBATCH lines for Slurm).
 std::string job_script(const SweepRun& run, const std::string& binary, const std::string& working_dir,
-                       const std::string& sweep_file, bool overwrite);
+                       const std::string& sweep_file, bool overwrite,
+                       int ranks = 1, int threads = 0, const std::string& launcher = "srun");
 
 }  // namespace vb::sweep

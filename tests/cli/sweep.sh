@@ -45,6 +45,16 @@ bash -n "$work/jobs/method4_A4.5mm.sh" || fail "job script is not valid bash"
 grep -q "components.shaker.amplitude=0.0045" "$work/jobs/method4_A4.5mm.sh" || fail "job script amplitude"
 [ ! -e "$work/j" ] || fail "emit-jobs must not run anything"
 grep -q -- "run --resume" "$work/jobs/method4_A4.5mm.sh" || fail "a resubmitted job must resume from its checkpoint"
+# Multi-rank jobs (issue 13): one run over the job's ranks, started by the launcher, threads per rank.
+"$vb" sweep "$src/pipelines/mini/sweep.yaml" -o "$work/j" --emit-jobs "$work/jobs24" --ranks 24 --threads 2 >"$work/out4b.txt" 2>&1 || fail "emit-jobs --ranks"
+j="$work/jobs24/method4_A4.5mm.sh"
+bash -n "$j" || fail "multi-rank job script is not valid bash"
+grep -q "^#SBATCH --ntasks=24$" "$j" || fail "multi-rank job: no --ntasks=24: $(cat "$j")"
+grep -q "^#SBATCH --cpus-per-task=2$" "$j" || fail "multi-rank job: no --cpus-per-task=2"
+grep -q "^export OMP_NUM_THREADS=2$" "$j" || fail "multi-rank job: OMP_NUM_THREADS not set"
+[ "$(grep -c "exec srun -n 24 " "$j")" = 2 ] || fail "multi-rank job: the run and its resume must both go through srun -n 24: $(cat "$j")"
+grep -q "^#SBATCH --ntasks=1$" "$work/jobs/method4_A4.5mm.sh" || fail "a one-rank job keeps --ntasks=1"
+! grep -q "srun" "$work/jobs/method4_A4.5mm.sh" || fail "a one-rank job needs no launcher"
 
 # A bad sweep file: file:line:col: key.
 printf 'output_dir: x\nmethods:\n  - {name: m, pipeline: method4.yaml, amplitudes: [0.001], sets: []}\n' >"$work/bad.yaml"
