@@ -1,0 +1,96 @@
+"""A scaling model of one run over many ranks (issue 13), from measured per-rank costs.
+
+The DEM splits the box into slabs along x (components/particles/dem/decomposition.hpp). Per rank
+and DEM step it costs
+
+    t(P) = (N/P) (1 + g) t_p                 the contacts and the integration, ghosts included
+         + (N/P) t_r / r                     the redistribution at rebuilds, every r steps
+         + m a + log2(P) a                   the ghost messages (m of them) and the box's allgather
+         + g (N/P) b / B                     the ghost states (b = 72 bytes each) over a link of B bytes/s
+
+with g = 2 w P / L (w P / L on 2 ranks) the ghost fraction of a slab of width L / P (w = 2 r_max + skin, the cutoff;
+a slab narrower than w takes ghosts from two slabs away, m = 4 instead of 2). A ghost costs about
+what an owned particle costs: its row is computed in full.
+
+    PYTHONPATH=python python3 -m vibrobed.scaling                 # the full case's DEM
+    PYTHONPATH=python python3 -m vibrobed.scaling --ranks 2,4 --particles 21193 --width 0.02 --steps 3000
+
+Every input has a command-line option; the defaults and where they were measured are in
+DEFAULTS (README, "One run over many ranks").
+"""
+import argparse
+import math
+
+DEFAULTS = {
+    # The full case (pipelines/paper/): free particles, box width (m), DEM steps of 8 s at 1e-5 s.
+    "particles": 1_066_671,
+    "width": 0.200,
+    "steps": 800_000,
+    # Cutoff: the largest diameter (0.6 mm) plus the skin (about 0.1 d).
+    "cutoff": 0.00066,
+    # Seconds per particle-step on one core: the bubbling bed 1/1.17e7 (bench_dem_moving), a
+    # dense bed 1/6e6 (the slice's settled bed 5.1-6.3e6): the model gives both ends.
+    "t_particle": [1.0 / 1.17e7, 1.0 / 6.0e6],
+    # Redistribution per particle at a rebuild: 0.071 s over 14 rebuilds of 10,600 particles a rank
+    # (bench_dem_peer on 2 ranks, 17 Dec); rebuilds every 20 steps at 1e-5 s in a moving bed.
+    "t_redistribute": 0.071 / 14 / 10_600,
+    "rebuild_interval": 20,
+    # Network (assumed, typical of a cluster's InfiniBand): latency per message, bandwidth.
+    "latency": 5e-6,
+    "bandwidth": 5e9,
+    "bytes_per_ghost": 72,
+}
+
+
+def ghost_fraction(ranks, cutoff, width):
+    """Ghosts per owned particle on the busiest rank: a middle slab has two faces, either slab of
+    two ranks one."""
+    faces = 0 if ranks == 1 else (1 if ranks == 2 else 2)
+    return faces * cutoff * ranks / width
+
+
+def step_seconds(ranks, t_particle, p):
+    """Seconds per DEM step on each of `ranks` ranks (the slowest, with counts balanced)."""
+    n = p["particles"] / ranks
+    g = ghost_fraction(ranks, p["cutoff"], p["width"])
+    messages = 0 if ranks == 1 else (2 if p["width"] / ranks >= p["cutoff"] else 4)
+    compute = n * (1.0 + g) * t_particle
+    redistribute = 0.0 if ranks == 1 else n * p["t_redistribute"] / p["rebuild_interval"]
+    latency = 0.0 if ranks == 1 else (messages + math.log2(ranks)) * p["latency"]
+    volume = 0.0 if ranks == 1 else g * n * p["bytes_per_ghost"] / p["bandwidth"]
+    return {"ghost_fraction": g, "compute": compute, "redistribute": redistribute, "latency": latency,
+            "volume": volume, "total": compute + redistribute + latency + volume}
+
+
+def table(ranks_list, p):
+    rows = []
+    for ranks in ranks_list:
+        fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
+        rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"],
+                     "step_ms": (1e3 * fast["total"], 1e3 * slow["total"]),
+                     "hours": (p["steps"] * fast["total"] / 3600.0, p["steps"] * slow["total"] / 3600.0),
+                     "communication_share": (fast["latency"] + fast["volume"] + fast["redistribute"]) / fast["total"]})
+    return rows
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m vibrobed.scaling", description=__doc__.split("\n")[0])
+    ap.add_argument("--ranks", default="1,24,96,384")
+    for key in ("particles", "width", "steps", "cutoff", "latency", "bandwidth", "rebuild_interval"):
+        ap.add_argument("--" + key.replace("_", "-"), type=float, default=None)
+    a = ap.parse_args(argv)
+    p = dict(DEFAULTS)
+    for key in ("particles", "width", "steps", "cutoff", "latency", "bandwidth", "rebuild_interval"):
+        if getattr(a, key) is not None:
+            p[key] = getattr(a, key)
+    rows = table([int(x) for x in a.ranks.split(",")], p)
+    print("ranks  ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  communication share")
+    for r in rows:
+        print(f"{r['ranks']:5d}  {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
+              f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
+              f"  {100 * r['communication_share']:5.1f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,30 @@
+"""The scaling model of a run over ranks (python/vibrobed/scaling.py)."""
+import unittest
+
+from vibrobed import scaling
+
+
+class ScalingModel(unittest.TestCase):
+    def test_without_ghosts_or_messages_the_speed_up_is_the_rank_count(self):
+        p = dict(scaling.DEFAULTS, cutoff=0.0, latency=0.0, t_redistribute=0.0)
+        rows = scaling.table([1, 7, 96], p)
+        for r in rows:
+            self.assertAlmostEqual(rows[0]["step_ms"][0] / r["step_ms"][0], r["ranks"], places=9)
+
+    def test_ghosts_of_the_peer_scene_on_two_ranks(self):
+        # bench_dem_peer on 2 ranks (17 Dec) held 584 ghosts beside 10,597 owned beads: the slab
+        # face's layer one cutoff (0.54 mm diameter + 0.05 mm skin) wide in the 20 mm box.
+        g = scaling.ghost_fraction(2, 0.00059, 0.020)
+        self.assertAlmostEqual(g * 21193 / 2, 584, delta=0.1 * 584)
+
+    def test_a_middle_slab_has_two_faces_and_narrow_slabs_need_four_messages(self):
+        self.assertAlmostEqual(scaling.ghost_fraction(3, 0.001, 0.3), 2 * 0.001 * 3 / 0.3)
+        p = dict(scaling.DEFAULTS)
+        wide = scaling.step_seconds(96, p["t_particle"][0], p)    # slabs 2.1 mm > 0.66 mm
+        narrow = scaling.step_seconds(384, p["t_particle"][0], p)  # slabs 0.52 mm < 0.66 mm
+        self.assertAlmostEqual(wide["latency"], (2 + 6.584962500721156) * p["latency"])
+        self.assertAlmostEqual(narrow["latency"], (4 + 8.584962500721156) * p["latency"])
+
+
+if __name__ == "__main__":
+    unittest.main()
