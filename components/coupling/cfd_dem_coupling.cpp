@@ -54,7 +54,7 @@ class CfdDemCoupling final : public Component {
         gas_(input<GasView>(cfg.string("gas"), Read::lagged)), forces_(output<ParticleForces>(cfg.string("forces"))),
         eps_out_(output<GridField>(cfg.string("void_fraction"))),
         exchange_(output<gas::InterphaseExchange>(cfg.string("exchange"))) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     drag_.law = cfg.choice("drag_law", kDragLaws);
     drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
     drag_.near_walls = cfg.choice("near_walls", kNearWalls);

@@ -40,7 +40,7 @@ class PorousDistributor final : public Component {
         exchange_in_(input_named_by<gas::InterphaseExchange>(cfg, "particle_exchange")),
         motion_(input_named_by<MotionLawPtr>(cfg, "motion")), eps_out_(output<GridField>(cfg.string("void_fraction"))),
         exchange_out_(output<gas::InterphaseExchange>(cfg.string("exchange"))) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     law_ = cfg.choice("drag_law", kPorousDragLaws);
     minimum_ = cfg.number("minimum");
     if (cfg.has("z_range")) {

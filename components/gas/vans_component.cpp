@@ -37,7 +37,7 @@ class VansComponent final : public Component {
         view_(output<GasView>(name)), pressure_(output<GridField>(name + ".pressure")),
         void_fraction_out_(output<GridField>(name + ".void_fraction")), velocity_(output<GridField>(name + ".velocity")),
         mass_(output<double>(name + ".mass")), iterations_out_(output<double>(name + ".iterations")) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     const auto g = cfg.child("grid");
     const auto lo = g.numbers("lo"), hi = g.numbers("hi"), n = g.numbers("cells");
     for (int a = 0; a < 3; ++a) {

@@ -14,7 +14,7 @@ class FieldSnapshot final : public Component {
  public:
   FieldSnapshot(const std::string&, const ConfigView& cfg)
       : every_(cfg.number("every")), file_(cfg.string("file")) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     for (const auto& f : cfg.strings("fields")) fields_.push_back(input<GridField>(f));
   }
   Role role() const override { return Role::observer; }

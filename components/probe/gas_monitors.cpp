@@ -23,7 +23,7 @@ std::unique_ptr<io::TimeSeriesWriter> open_series(SetupContext& ctx, const std::
 class PointMonitor final : public Component {
  public:
   PointMonitor(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), gas_(input<GasView>(cfg.string("gas"))) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     const auto pts = cfg.child("points");
     for (const auto& key : pts.keys()) {
       const auto v = pts.numbers(key);
@@ -73,7 +73,7 @@ class PointMonitor final : public Component {
 class PressureDrop final : public Component {
  public:
   PressureDrop(const std::string& name, const ConfigView& cfg) : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
     const auto spans = cfg.child("spans");
     for (const auto& key : spans.keys()) {
       const auto v = spans.numbers(key);

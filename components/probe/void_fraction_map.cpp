@@ -23,7 +23,7 @@ class VoidFractionMap final : public Component {
   VoidFractionMap(const std::string& name, const ConfigView& cfg)
       : name_(name), every_(cfg.number("every")), field_(input<GridField>(cfg.string("field"))), png_(cfg.boolean("png")),
         eps_min_(cfg.number("png_eps_min")), upscale_(int(cfg.integer("png_upscale"))) {
-    parallel::refuse_gas_over_ranks(cfg);
+    parallel::replicate_over_ranks(cfg);
   }
   Role role() const override { return Role::observer; }
   double period() const override { return every_; }

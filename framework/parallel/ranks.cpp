@@ -1,5 +1,7 @@
 #include "framework/parallel/ranks.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -147,11 +149,14 @@ void leave_launcher_environment() {
   unsetenv("SLURM_PROCID");
 }
 
-void refuse_gas_over_ranks(const ConfigView& component) {
+void replicate_over_ranks(const ConfigView& component) {
   if (size() <= 1) return;
-  component.fail("type", "'" + component.string("type") + "' runs on one rank only for now (issue 13): the gas is "
-                 "not decomposed yet; run DEM-only pipelines over ranks, or use one rank with OpenMP threads "
-                 "(this run has " + std::to_string(size()) + " ranks)");
+  static bool said = false;  // one line for all of them
+  if (!said && is_root())
+    spdlog::info("over {} ranks the DEM splits into slabs; the gas, the coupling and the grid's probes are not "
+                 "decomposed yet (issue 13) and run whole on every rank ({} is the first)",
+                 size(), component.string("type"));
+  said = true;
 }
 
 }  // namespace vb::parallel

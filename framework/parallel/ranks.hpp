@@ -68,8 +68,10 @@ std::vector<Spread> spread_over_ranks(const std::vector<double>& values);
 // starts (`sweep` runs each run as its own `vibrobed run`) is a run of its own, not a rank.
 void leave_launcher_environment();
 
-// For the gas and the components on its grid, which are not decomposed yet: over more than one
-// rank, a ConfigError at the component's `type` key. Call it from the component's constructor.
-void refuse_gas_over_ranks(const ConfigView& component);
+// For the gas and the components on its grid, which are not decomposed yet (issue 13): over
+// more than one rank every rank runs them whole, on the whole particle set that the DEM gathers
+// for them, so all ranks hold the same gas, bitwise, and feed their DEM slabs the same fluid
+// forces. Says so once in the log (from the root). Call it from the component's constructor.
+void replicate_over_ranks(const ConfigView& component);
 
 }  // namespace vb::parallel

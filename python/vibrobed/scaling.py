@@ -16,7 +16,8 @@ what an owned particle costs: its row is computed in full.
     PYTHONPATH=python python3 -m vibrobed.scaling --ranks 2,4 --particles 21193 --width 0.02 --steps 3000
 
 Every input has a command-line option; the defaults and where they were measured are in
-DEFAULTS (README, "One run over many ranks").
+DEFAULTS (README, "One run over many ranks"). The last column adds what is not split yet: the gas and
+the coupling, run whole on every rank, and the particle set gathered for them.
 """
 import argparse
 import math
@@ -39,6 +40,13 @@ DEFAULTS = {
     "latency": 5e-6,
     "bandwidth": 5e9,
     "bytes_per_ghost": 72,
+    # The gas and the coupling, run whole on every rank for now (README, "What the full case
+    # costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread), and the particle set the
+    # DEM gathers for them at each of the 40,000 coupling steps (16 doubles a free particle).
+    "gas_hours": 0.5,
+    "coupling_hours": 2.4,
+    "coupling_steps": 40_000,
+    "bytes_per_gathered": 128,
 }
 
 
@@ -66,7 +74,11 @@ def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
+        gather = 0.0 if ranks == 1 else p["coupling_steps"] * p["particles"] * p["bytes_per_gathered"] / p["bandwidth"]
+        replicated = p["gas_hours"] + p["coupling_hours"] + gather / 3600.0
         rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"],
+                     "run_hours": (p["steps"] * fast["total"] / 3600.0 + replicated,
+                                   p["steps"] * slow["total"] / 3600.0 + replicated),
                      "step_ms": (1e3 * fast["total"], 1e3 * slow["total"]),
                      "hours": (p["steps"] * fast["total"] / 3600.0, p["steps"] * slow["total"] / 3600.0),
                      "communication_share": (fast["latency"] + fast["volume"] + fast["redistribute"]) / fast["total"]})
@@ -84,11 +96,12 @@ def main(argv=None):
         if getattr(a, key) is not None:
             p[key] = getattr(a, key)
     rows = table([int(x) for x in a.ranks.split(",")], p)
-    print("ranks  ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  communication share")
+    print("ranks  ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
+          "communication share  run hours, gas and coupling whole on every rank")
     for r in rows:
         print(f"{r['ranks']:5d}  {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
               f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
-              f"  {100 * r['communication_share']:5.1f} %")
+              f"  {100 * r['communication_share']:5.1f} %               {r['run_hours'][0]:6.2f} .. {r['run_hours'][1]:6.2f}")
     return 0
 
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `mpirun -np 2 vibrobed run` is one run over two ranks (issue 13). Checked here without the DEM,
 # so it holds whatever the DEM's decomposition does (tests/cli/mpi_dem_ranks.sh checks that):
-#   - a gas pipeline is refused, once, in words that say why and what to do, and no rank hangs;
+#   - a gas pipeline runs (the gas whole on every rank) and gives the one-rank run's probes and
+#     fields to the bit;
 #   - a results directory that exists is refused for every rank by the root's verdict;
 #   - a run writes one set of outputs (the root's), says its ranks, times them (min/mean/max),
 #     and records what a single-rank run records;
@@ -23,16 +24,20 @@ fi
 run_two() { local name=$1; shift; on_two "$vb" run "$@" >"$work/$name.txt" 2>&1; code=$?; [ "$code" != 124 ] || { cat "$work/$name.txt"; fail "$name: mpirun hung (killed after 60 s)"; }; }
 count() { grep -cF -- "$1" "$2"; }
 
-# 1. The gas is not decomposed yet: every gas component is refused, each once (not once a rank).
-run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas"
-[ "$code" != 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline ran over 2 ranks"; }
-why="runs on one rank only for now (issue 13): the gas is not decomposed yet; run DEM-only pipelines over ranks, or use one rank with OpenMP threads (this run has 2 ranks)"
-for c in "gas.type: 'gas/vans'" "coupling.type: 'coupling/cfd_dem'" "frames.type: 'probe/void_fraction_map'" \
-         "fields.type: 'probe/field_snapshot'"; do
-  [ "$(count "components.$c $why" "$work/gas.txt")" = 1 ] || { cat "$work/gas.txt"; fail "the refusal of $c is not printed exactly once"; }
+# 1. The gas is not decomposed yet: it runs whole on every rank, on the particle set the DEM
+#    gathers, and the coupled run (the DEM split into slabs) is the one-rank run to the bit: 30 gas
+#    steps and 300 DEM steps of mini Method 4 (moving side walls, the gas, the coupling, the grid
+#    probes). The note that says so is printed once.
+"$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas1" --set run.end_time=0.003 >"$work/gas1.txt" 2>&1 ||
+  { cat "$work/gas1.txt"; fail "mini method 4 on one rank exited $?"; }
+run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" --set run.end_time=0.003
+[ "$code" = 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline over 2 ranks exited $code"; }
+[ "$(count "the gas, the coupling and the grid's probes are not decomposed yet (issue 13) and run whole on every rank" "$work/gas.txt")" = 1 ] ||
+  { cat "$work/gas.txt"; fail "the note on the replicated gas is not printed exactly once"; }
+for f in probes.h5 fields.h5; do
+  "$vb" diff "$work/gas1/$f" "$work/gas/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "mini method 4 over 2 ranks: $f differs from the run on 1 rank"; }
 done
-[ "$(grep -c "^error: " "$work/gas.txt")" = 1 ] || { cat "$work/gas.txt"; fail "the error is not printed exactly once"; }
-[ ! -e "$work/gas" ] || fail "a refused run created its results directory"
 
 # A pipeline of test components: a value each step and a probe that records it.
 cat >"$work/node.yaml" <<'EOF'
@@ -75,4 +80,4 @@ run_two fails "$work/node.yaml" -o "$work/fails" --set components.node.fail_at=0
   { cat "$work/fails.txt"; fail "rank 1's failure is not printed exactly once"; }
 ! grep -q "run stopped (rank 0)" "$work/fails.txt" || { cat "$work/fails.txt"; fail "rank 0 reported a failure of its own"; }
 ! ls "$work/fails/checkpoints" 2>/dev/null | grep -q before_failure || fail "a failure checkpoint was written over ranks"
-echo "cli mpi_run: gas refused once, directory verdict shared, one set of outputs, a one-rank failure stops both"
+echo "cli mpi_run: a coupled run over 2 ranks is the one-rank run to the bit, directory verdict shared, one set of outputs, a one-rank failure stops both"

@@ -504,8 +504,10 @@ void DemSolver::force_rebuild(bool sort) {
 }
 
 void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
-  if (f.size() != store_.size())
-    throw RunError("DEM: " + std::to_string(f.size()) + " external forces for " + std::to_string(store_.size()) + " particles");
+  // In ParticleSet order, over ranks the whole set's (each rank takes its own and its ghosts').
+  const std::size_t n = distributed_ ? total_particles_ : store_.size();
+  if (f.size() != n)
+    throw RunError("DEM: " + std::to_string(f.size()) + " external forces for " + std::to_string(n) + " particles");
   store_.has_external = false;
   bool finite = true;
   std::size_t first_bad = 0;
