@@ -16,6 +16,8 @@
 // [t_n, t_n+1] is deposited from the particles at t_n.
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (docs/CASE.md); their forces are not used by the DEM, which never integrates them.
+#include <mpi.h>
+
 #include <algorithm>
 
 #include "components/coupling/drag_coupling.hpp"
@@ -54,7 +56,6 @@ class CfdDemCoupling final : public Component {
         gas_(input<GasView>(cfg.string("gas"), Read::lagged)), forces_(output<ParticleForces>(cfg.string("forces"))),
         eps_out_(output<GridField>(cfg.string("void_fraction"))),
         exchange_(output<gas::InterphaseExchange>(cfg.string("exchange"))) {
-    parallel::replicate_over_ranks(cfg);
     drag_.law = cfg.choice("drag_law", kDragLaws);
     drag_.pressure_gradient_force = cfg.boolean("pressure_gradient_force");
     drag_.near_walls = cfg.choice("near_walls", kNearWalls);
@@ -87,10 +88,21 @@ class CfdDemCoupling final : public Component {
     // The void fraction the gas step starting here will use: the particles at its start.
     if (exchange_ticks_ > 0 && step.tick_begin % exchange_ticks_ == 0) deposit();
     forces_->force.resize(particles_->n_owned);
-    accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
-                              gas::owned_particles(*particles_), forces_->force, step.dt);
+    if (split()) {
+      // Over ranks: this rank's share, then every rank's forces to every rank (so whoever reads
+      // them sees the whole set); the reaction is summed over ranks at the interval's end.
+      take_share();
+      share_force_.assign(share_.size(), Eigen::Vector3d::Zero());
+      accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin),
+                                drag_, share_view(), share_force_, step.dt);
+      gather_forces();
+    } else {
+      accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
+                                gas::owned_particles(*particles_), forces_->force, step.dt);
+    }
     // The last sub-step of a gas interval: the reaction that gas step gets, averaged over it.
     if (exchange_ticks_ > 0 && step.tick % exchange_ticks_ == 0) {
+      if (split()) accumulator_->restore(summed_over_ranks(accumulator_->accumulated()), accumulator_->time());
       accumulator_->average_into(*exchange_);
       accumulator_->reset();
     }
@@ -103,7 +115,8 @@ class CfdDemCoupling final : public Component {
     a.put_int("coupling.initialised", accumulator_ ? 1 : 0);
     if (!accumulator_) return;
     a.put_real("coupling.accumulated_time", accumulator_->time());
-    const gas::InterphaseExchange& sum = accumulator_->accumulated();
+    // Over ranks each holds its share's sum: the checkpoint gets the total (a collective).
+    const gas::InterphaseExchange sum = split() ? summed_over_ranks(accumulator_->accumulated()) : accumulator_->accumulated();
     for (int c = 0; c < 3; ++c) {
       a.put("coupling.coefficient_" + std::string(1, "xyz"[c]), sum.coefficient[c].values);
       a.put("coupling.source_" + std::string(1, "xyz"[c]), sum.source[c].values);
@@ -118,6 +131,8 @@ class CfdDemCoupling final : public Component {
         const std::vector<double>& v = a.reals(key + std::string(1, "xyz"[c]));
         if (v.size() != field->values.size()) throw RunError("coupling '" + name_ + "': checkpoint written on another grid");
         field->values = v;
+        // Over ranks the total goes to one rank, so that the next sum over ranks counts it once.
+        if (split() && parallel::rank() != 0) std::fill(field->values.begin(), field->values.end(), 0.0);
       }
     }
     accumulator_->restore(sum, a.real("coupling.accumulated_time"));
@@ -136,8 +151,54 @@ class CfdDemCoupling final : public Component {
     eps_out_->allocate(grid.cells(), 1, 1.0);
     eps_out_->units = "1";
     std::fill(solid_.values.begin(), solid_.values.end(), 0.0);
+    if (split()) {
+      take_share();
+      gas::compute_void_fraction(*gas_->layout, eps_, share_pos_, share_rad_, solid_, *eps_out_,
+                                 [](GridField& solid) { sum_over_ranks(solid.values); });
+      return;
+    }
     gas::compute_void_fraction(*gas_->layout, eps_, std::span(particles_->position.data(), particles_->n_owned),
                                std::span(particles_->radius.data(), particles_->n_owned), solid_, *eps_out_);
+  }
+
+  // Over ranks (issue 13): each rank computes the void fraction and the drag of its share of the
+  // particles (ParticleSet::rank, the DEM's split), and the grid sums are added over ranks. The
+  // gas then differs from a one-rank run's in the rounding of those sums only.
+  bool split() const { return parallel::size() > 1 && particles_->rank.size() == particles_->n_owned; }
+  static void sum_over_ranks(std::vector<double>& v) {
+    MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_SUM, parallel::comm());
+  }
+  static gas::InterphaseExchange summed_over_ranks(gas::InterphaseExchange e) {
+    for (int c = 0; c < 3; ++c) sum_over_ranks(e.coefficient[c].values), sum_over_ranks(e.source[c].values);
+    return e;
+  }
+  void take_share() {
+    const ParticleSet& p = *particles_;
+    const int me = parallel::rank(), n_ranks = parallel::size();
+    shares_.assign(std::size_t(n_ranks), {});
+    for (std::size_t i = 0; i < p.n_owned; ++i) shares_[std::size_t(p.rank[i])].push_back(std::uint32_t(i));
+    share_ = shares_[std::size_t(me)];
+    share_pos_.resize(share_.size()), share_vel_.resize(share_.size()), share_rad_.resize(share_.size());
+    for (std::size_t q = 0; q < share_.size(); ++q) {
+      const std::uint32_t i = share_[q];
+      share_pos_[q] = p.position[i], share_vel_[q] = p.velocity[i], share_rad_[q] = p.radius[i];
+    }
+  }
+  gas::ParticleView share_view() const { return {share_pos_, share_vel_, share_rad_}; }
+  void gather_forces() {
+    const int n_ranks = parallel::size();
+    std::vector<int> counts(static_cast<std::size_t>(n_ranks)), offsets(static_cast<std::size_t>(n_ranks), 0);
+    int total = 0;
+    for (int r = 0; r < n_ranks; ++r)
+      counts[std::size_t(r)] = int(3 * shares_[std::size_t(r)].size()), offsets[std::size_t(r)] = total,
+      total += counts[std::size_t(r)];
+    std::vector<double> all(static_cast<std::size_t>(total));
+    MPI_Allgatherv(share_force_.data(), int(3 * share_force_.size()), MPI_DOUBLE, all.data(), counts.data(),
+                   offsets.data(), MPI_DOUBLE, parallel::comm());
+    for (int r = 0; r < n_ranks; ++r) {
+      const double* f = all.data() + offsets[std::size_t(r)];
+      for (std::uint32_t i : shares_[std::size_t(r)]) forces_->force[i] = {f[0], f[1], f[2]}, f += 3;
+    }
   }
 
   std::string name_;
@@ -154,6 +215,10 @@ class CfdDemCoupling final : public Component {
   std::unique_ptr<gas::DragCoupling> coupling_;
   std::unique_ptr<gas::DragAccumulator> accumulator_;
   std::int64_t exchange_ticks_ = 0;
+  std::vector<std::vector<std::uint32_t>> shares_;  // over ranks: every rank's particles
+  std::vector<std::uint32_t> share_;                // this rank's
+  std::vector<Eigen::Vector3d> share_pos_, share_vel_, share_force_;
+  std::vector<double> share_rad_;
 };
 
 }  // namespace

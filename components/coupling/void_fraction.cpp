@@ -155,12 +155,13 @@ void void_fraction_from_solid_volume(const StaggeredGrid& g, const GridField& so
 void compute_void_fraction(const BoundaryLayout& layout, const VoidFractionSettings& s,
                            std::span<const Eigen::Vector3d> position,
                            std::span<const double> radius, GridField& solid_volume,
-                           GridField& eps) {
+                           GridField& eps, const std::function<void(GridField&)>& combine) {
   const StaggeredGrid& g = layout.grid();
   if (solid_volume.values.empty() || solid_volume.grid.cells != g.cells().cells)
     solid_volume.allocate(g.cells(), 1, 0.0);
   std::fill(solid_volume.values.begin(), solid_volume.values.end(), 0.0);
   deposit_solid_volume(layout, s.method, s.filter_width, position, radius, solid_volume, s.threads);
+  if (combine) combine(solid_volume);
   if (s.smoothing_passes > 0)
     smooth_solid_volume(layout, solid_volume, s.smoothing_passes, s.smoothing_weight);
   void_fraction_from_solid_volume(g, solid_volume, s.minimum, eps);

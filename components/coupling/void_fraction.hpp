@@ -13,6 +13,7 @@
 // (0.37 in the reference case, MFiX's ep_star) is applied last and is the only non-conservative
 // step.
 #include <Eigen/Core>
+#include <functional>
 #include <span>
 
 #include "components/gas/boundary.hpp"
@@ -51,11 +52,14 @@ void void_fraction_from_solid_volume(const StaggeredGrid& grid, const GridField&
                                      double minimum, GridField& void_fraction);
 
 // The three steps above, then the halo of `void_fraction` (so particles can interpolate it at
-// once); `solid_volume` is work space (allocated on the cell grid if needed).
+// once); `solid_volume` is work space (allocated on the cell grid if needed). `combine`, if
+// given, is applied to the deposited solid volume before it is smoothed: over MPI ranks, the
+// sum of every rank's share of the particles (issue 13).
 void compute_void_fraction(const BoundaryLayout& layout, const VoidFractionSettings& s,
                            std::span<const Eigen::Vector3d> position,
                            std::span<const double> radius, GridField& solid_volume,
-                           GridField& void_fraction);
+                           GridField& void_fraction,
+                           const std::function<void(GridField&)>& combine = nullptr);
 
 // Sum over the owned cells.
 double owned_sum(const StaggeredGrid& grid, const GridField& f);

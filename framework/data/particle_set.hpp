@@ -26,6 +26,9 @@ struct ParticleSet {
   std::vector<std::uint8_t> kind;                 // ParticleKind
   std::vector<std::uint16_t> material;            // index into the material table
   std::vector<std::uint64_t> id;                  // global id, stable across sorting and ranks
+  // Over MPI ranks (issue 13; empty on one rank): the rank whose share of the per-particle work
+  // each particle is. The DEM's owner for a free particle, the slab holding it for a prescribed one.
+  std::vector<std::int32_t> rank;
 
   std::size_t size() const { return n_owned + n_ghost; }
 };

@@ -24,19 +24,24 @@ fi
 run_two() { local name=$1; shift; on_two "$vb" run "$@" >"$work/$name.txt" 2>&1; code=$?; [ "$code" != 124 ] || { cat "$work/$name.txt"; fail "$name: mpirun hung (killed after 60 s)"; }; }
 count() { grep -cF -- "$1" "$2"; }
 
-# 1. The gas is not decomposed yet: it runs whole on every rank, on the particle set the DEM
-#    gathers, and the coupled run (the DEM split into slabs) is the one-rank run to the bit: 30 gas
-#    steps and 300 DEM steps of mini Method 4 (moving side walls, the gas, the coupling, the grid
-#    probes). The note that says so is printed once.
+# 1. A coupled run over ranks: the DEM and the coupling split (each rank its particles, the grid
+#    sums added over ranks), the gas whole on every rank. 30 gas steps and 300 DEM steps of mini
+#    Method 4 (moving side walls, the gas, the coupling, the grid probes) on 2 and 3 ranks agree
+#    with the one-rank run within rtol 1e-6 (issue 13's criterion; only the rounding of the sums
+#    over ranks differs, about 1e-16 here). The note on the gas is printed once.
 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas1" --set run.end_time=0.003 >"$work/gas1.txt" 2>&1 ||
   { cat "$work/gas1.txt"; fail "mini method 4 on one rank exited $?"; }
 run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" --set run.end_time=0.003
 [ "$code" = 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline over 2 ranks exited $code"; }
-[ "$(count "the gas, the coupling and the grid's probes are not decomposed yet (issue 13) and run whole on every rank" "$work/gas.txt")" = 1 ] ||
+[ "$(count "the gas and the grid's probes are not decomposed yet (issue 13) and run whole on every rank" "$work/gas.txt")" = 1 ] ||
   { cat "$work/gas.txt"; fail "the note on the replicated gas is not printed exactly once"; }
-for f in probes.h5 fields.h5; do
-  "$vb" diff "$work/gas1/$f" "$work/gas/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
-    { cat "$work/diff.txt"; fail "mini method 4 over 2 ranks: $f differs from the run on 1 rank"; }
+timeout 60 mpirun --allow-run-as-root --oversubscribe -np 3 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas3" \
+  --set run.end_time=0.003 >"$work/gas3.txt" 2>&1 || { cat "$work/gas3.txt"; fail "a gas pipeline over 3 ranks exited $?"; }
+for n in gas gas3; do
+  for f in probes.h5 fields.h5; do
+    "$vb" diff "$work/gas1/$f" "$work/$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "mini method 4 over ranks ($n): $f differs from the run on 1 rank by more than rtol 1e-6"; }
+  done
 done
 
 # A pipeline of test components: a value each step and a probe that records it.
@@ -80,4 +85,4 @@ run_two fails "$work/node.yaml" -o "$work/fails" --set components.node.fail_at=0
   { cat "$work/fails.txt"; fail "rank 1's failure is not printed exactly once"; }
 ! grep -q "run stopped (rank 0)" "$work/fails.txt" || { cat "$work/fails.txt"; fail "rank 0 reported a failure of its own"; }
 ! ls "$work/fails/checkpoints" 2>/dev/null | grep -q before_failure || fail "a failure checkpoint was written over ranks"
-echo "cli mpi_run: a coupled run over 2 ranks is the one-rank run to the bit, directory verdict shared, one set of outputs, a one-rank failure stops both"
+echo "cli mpi_run: a coupled run over 2 and 3 ranks agrees with the one-rank run within rtol 1e-6, directory verdict shared, one set of outputs, a one-rank failure stops both"

@@ -387,9 +387,13 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   std::vector<double> all(static_cast<std::size_t>(total));
   MPI_Allgatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
                  parallel::comm());
+  ps.rank.resize(n);
+  int from = 0;
   for (std::size_t q = 0; q + kW <= all.size(); q += kW) {
+    while (from + 1 < ranks_ && q >= std::size_t(offsets[std::size_t(from + 1)])) ++from;
     const double* e = &all[q];
     const std::size_t i = std::size_t(e[0]);
+    ps.rank[i] = from;
     ps.position[i] = {e[1], e[2], e[3]};
     ps.velocity[i] = {e[4], e[5], e[6]};
     ps.angular_velocity[i] = {e[7], e[8], e[9]};
@@ -401,6 +405,7 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
     const std::size_t i = store_.source[k];
     ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
+    ps.rank[i] = cuts_.owner_of(store_.pos[k].x);
     ps.velocity[i] = prescribed_velocity;
     ps.angular_velocity[i].setZero();
     ps.force[i].setZero();
