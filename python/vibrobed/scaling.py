@@ -16,8 +16,8 @@ what an owned particle costs: its row is computed in full.
     PYTHONPATH=python python3 -m vibrobed.scaling --ranks 2,4 --particles 21193 --width 0.02 --steps 3000
 
 Every input has a command-line option; the defaults and where they were measured are in
-DEFAULTS (README, "One run over many ranks"). The last column adds what is not split yet: the gas and
-the coupling, run whole on every rank, and the particle set gathered for them.
+DEFAULTS (README, "One run over many ranks"). The last column adds the rest of a coupled run: the
+gas, not split yet (whole on every rank), the coupling, split as the DEM is, and what they move.
 """
 import argparse
 import math
@@ -40,13 +40,18 @@ DEFAULTS = {
     "latency": 5e-6,
     "bandwidth": 5e9,
     "bytes_per_ghost": 72,
-    # The gas and the coupling, run whole on every rank for now (README, "What the full case
-    # costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread), and the particle set the
-    # DEM gathers for them at each of the 40,000 coupling steps (16 doubles a free particle).
+    # The gas, run whole on every rank for now, and the coupling, split as the DEM is (README,
+    # "What the full case costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread); at
+    # each of the 40,000 coupling steps the DEM gathers the particle set for the gas's side (16
+    # doubles a free particle) and the coupling its forces (3 doubles a particle, 1.6e6 with the
+    # distributor), and the grid sums go over ranks (the reaction's 6 and the solid volume's 1
+    # field on 100 x 5 x 80 cells; an allreduce moves about twice that).
     "gas_hours": 0.5,
     "coupling_hours": 2.4,
     "coupling_steps": 40_000,
     "bytes_per_gathered": 128,
+    "bytes_of_forces": 1_599_353 * 24,
+    "bytes_of_grid_sums": 2 * 7 * 40_000 * 8,
 }
 
 
@@ -74,8 +79,9 @@ def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
-        gather = 0.0 if ranks == 1 else p["coupling_steps"] * p["particles"] * p["bytes_per_gathered"] / p["bandwidth"]
-        replicated = p["gas_hours"] + p["coupling_hours"] + gather / 3600.0
+        moved = p["particles"] * p["bytes_per_gathered"] + p["bytes_of_forces"] + p["bytes_of_grid_sums"]
+        gather = 0.0 if ranks == 1 else p["coupling_steps"] * moved / p["bandwidth"]
+        replicated = p["gas_hours"] + p["coupling_hours"] / ranks + gather / 3600.0
         rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"],
                      "run_hours": (p["steps"] * fast["total"] / 3600.0 + replicated,
                                    p["steps"] * slow["total"] / 3600.0 + replicated),
@@ -97,7 +103,7 @@ def main(argv=None):
             p[key] = getattr(a, key)
     rows = table([int(x) for x in a.ranks.split(",")], p)
     print("ranks  ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
-          "communication share  run hours, gas and coupling whole on every rank")
+          "communication share  run hours (gas whole on every rank)")
     for r in rows:
         print(f"{r['ranks']:5d}  {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
               f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
