@@ -18,4 +18,12 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A RunError that every rank of a run over MPI ranks throws at the same point, with the same
+// message (the component agreed on it collectively): the run can then stop as a one-rank run
+// does, with its failure checkpoint, instead of aborting every rank.
+class RunErrorOnEveryRank : public RunError {
+ public:
+  using RunError::RunError;
+};
+
 }  // namespace vb

@@ -278,11 +278,12 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   hooks.checkpoint = write_checkpoint;
   // The last good state, kept in memory (a copy of what a checkpoint holds), so that a run that
   // fails leaves the state just before the failure on disk for debugging and restart. Over ranks
-  // there is no failure checkpoint for now (issue 13): the rank that fails stops every rank at once
-  // (abort_all), before the root could write one, so no snapshot is kept either.
+  // the snapshot is collective (every rank gathers the DEM's state), and the root writes it when
+  // every rank meets the failure alike (RunErrorOnEveryRank); a failure of one rank alone aborts
+  // every rank before one could be written.
   io::CheckpointData last_good;
   std::int64_t last_good_tick = -1;
-  hooks.snapshot_ticks = over_ranks ? 0 : snapshot_ticks(sim);
+  hooks.snapshot_ticks = snapshot_ticks(sim);
   hooks.snapshot = [&] {
     last_good = sim.save_state();
     last_good_tick = sim.tick();
@@ -291,7 +292,10 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   try {
     sim.run(root ? &out : nullptr, hooks);
   } catch (const RunError& e) {
-    if (over_ranks) {
+    // Over ranks a failure that every rank met alike (RunErrorOnEveryRank: the DEM agrees on
+    // its failures collectively) stops as on one rank, the root writing the failure checkpoint;
+    // any other may be one rank's alone and stops them all at once.
+    if (over_ranks && !dynamic_cast<const RunErrorOnEveryRank*>(&e)) {
       std::ostringstream line;
       line << "run stopped (rank " << parallel::rank() << ") at t = " << sim.time() << " s: " << e.what();
       log << line.str() << "\n";  // the root's run.log; the terminal gets it from abort_all
@@ -305,7 +309,7 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
     if (last_good_tick >= 0) {
       const fs::path path = ckpt_dir / failure_checkpoint_name(last_good_tick);
       try {
-        io::write_checkpoint(path.string(), last_good);
+        if (root) io::write_checkpoint(path.string(), last_good);
         out << "the last good state (t = " << double(last_good_tick) * sim.schedule().base_dt << " s, tick "
             << last_good_tick << ") is in " << path.string() << "; rerun from it with: vibrobed run "
             << (dir / "pipeline.yaml").string() << " --restart " << path.string()

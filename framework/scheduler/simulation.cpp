@@ -227,6 +227,7 @@ void Simulation::advance_component(std::size_t i, std::int64_t tick_begin, std::
     os.precision(10);
     os << "component '" << c.name() << "' (" << c.type() << ") failed in its step from t = " << step.t_begin
        << " s to t = " << step.t_end << " s: " << e.what();
+    if (dynamic_cast<const RunErrorOnEveryRank*>(&e)) throw RunErrorOnEveryRank(os.str());  // keeps its kind
     throw RunError(os.str());
   }
   timing_[i].seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

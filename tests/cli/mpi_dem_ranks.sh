@@ -73,4 +73,18 @@ for f in probes.h5 particles.h5; do
   "$vb" diff "$work/d1/$f" "$work/d3/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
     { cat "$work/diff.txt"; fail "the distributor scene on 3 ranks: $f differs from 1 rank"; }
 done
-echo "cli mpi_dem_ranks: 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks"
+# A failure that one rank sees (a bead launched out of the top of the domain by a floor shaken
+# at Gamma 32) stops every rank as one rank stops: the message once, exit 2, and the failure
+# checkpoint, the same file as the one-rank run's.
+fails() { "$@" --set components.shaker.amplitude=0.004 --set run.end_time=0.05; }
+fails "$vb" run "$pipeline" -o "$work/f1" >"$work/f1.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/f1.txt"; fail "the escaping bead on 1 rank: exit $code, not 2"; }
+fails on 2 "$vb" run "$pipeline" -o "$work/f2" >"$work/f2.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/f2.txt"; fail "the escaping bead on 2 ranks: exit $code, not 2"; }
+[ "$(count "left the domain box" "$work/f2.txt")" = 1 ] || { cat "$work/f2.txt"; fail "2 ranks: the failure is not reported once"; }
+c1=$(ls "$work/f1/checkpoints" | grep before_failure); c2=$(ls "$work/f2/checkpoints" | grep before_failure)
+[ -n "$c2" ] && [ "$c1" = "$c2" ] || fail "2 ranks: failure checkpoint '$c2', one rank wrote '$c1'"
+"$vb" diff "$work/f1/checkpoints/$c1" "$work/f2/checkpoints/$c2" --rtol 0 --atol 0 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "2 ranks: the failure checkpoint differs from one rank's"; }
+
+echo "cli mpi_dem_ranks: a failure seen by one rank stops all with one message and the failure checkpoint; 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks"

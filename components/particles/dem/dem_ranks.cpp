@@ -566,3 +566,28 @@ void DemSolver::owned_contacts(std::size_t& pairs, std::size_t& walls) const {
 }
 
 }  // namespace vb::dem
+
+namespace vb::dem {
+
+bool DemSolver::any_rank(bool mine) const {
+  int v = mine ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, parallel::comm());
+  return v != 0;
+}
+
+std::string DemSolver::message_of_lowest_rank(const std::string& mine) const {
+  int from = mine.empty() ? ranks_ : rank_;
+  MPI_Allreduce(MPI_IN_PLACE, &from, 1, MPI_INT, MPI_MIN, parallel::comm());
+  if (from == ranks_) return "DEM: a failure on another rank";  // no rank had words for it
+  int length = rank_ == from ? int(mine.size()) : 0;
+  MPI_Bcast(&length, 1, MPI_INT, from, parallel::comm());
+  std::string text = rank_ == from ? mine : std::string(std::size_t(length), ' ');
+  MPI_Bcast(text.data(), length, MPI_CHAR, from, parallel::comm());
+  return text;
+}
+
+void DemSolver::fail_on_every_rank(const std::string& mine) const {
+  throw RunErrorOnEveryRank(message_of_lowest_rank(mine));
+}
+
+}  // namespace vb::dem

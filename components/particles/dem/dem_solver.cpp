@@ -219,6 +219,19 @@ void DemSolver::check_domain(const DisplacementBox& moved) {
     could_have_left = could_have_left || !(-moved.lo[c] < clearance_.lo[c]) || !(moved.hi[c] < clearance_.hi[c]);
   if (!could_have_left) return;
   const std::vector<OutsideParticle> out = find_outside(store_, settings_.domain_lo, settings_.domain_hi);
+  if (distributed_) {
+    // The box and the clearance are global, so every rank gets here alike; the particles are
+    // some ranks' only.
+    if (!any_rank(!out.empty())) return;
+    std::string mine;
+    if (!out.empty()) try {
+        throw_outside(out);
+      } catch (const std::exception& e) {
+        mine = e.what();
+      }
+    if (!initialised_) throw ConfigError(message_of_lowest_rank(mine));
+    fail_on_every_rank(mine);
+  }
   if (!out.empty()) throw_outside(out);
 }
 
@@ -428,9 +441,20 @@ void DemSolver::step() {
     return !rebuild_now;
   };
   auto fail_if_not_finite = [&] {
-    // The forces of the last evaluation (at time()) made the state non-finite.
-    if (settings_.check_finite && !moved.finite)
+    // The forces of the last evaluation (at time()) made the state non-finite. Over ranks the box
+    // says so on every rank, and only the ranks holding the particle know which.
+    if (!settings_.check_finite || moved.finite) return;
+    if (!distributed_) {
       if (auto bad = find_non_finite(store_)) throw_non_finite(store_, *bad, time());
+      return;
+    }
+    std::string mine;
+    if (auto bad = find_non_finite(store_)) try {
+        throw_non_finite(store_, *bad, time());
+      } catch (const RunError& e) {
+        mine = e.what();
+      }
+    fail_on_every_rank(mine);
   };
   auto rebuild_now = [&] {
     const bool sort = settings_.sort_interval > 0 && rebuilds_since_sort_ + 1 >= settings_.sort_interval;
@@ -515,6 +539,18 @@ void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
     const Eigen::Vector3d& e = store_.external[k] = f[store_.source[k]];
     store_.has_external = store_.has_external || !e.isZero(0.0);
     if (finite && !e.allFinite()) finite = false, first_bad = k;
+  }
+  if (distributed_ && settings_.check_finite) {
+    // Every rank has the whole array: each finds the same first bad entry, with no message.
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (!f[i].allFinite()) {
+        std::ostringstream os;
+        os << "DEM: non-finite external force (" << f[i].x() << ", " << f[i].y() << ", " << f[i].z()
+           << ") N on particle " << i << " at t = " << time()
+           << " s, from the component that writes the DEM's fluid_forces (the gas coupling)";
+        throw RunErrorOnEveryRank(os.str());
+      }
+    return;
   }
   if (settings_.check_finite && !finite) {
     // Caught before the step that would use it, naming the particle that receives it.

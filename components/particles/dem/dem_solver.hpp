@@ -226,6 +226,11 @@ class DemSolver {
   std::size_t count_outside_over_ranks() const;
   void owned_contacts(std::size_t& pairs, std::size_t& walls) const;  // this rank's, no communication
   void reduce_box(struct DisplacementBox& box) const;
+  // Over ranks, where only some ranks see what went wrong: whether any rank has, and a failure
+  // that every rank throws with the message of the lowest rank that saw it (RunErrorOnEveryRank).
+  bool any_rank(bool mine) const;
+  std::string message_of_lowest_rank(const std::string& mine) const;  // "" where a rank saw nothing
+  [[noreturn]] void fail_on_every_rank(const std::string& mine) const;
   // The whole state as one rank would hold it (same order, same history lists), on every rank.
   void gather_state(ParticleStore& store, std::vector<Eigen::Vector3d>& built_at, std::vector<PairHistory>& pairs,
                     std::vector<WallHistory>& walls) const;  // this rank's box in, the global box out
