@@ -10,8 +10,8 @@
 # error": 0.07 % restitution error pair-particle, 0.14 % particle-wall), and the run is 4 s with
 # CC over t = 2-4 s (two segments), not 8 s.
 # The packings come from pour_distributor.yaml and pour_bed.yaml. The bed's is committed
-# (packings/bed.h5: pour_bed.yaml's results/slice_pour_bed/bed.h5 with friction 0.2, 533,336 beads,
-# Umf = 0.196 m/s; stored as float32, 7 MB: positions to 7.5 nm, against overlaps of about a
+# (packings/bed.h5: pour_bed.yaml's results/slice_pour_bed/bed.h5 with friction 0.3, 533,336 beads,
+# Umf = 0.228 m/s, plateau 1.018; stored as float32, 7 MB: positions to 7.5 nm, against overlaps of about a
 # micrometre); the distributor's is not yet (run pour_distributor.yaml first: about an hour; the
 # porous zone needs none: umf.yaml, method*_porous.yaml).
 extend: ../paper/scene.yaml
