@@ -21,6 +21,7 @@
 #include "components/particles/dem/dem_solver.hpp"
 #include "framework/config/diagnostics.hpp"
 #include "framework/core/component.hpp"
+#include "framework/parallel/ranks.hpp"
 
 namespace vb {
 namespace {
@@ -77,6 +78,15 @@ class DemComponent final : public Component {
     if (!(settings_.domain_hi.array() > settings_.domain_lo.array()).all()) dom.fail("hi", "every component must exceed 'lo'");
     settings_.skin = cfg.has("skin") ? cfg.number("skin") : -1.0;
     settings_.sort_interval = int(cfg.integer("sort_interval"));
+    if (cfg.has("rank_grid")) {
+      // Over MPI ranks: columns x rows of subdomains (the schema keeps them integers >= 1).
+      const auto g = cfg.numbers("rank_grid");
+      settings_.rank_grid = {int(g[0]), int(g[1])};
+      if (parallel::size() > 1 && int(g[0] * g[1]) != parallel::size())
+        cfg.fail("rank_grid", std::to_string(int(g[0])) + " x " + std::to_string(int(g[1])) +
+                                  " subdomains for a run over " + std::to_string(parallel::size()) +
+                                  " ranks: the product must be the rank count");
+    }
     settings_.allow_large_dt = cfg.boolean("allow_large_dt");
     settings_.characteristic_speed = cfg.number("impact_speed");
     if (cfg.has("initial_overlap")) {

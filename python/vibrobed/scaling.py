@@ -8,8 +8,10 @@ and DEM step it costs
          + m a + log2(P) a                   the ghost messages (m of them) and the box's allgather
          + g (N/P) b / B                     the ghost states (b = 72 bytes each) over a link of B bytes/s
 
-with g = 2 w P / L (w P / L on 2 ranks) the ghost fraction of a slab of width L / P (w = 2 r_max + skin, the cutoff;
-a slab narrower than w takes ghosts from two slabs away, m = 4 instead of 2). A ghost costs about
+with g the ghost fraction of the busiest subdomain: 2 w P / L for slabs of width L / P (w P / L on 2
+ranks; w = 2 r_max + skin, the cutoff), (1 + g_x)(1 + g_z) - 1 for the boxes of a grid of columns x
+rows (the bed H high; the DEM picks the grid with the fewest ghosts); m = 2 messages along slabs, 8
+around a box. A ghost costs about
 what an owned particle costs: its row is computed in full.
 
     PYTHONPATH=python python3 -m vibrobed.scaling                 # the full case's DEM
@@ -26,6 +28,8 @@ DEFAULTS = {
     # The full case (pipelines/paper/): free particles, box width (m), DEM steps of 8 s at 1e-5 s.
     "particles": 1_066_671,
     "width": 0.200,
+    # The bed's height (the fill, about 60 mm), for cutting along z as well (a grid of boxes).
+    "height": 0.060,
     "steps": 800_000,
     # Cutoff: the largest diameter (0.6 mm) plus the skin (about 0.1 d).
     "cutoff": 0.00066,
@@ -56,17 +60,43 @@ DEFAULTS = {
 
 
 def ghost_fraction(ranks, cutoff, width):
-    """Ghosts per owned particle on the busiest rank: a middle slab has two faces, either slab of
-    two ranks one."""
+    """Ghosts per owned particle on the busiest rank of slabs: a middle slab has two faces, either
+    slab of two ranks one."""
     faces = 0 if ranks == 1 else (1 if ranks == 2 else 2)
     return faces * cutoff * ranks / width
+
+
+def grid_shape(ranks, width, height, cutoff):
+    """Columns x rows as the DEM chooses them (decomposition.hpp, choose_grid_shape): the fewest
+    ghosts per owned particle of an interior box, ties to more columns."""
+    best, best_g = (ranks, 1), math.inf
+    for columns in range(ranks, 0, -1):
+        if ranks % columns:
+            continue
+        rows = ranks // columns
+        g = (2 * cutoff * columns / width if columns > 1 else 0.0) + (2 * cutoff * rows / height if rows > 1 else 0.0)
+        if g < best_g - 1e-12:
+            best, best_g = (columns, rows), g
+    return best
+
+
+def box_ghost_fraction(ranks, p):
+    """Ghosts per owned particle of the busiest box of the chosen grid (slabs when it has one row)."""
+    columns, rows = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
+    if rows == 1:
+        return ghost_fraction(ranks, p["cutoff"], p["width"]), columns, rows
+    gx = 0.0 if columns == 1 else (1 if columns == 2 else 2) * p["cutoff"] * columns / p["width"]
+    gz = (1 if rows == 2 else 2) * p["cutoff"] * rows / p["height"]
+    # A box's ghost shell: the two directions' layers and the corners between them.
+    return (1 + gx) * (1 + gz) - 1, columns, rows
 
 
 def step_seconds(ranks, t_particle, p):
     """Seconds per DEM step on each of `ranks` ranks (the slowest, with counts balanced)."""
     n = p["particles"] / ranks
-    g = ghost_fraction(ranks, p["cutoff"], p["width"])
-    messages = 0 if ranks == 1 else (2 if p["width"] / ranks >= p["cutoff"] else 4)
+    g, columns, rows = box_ghost_fraction(ranks, p)
+    # Ghosts from each neighbour: 2 along a line of slabs, 8 around a box (4 beyond narrow slabs).
+    messages = 0 if ranks == 1 else (8 if rows > 1 else (2 if p["width"] / ranks >= p["cutoff"] else 4))
     compute = n * (1.0 + g) * t_particle
     redistribute = 0.0 if ranks == 1 else n * p["t_redistribute"] / p["rebuild_interval"]
     latency = 0.0 if ranks == 1 else (messages + math.log2(ranks)) * p["latency"]
@@ -82,7 +112,8 @@ def table(ranks_list, p):
         moved = p["particles"] * p["bytes_per_gathered"] + p["bytes_of_forces"] + p["bytes_of_grid_sums"]
         gather = 0.0 if ranks == 1 else p["coupling_steps"] * moved / p["bandwidth"]
         replicated = p["gas_hours"] + p["coupling_hours"] / ranks + gather / 3600.0
-        rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"],
+        shape = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
+        rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"], "shape": shape,
                      "run_hours": (p["steps"] * fast["total"] / 3600.0 + replicated,
                                    p["steps"] * slow["total"] / 3600.0 + replicated),
                      "step_ms": (1e3 * fast["total"], 1e3 * slow["total"]),
@@ -102,10 +133,10 @@ def main(argv=None):
         if getattr(a, key) is not None:
             p[key] = getattr(a, key)
     rows = table([int(x) for x in a.ranks.split(",")], p)
-    print("ranks  ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
+    print("ranks  grid    ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
           "communication share  run hours (gas whole on every rank)")
     for r in rows:
-        print(f"{r['ranks']:5d}  {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
+        print(f"{r['ranks']:5d}  {r['shape'][0]:3d}x{r['shape'][1]:<3d} {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
               f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
               f"  {100 * r['communication_share']:5.1f} %               {r['run_hours'][0]:6.2f} .. {r['run_hours'][1]:6.2f}")
     return 0

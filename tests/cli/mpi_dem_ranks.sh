@@ -73,6 +73,18 @@ for f in probes.h5 particles.h5; do
   "$vb" diff "$work/d1/$f" "$work/d3/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
     { cat "$work/diff.txt"; fail "the distributor scene on 3 ranks: $f differs from 1 rank"; }
 done
+# The same on a 2 x 2 grid of boxes (columns along x, each cut along z at its own height).
+on 4 "$vb" run "$d" -o "$work/d4" --set "components.dem.rank_grid=[2,2]" >"$work/d4.txt" 2>&1 ||
+  { cat "$work/d4.txt"; fail "the distributor scene on 2 x 2 ranks exited $?"; }
+for f in probes.h5 particles.h5; do
+  "$vb" diff "$work/d1/$f" "$work/d4/$f" --rtol 0 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "the distributor scene on 2 x 2 ranks: $f differs from 1 rank"; }
+done
+# A grid that does not make the rank count: the key named, once, exit 2.
+on 2 "$vb" run "$d" -o "$work/bad" --set "components.dem.rank_grid=[2,2]" >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/bad.txt"; fail "rank_grid 2 x 2 on 2 ranks: exit $code, not 2"; }
+[ "$(count "components.dem.rank_grid: 2 x 2 subdomains for a run over 2 ranks" "$work/bad.txt")" = 1 ] ||
+  { cat "$work/bad.txt"; fail "rank_grid 2 x 2 on 2 ranks: the error does not name the key once"; }
 # A failure that one rank sees (a bead launched out of the top of the domain by a floor shaken
 # at Gamma 32) stops every rank as one rank stops: the message once, exit 2, and the failure
 # checkpoint, the same file as the one-rank run's.
@@ -87,4 +99,4 @@ c1=$(ls "$work/f1/checkpoints" | grep before_failure); c2=$(ls "$work/f2/checkpo
 "$vb" diff "$work/f1/checkpoints/$c1" "$work/f2/checkpoints/$c2" --rtol 0 --atol 0 >"$work/diff.txt" ||
   { cat "$work/diff.txt"; fail "2 ranks: the failure checkpoint differs from one rank's"; }
 
-echo "cli mpi_dem_ranks: a failure seen by one rank stops all with one message and the failure checkpoint; 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks"
+echo "cli mpi_dem_ranks: a failure seen by one rank stops all with one message and the failure checkpoint; 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks and on 2 x 2; a bad rank_grid is named"

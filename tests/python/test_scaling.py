@@ -19,12 +19,18 @@ class ScalingModel(unittest.TestCase):
 
     def test_a_middle_slab_has_two_faces_and_narrow_slabs_need_four_messages(self):
         self.assertAlmostEqual(scaling.ghost_fraction(3, 0.001, 0.3), 2 * 0.001 * 3 / 0.3)
-        p = dict(scaling.DEFAULTS)
+        p = dict(scaling.DEFAULTS, height=1e-6)  # a flat bed: no cut along z pays, slabs only
         wide = scaling.step_seconds(96, p["t_particle"][0], p)    # slabs 2.1 mm > 0.66 mm
         narrow = scaling.step_seconds(384, p["t_particle"][0], p)  # slabs 0.52 mm < 0.66 mm
         self.assertAlmostEqual(wide["latency"], (2 + 6.584962500721156) * p["latency"])
         self.assertAlmostEqual(narrow["latency"], (4 + 8.584962500721156) * p["latency"])
 
+    def test_the_grid_is_the_dems_choice(self):
+        # As decomposition.hpp's choose_grid_shape (tests/unit/test_dem_decomposition.cpp):
+        # the full case's bed, 2 ranks slabs, 24 ranks 8 x 3, 7 ranks slabs.
+        self.assertEqual(scaling.grid_shape(2, 0.2, 0.06, 0.00066), (2, 1))
+        self.assertEqual(scaling.grid_shape(24, 0.2, 0.06, 0.00066), (8, 3))
+        self.assertEqual(scaling.grid_shape(7, 0.2, 0.06, 0.00066), (7, 1))
 
 if __name__ == "__main__":
     unittest.main()

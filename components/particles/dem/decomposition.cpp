@@ -53,4 +53,48 @@ bool imbalanced(const std::vector<std::int64_t>& counts, double tolerance) {
   return double(most) * double(counts.size()) > (1.0 + tolerance) * double(total);
 }
 
+RankGrid::RankGrid(SlabCuts columns, std::vector<SlabCuts> rows) : columns_(std::move(columns)), rows_(std::move(rows)) {}
+
+int RankGrid::owner_of(double x, double z) const {
+  const int c = columns_.owner_of(x);
+  return rows_.empty() ? c : c * rows_per_column() + rows_[std::size_t(c)].owner_of(z);
+}
+
+void RankGrid::ranks_within(double x, double z, double reach, int self, std::vector<int>& out) const {
+  const int nr = rows_per_column();
+  const int c0 = columns_.owner_of(x - reach), c1 = columns_.owner_of(x + reach);
+  for (int c = c0; c <= c1; ++c) {
+    const SlabCuts* rows = rows_.empty() ? nullptr : &rows_[std::size_t(c)];
+    const int r0 = rows ? rows->owner_of(z - reach) : 0, r1 = rows ? rows->owner_of(z + reach) : 0;
+    for (int r = r0; r <= r1; ++r)
+      if (c * nr + r != self) out.push_back(c * nr + r);
+  }
+}
+
+GridShape choose_grid_shape(int ranks, double width, double height, double reach) {
+  GridShape best;
+  double best_ghosts = INFINITY;
+  for (int columns = ranks; columns >= 1; --columns) {
+    if (ranks % columns) continue;
+    const int rows = ranks / columns;
+    // Ghosts per owned particle of an interior box: 2 reach / side per direction cut.
+    const double ghosts = (columns > 1 ? 2.0 * reach * columns / width : 0.0) + (rows > 1 ? 2.0 * reach * rows / height : 0.0);
+    if (ghosts < best_ghosts - 1e-12) best_ghosts = ghosts, best = {columns, rows};
+  }
+  return best;
+}
+
+RankGrid balanced_grid(const std::vector<std::int64_t>& xh, double x_lo, double x_hi, int columns,
+                       const std::vector<std::int64_t>& zh, double z_lo, double z_hi, int rows) {
+  SlabCuts cols = balanced_cuts(xh, x_lo, x_hi, columns);
+  if (rows <= 1) return RankGrid(std::move(cols), {});
+  const std::size_t bins_z = zh.size() / std::size_t(columns);
+  std::vector<SlabCuts> per;
+  for (int c = 0; c < columns; ++c)
+    per.push_back(balanced_cuts(std::vector<std::int64_t>(zh.begin() + std::ptrdiff_t(c * bins_z),
+                                                          zh.begin() + std::ptrdiff_t((c + 1) * bins_z)),
+                                z_lo, z_hi, rows));
+  return RankGrid(std::move(cols), std::move(per));
+}
+
 }  // namespace vb::dem

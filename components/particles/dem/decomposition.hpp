@@ -43,4 +43,40 @@ SlabCuts balanced_cuts(const std::vector<std::int64_t>& histogram, double x_lo, 
 // True when the busiest rank holds more than (1 + tolerance) x the mean: the cuts are moved.
 bool imbalanced(const std::vector<std::int64_t>& counts_per_rank, double tolerance = 0.10);
 
+// A grid of subdomains: columns along x (SlabCuts), each cut along z into rows of its own, rank
+// = column x rows + row. One row is the slabs above. Cutting z as well pays when slabs grow
+// thinner than a few cutoffs: a slab's ghosts come from two faces of the box's whole height, a
+// box's from four shorter ones.
+class RankGrid {
+ public:
+  RankGrid() = default;
+  RankGrid(SlabCuts columns, std::vector<SlabCuts> rows);
+  int ranks() const { return columns_.ranks() * rows_per_column(); }
+  int columns() const { return columns_.ranks(); }
+  int rows_per_column() const { return rows_.empty() ? 1 : rows_.front().ranks(); }
+  int owner_of(double x, double z) const;
+  // The ranks other than `self` whose box, widened by `reach` on every side, holds (x, z).
+  void ranks_within(double x, double z, double reach, int self, std::vector<int>& out) const;
+  const SlabCuts& column_cuts() const { return columns_; }
+  const SlabCuts& row_cuts(int column) const { return rows_[std::size_t(column)]; }
+
+ private:
+  SlabCuts columns_;
+  std::vector<SlabCuts> rows_;
+};
+
+// Columns x rows for `ranks` over a bed `width` wide and `height` high: the factorisation whose
+// busiest box holds the fewest ghosts per owned particle for a cutoff `reach` (a box of the
+// interior has ghost layers on both sides in each direction cut), ties to more columns.
+struct GridShape {
+  int columns = 1, rows = 1;
+};
+GridShape choose_grid_shape(int ranks, double width, double height, double reach);
+
+// Cuts for a grid: columns by the x histogram (as balanced_cuts), then each column's rows by the
+// z histogram of that column's particles: `z_histograms` holds one row of `bins_z` counts per
+// column, in column order.
+RankGrid balanced_grid(const std::vector<std::int64_t>& x_histogram, double x_lo, double x_hi, int columns,
+                       const std::vector<std::int64_t>& z_histograms, double z_lo, double z_hi, int rows);
+
 }  // namespace vb::dem

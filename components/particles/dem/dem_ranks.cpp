@@ -91,17 +91,58 @@ constexpr int kHistogramBins = 4096;
 
 }  // namespace
 
+RankGrid DemSolver::balanced_rank_grid(bool reduce) {
+  // From the owned free particles (all of them when every rank holds the whole set: no reduce).
+  const Eigen::Vector3d& lo = settings_.domain_lo;
+  const Eigen::Vector3d& hi = settings_.domain_hi;
+  std::vector<double> x, z;
+  for (std::size_t k = 0; k < store_.n_free; ++k)
+    if (is_owned(k)) x.push_back(store_.pos[k].x), z.push_back(store_.pos[k].z);
+  if (grid_shape_.columns * grid_shape_.rows != ranks_) {
+    if (settings_.rank_grid[0] > 0) {
+      grid_shape_ = {settings_.rank_grid[0], settings_.rank_grid[1]};
+    } else {
+      // The shape from the bed's height (its particles' z range) and the box's width, once.
+      double range[2] = {INFINITY, INFINITY};  // min z, -max z
+      for (double v : z) range[0] = std::min(range[0], v), range[1] = std::min(range[1], -v);
+      if (reduce) MPI_Allreduce(MPI_IN_PLACE, range, 2, MPI_DOUBLE, MPI_MIN, parallel::comm());
+      const double height = std::isfinite(range[0]) ? std::max(-range[1] - range[0], 2.0 * r_max_) : hi.z() - lo.z();
+      grid_shape_ = choose_grid_shape(ranks_, hi.x() - lo.x(), height, 2.0 * r_max_ + skin_);
+    }
+  }
+  std::vector<std::int64_t> hx = x_histogram(x, lo.x(), hi.x(), kHistogramBins);
+  if (reduce) MPI_Allreduce(MPI_IN_PLACE, hx.data(), int(hx.size()), MPI_INT64_T, MPI_SUM, parallel::comm());
+  const int nc = grid_shape_.columns, nr = grid_shape_.rows;
+  std::vector<std::int64_t> hz;
+  if (nr > 1) {
+    // Each column's z histogram, with the columns the x histogram gives.
+    const SlabCuts columns = balanced_cuts(hx, lo.x(), hi.x(), nc);
+    constexpr int kBinsZ = 1024;
+    hz.assign(std::size_t(nc) * kBinsZ, 0);
+    for (int c = 0; c < nc; ++c) {
+      std::vector<double> zc;
+      for (std::size_t q = 0; q < x.size(); ++q)
+        if (columns.owner_of(x[q]) == c) zc.push_back(z[q]);
+      const std::vector<std::int64_t> h = x_histogram(zc, lo.z(), hi.z(), kBinsZ);
+      std::copy(h.begin(), h.end(), hz.begin() + std::ptrdiff_t(std::size_t(c) * kBinsZ));
+    }
+    if (reduce) MPI_Allreduce(MPI_IN_PLACE, hz.data(), int(hz.size()), MPI_INT64_T, MPI_SUM, parallel::comm());
+  }
+  return balanced_grid(hx, lo.x(), hi.x(), nc, hz, lo.z(), hi.z(), nr);
+}
+
 void DemSolver::keep_own_slab() {
   // Every rank holds the whole set here (initialise read it): the cuts from its counts need no
-  // communication, and each rank keeps its slab's free particles and every prescribed one.
-  std::vector<double> x;
-  x.reserve(store_.n_free);
-  for (std::size_t k = 0; k < store_.n_free; ++k) x.push_back(store_.pos[k].x);
-  cuts_ = balanced_cuts(x_histogram(x, settings_.domain_lo.x(), settings_.domain_hi.x(), kHistogramBins),
-                        settings_.domain_lo.x(), settings_.domain_hi.x(), ranks_);
+  // communication, and each rank keeps its box's free particles and every prescribed one.
+  if (settings_.rank_grid[0] > 0 && settings_.rank_grid[0] * settings_.rank_grid[1] != ranks_)
+    throw ConfigError("DEM: rank_grid " + std::to_string(settings_.rank_grid[0]) + " x " +
+                      std::to_string(settings_.rank_grid[1]) + " does not make the run's " + std::to_string(ranks_) +
+                      " ranks");
+  store_.ghost.clear();  // every particle counts as this rank's for the cuts
+  cuts_ = balanced_rank_grid(false);
   std::vector<std::uint32_t> keep;
   for (std::size_t k = 0; k < store_.n_free; ++k)
-    if (cuts_.owner_of(store_.pos[k].x) == rank_) keep.push_back(std::uint32_t(k));
+    if (cuts_.owner_of(store_.pos[k].x, store_.pos[k].z) == rank_) keep.push_back(std::uint32_t(k));
   const std::size_t n_owned = keep.size();
   for (std::size_t k = store_.n_free; k < store_.size(); ++k) keep.push_back(std::uint32_t(k));
   store_.permute(keep);  // permute takes any selection: new k <- old keep[k]
@@ -137,15 +178,10 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   const std::int64_t mine = std::int64_t(owned_free_);
   MPI_Allgather(&mine, 1, MPI_INT64_T, counts.data(), 1, MPI_INT64_T, parallel::comm());
   if (cuts_.ranks() != P || imbalanced(counts)) {
-    std::vector<double> x;
-    for (std::size_t k = 0; k < nf; ++k)
-      if (is_owned(k)) x.push_back(s.pos[k].x);
-    std::vector<std::int64_t> h = x_histogram(x, settings_.domain_lo.x(), settings_.domain_hi.x(), kHistogramBins);
-    MPI_Allreduce(MPI_IN_PLACE, h.data(), int(h.size()), MPI_INT64_T, MPI_SUM, parallel::comm());
-    cuts_ = balanced_cuts(h, settings_.domain_lo.x(), settings_.domain_hi.x(), P);
+    cuts_ = balanced_rank_grid(true);
     ++rebalances_;
   }
-  auto owner = [&](std::size_t k) { return cuts_.owner_of(s.pos[k].x); };
+  auto owner = [&](std::size_t k) { return cuts_.owner_of(s.pos[k].x, s.pos[k].z); };
 
   // 3. Particles to their owners, histories to the owners of either particle.
   std::vector<std::vector<ParticleRecord>> send(static_cast<std::size_t>(P));
@@ -188,7 +224,7 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   std::vector<int> near;
   for (const ParticleRecord& r : own) {
     near.clear();
-    cuts_.ranks_within(r.pos.x, reach, me, near);
+    cuts_.ranks_within(r.pos.x, r.pos.z, reach, me, near);
     for (int q : near) gsend[std::size_t(q)].push_back(r);
   }
   std::vector<int> ghost_from;
@@ -223,7 +259,7 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
       ghost_recv_[std::size_t(ghost_from[o - own.size()])].push_back(std::uint32_t(k));
     } else {
       near.clear();
-      cuts_.ranks_within(all[o].pos.x, reach, me, near);
+      cuts_.ranks_within(all[o].pos.x, all[o].pos.z, reach, me, near);
       for (int q : near) ghost_send_[std::size_t(q)].push_back(std::uint32_t(k));
     }
   }
@@ -405,7 +441,7 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
     const std::size_t i = store_.source[k];
     ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
-    ps.rank[i] = cuts_.owner_of(store_.pos[k].x);
+    ps.rank[i] = cuts_.owner_of(store_.pos[k].x, store_.pos[k].z);
     ps.velocity[i] = prescribed_velocity;
     ps.angular_velocity[i].setZero();
     ps.force[i].setZero();

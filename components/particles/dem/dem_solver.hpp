@@ -11,6 +11,7 @@
 //   dem.initialise(particles, 0.0);
 //   dem.run(1000); dem.copy_to(particles);
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -82,6 +83,9 @@ struct DemSettings {
   // The contact kernel's SIMD width: "auto" (the widest this CPU has) or "sse2", "avx2",
   // "avx512". All give bitwise the same results; the choice only changes the speed.
   std::string simd = "auto";
+  // Over MPI ranks: columns along x x rows along z of the subdomains; {0, 0}: chosen from the
+  // bed's shape (decomposition.hpp, choose_grid_shape).
+  std::array<int, 2> rank_grid = {0, 0};
 };
 
 // Wall-clock seconds per phase, summed over steps.
@@ -163,7 +167,7 @@ class DemSolver {
   int ranks() const { return ranks_; }
   std::size_t ghost_particles() const { return distributed_ ? store_.n_free - owned_free_ : 0; }
   std::int64_t rebalances() const { return rebalances_; }
-  const SlabCuts& slab_cuts() const { return cuts_; }
+  const RankGrid& rank_grid() const { return cuts_; }
   const DemSettings& settings() const { return settings_; }
   const TimeStepReport& time_step_report() const { return dt_report_; }
   std::size_t count_outside_domain() const;
@@ -237,7 +241,9 @@ class DemSolver {
 
   bool distributed_ = false;
   int rank_ = 0, ranks_ = 1;
-  SlabCuts cuts_;
+  RankGrid cuts_;
+  GridShape grid_shape_{0, 0};  // columns x rows, chosen at the first cut
+  RankGrid balanced_rank_grid(bool reduce);  // cuts from the owned particles (summed over ranks if reduce)
   std::size_t owned_free_ = 0;          // free particles this rank owns
   std::size_t total_particles_ = 0;     // in the whole ParticleSet (all ranks)
   std::size_t global_candidates_ = 0, global_half_skin_ = 0, global_free_ = 0;
