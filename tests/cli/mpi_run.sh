@@ -44,6 +44,20 @@ for n in gas gas3; do
   done
 done
 
+# Every other method over 2 ranks, 20 gas steps (issue 13's check): the oscillating gravity
+# (1), the moving distributor (2), the DEM-only plate with the distributor left out of the
+# contact search (3), the porous zone (3), the oscillating inlet (4o).
+for m in method1 method2 method3 method3_porous method4o; do
+  "$vb" run "$src/pipelines/mini/$m.yaml" -o "$work/$m.1" --set run.end_time=0.002 >"$work/$m.1.txt" 2>&1 ||
+    { cat "$work/$m.1.txt"; fail "mini $m on one rank exited $?"; }
+  run_two "$m.2" "$src/pipelines/mini/$m.yaml" -o "$work/$m.2" --set run.end_time=0.002
+  [ "$code" = 0 ] || { cat "$work/$m.2.txt"; fail "mini $m over 2 ranks exited $code"; }
+  for f in probes.h5 fields.h5; do
+    "$vb" diff "$work/$m.1/$f" "$work/$m.2/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "mini $m over 2 ranks: $f differs from the run on 1 rank by more than rtol 1e-6"; }
+  done
+done
+
 # A pipeline of test components: a value each step and a probe that records it.
 cat >"$work/node.yaml" <<'EOF'
 run: {end_time: 0.05, progress_interval: 100}
@@ -85,4 +99,4 @@ run_two fails "$work/node.yaml" -o "$work/fails" --set components.node.fail_at=0
   { cat "$work/fails.txt"; fail "rank 1's failure is not printed exactly once"; }
 ! grep -q "run stopped (rank 0)" "$work/fails.txt" || { cat "$work/fails.txt"; fail "rank 0 reported a failure of its own"; }
 ! ls "$work/fails/checkpoints" 2>/dev/null | grep -q before_failure || fail "a failure checkpoint was written over ranks"
-echo "cli mpi_run: a coupled run over 2 and 3 ranks agrees with the one-rank run within rtol 1e-6, directory verdict shared, one set of outputs, a one-rank failure stops both"
+echo "cli mpi_run: coupled runs over ranks (mini Methods 1-4o) agree with the one-rank runs within rtol 1e-6, directory verdict shared, one set of outputs, a one-rank failure stops both"
