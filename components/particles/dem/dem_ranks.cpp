@@ -453,30 +453,17 @@ void DemSolver::count_contacts_over_ranks(std::vector<std::uint16_t>& out) const
   // An owned particle's pairs are all here (each once); a prescribed particle's are counted from
   // the rows of owned particles only, then summed over ranks.
   std::vector<std::uint32_t> n(total_particles_, 0);
-  const PosRad* pos = store_.pos.data();
-  for (std::size_t i = 0; i + 1 < list_.row_start.size(); ++i) {
-    const PosRad pi = pos[i];
+  for (std::uint32_t i = 0; i + 1 < list_.row_start.size(); ++i) {
     const bool own_i = is_owned(i);
     for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
+      if (!pair_entry_touching(i, k)) continue;
       const std::uint32_t j = list_.nbr[k];
-      const PosRad pj = pos[j];
-      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-      const double rsum = pi.r + pj.r;
-      if (!(dx * dx + dy * dy + dz * dz < rsum * rsum)) continue;
       if (own_i) ++n[store_.source[i]];
       if (is_owned(j) || (j >= store_.n_free && own_i)) ++n[store_.source[j]];
     }
   }
-  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k) {
-    const std::uint32_t i = list_.wall_particle[k];
-    if (!is_owned(i)) continue;
-    const std::uint16_t w = list_.wall_index[k];
-    const WallState& ws = wall_now_[w];
-    const PosRad p = pos[i];
-    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
-    if (d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws))) continue;
-    ++n[store_.source[i]];
-  }
+  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k)
+    if (is_owned(list_.wall_particle[k]) && wall_entry_touching(k)) ++n[store_.source[list_.wall_particle[k]]];
   MPI_Allreduce(MPI_IN_PLACE, n.data(), int(n.size()), MPI_UINT32_T, MPI_SUM, parallel::comm());
   out.assign(total_particles_, 0);
   for (std::size_t i = 0; i < n.size(); ++i) out[i] = std::uint16_t(std::min<std::uint32_t>(n[i], 65535));
@@ -579,26 +566,11 @@ namespace vb::dem {
 
 void DemSolver::owned_contacts(std::size_t& pairs, std::size_t& walls) const {
   pairs = walls = 0;
-  const PosRad* pos = store_.pos.data();
-  for (std::size_t i = 0; i + 1 < list_.row_start.size(); ++i) {
-    if (!is_owned(i)) continue;
-    const PosRad pi = pos[i];
-    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
-      const PosRad pj = pos[list_.nbr[k]];
-      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-      const double rsum = pi.r + pj.r;
-      pairs += dx * dx + dy * dy + dz * dz < rsum * rsum;
-    }
-  }
-  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k) {
-    const std::uint32_t i = list_.wall_particle[k];
-    if (!is_owned(i)) continue;
-    const std::uint16_t w = list_.wall_index[k];
-    const WallState& ws = wall_now_[w];
-    const PosRad p = pos[i];
-    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
-    walls += !(d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws)));
-  }
+  for (std::uint32_t i = 0; i + 1 < list_.row_start.size(); ++i)
+    if (is_owned(i))
+      for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) pairs += pair_entry_touching(i, k);
+  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k)
+    walls += is_owned(list_.wall_particle[k]) && wall_entry_touching(k);
 }
 
 }  // namespace vb::dem

@@ -601,28 +601,13 @@ void DemSolver::copy_to(ParticleSet& ps) const {
 void DemSolver::count_contacts(std::vector<std::uint16_t>& out) const {
   if (distributed_) return count_contacts_over_ranks(out);
   std::vector<std::uint32_t> n(store_.size(), 0);
-  const PosRad* pos = store_.pos.data();
   // The same touching tests, in the same arithmetic, as the force loop (contact_forces.cpp), so
   // the counts agree with the contacts the last force evaluation had.
-  for (std::size_t i = 0; i + 1 < list_.row_start.size(); ++i) {
-    const PosRad pi = pos[i];
-    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
-      const std::uint32_t j = list_.nbr[k];
-      const PosRad pj = pos[j];
-      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-      const double rsum = pi.r + pj.r;
-      if (dx * dx + dy * dy + dz * dz < rsum * rsum) ++n[i], ++n[j];
-    }
-  }
-  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k) {
-    const std::uint32_t i = list_.wall_particle[k];
-    const std::uint16_t w = list_.wall_index[k];
-    const WallState& ws = wall_now_[w];
-    const PosRad p = pos[i];
-    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
-    if (d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws))) continue;
-    ++n[i];
-  }
+  for (std::uint32_t i = 0; i + 1 < list_.row_start.size(); ++i)
+    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k)
+      if (pair_entry_touching(i, k)) ++n[i], ++n[list_.nbr[k]];
+  for (std::size_t k = 0; k < list_.wall_particle.size(); ++k)
+    if (wall_entry_touching(k)) ++n[list_.wall_particle[k]];
   out.assign(store_.size(), 0);
   for (std::size_t k = 0; k < store_.size(); ++k) out[store_.source[k]] = std::uint16_t(std::min<std::uint32_t>(n[k], 65535));
 }

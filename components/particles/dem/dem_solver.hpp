@@ -229,6 +229,23 @@ class DemSolver {
   void count_contacts_over_ranks(std::vector<std::uint16_t>& out) const;
   std::size_t count_outside_over_ranks() const;
   void owned_contacts(std::size_t& pairs, std::size_t& walls) const;  // this rank's, no communication
+  // Whether list entry k of the pairs (row particle i) or of the walls touches now, by the force
+  // loop's own tests and arithmetic (contact_forces.cpp), for the contact counts.
+  bool pair_entry_touching(std::uint32_t i, std::uint32_t k) const {
+    const PosRad& a = store_.pos[i];
+    const PosRad& b = store_.pos[list_.nbr[k]];
+    const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+    const double rsum = a.r + b.r;
+    return dx * dx + dy * dy + dz * dz < rsum * rsum;
+  }
+  bool wall_entry_touching(std::size_t k) const {
+    const std::uint32_t i = list_.wall_particle[k];
+    const std::uint16_t w = list_.wall_index[k];
+    const WallState& ws = wall_now_[w];
+    const PosRad& p = store_.pos[i];
+    const double d = dot(Vec3{p.x, p.y, p.z} - Vec3(ws.point), Vec3(ws.normal));
+    return !(d >= p.r || d <= -p.r || (walls_[w].is_bounded() && !walls_[w].covers({p.x, p.y, p.z}, ws)));
+  }
   void reduce_box(struct DisplacementBox& box) const;
   // Over ranks, where only some ranks see what went wrong: whether any rank has, and a failure
   // that every rank throws with the message of the lowest rank that saw it (RunErrorOnEveryRank).
