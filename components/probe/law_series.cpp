@@ -34,7 +34,7 @@ class LawSeries final : public Component {
     }
   }
   void advance(const StepInfo& s) override {
-    // Over ranks every rank computes the row and the root alone, which has a writer, records it.
+    if (!writer_) return;
     std::vector<double> row;
     for (const auto& v : vectors_) {
       const Eigen::Vector3d x = (*v)->at(s.t_end);
@@ -44,7 +44,7 @@ class LawSeries final : public Component {
       const Kinematics k = (*m)->at(s.t_end);
       row.insert(row.end(), {k.displacement, k.velocity, k.acceleration});
     }
-    if (writer_) writer_->append(s.t_end, row);
+    writer_->append(s.t_end, row);
   }
 
  private:

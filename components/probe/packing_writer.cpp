@@ -33,7 +33,7 @@ class PackingWriter final : public Component {
   }
   void advance(const StepInfo&) override {}
   void finish() override {
-    // Over ranks every rank gathers the packing and the root alone, which has a path, writes it.
+    if (path_.empty()) return;
     Packing out;
     for (std::size_t i = 0; i < p_->n_owned; ++i) {
       const bool prescribed = p_->kind[i] == std::uint8_t(ParticleKind::prescribed);
@@ -43,7 +43,6 @@ class PackingWriter final : public Component {
       out.diameter.push_back(2.0 * p_->radius[i]);
       out.kind.push_back(p_->kind[i]);
     }
-    if (path_.empty()) return;
     const auto ext = std::filesystem::path(path_).extension();
     if (ext == ".h5" || ext == ".hdf5") write_packing_h5(path_, out);
     else write_packing_csv(path_, out);

@@ -53,10 +53,8 @@ class ParticleSnapshot final : public Component {
                                                            ctx.restarting ? ctx.restart_time : std::numeric_limits<double>::infinity());
   }
   void advance(const StepInfo& s) override {
-    // Over ranks every rank builds the frame and the root alone, which has a writer, writes it.
-    const io::ParticleFrame f = frame(s);
     if (!writer_) return;
-    writer_->write(f);
+    writer_->write(frame(s));
     outputs_->stamp_once(writer_->h5_path());  // provenance: the resolved pipeline travels inside the file
   }
 

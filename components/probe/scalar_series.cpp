@@ -59,11 +59,11 @@ class ScalarSeries final : public Component {
     for (const auto& q : quantities_) writer_->add_column(q.name, q.units);
   }
   void advance(const StepInfo& s) override {
-    // Over ranks every rank computes the row and the root alone, which has a writer, records it.
+    if (!writer_) return;
     row_.clear();
     for (const auto& q : quantities_)
       row_.push_back(q.data.declared() ? *q.data : probe::reduce_particles(*q.particles, q.spec, selection_));
-    if (writer_) writer_->append(s.t_end, row_);
+    writer_->append(s.t_end, row_);
   }
 
  private:

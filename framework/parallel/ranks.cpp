@@ -53,23 +53,24 @@ void finalize() {
 
 bool active() { return size() > 1; }
 
-int rank() {
+namespace {
+bool mpi_running() {
   int initialised = 0, finalised = 0;
   MPI_Initialized(&initialised);
   MPI_Finalized(&finalised);
-  if (!initialised || finalised) return 0;
+  return initialised && !finalised;
+}
+}  // namespace
+
+int rank() {
   int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  if (mpi_running()) MPI_Comm_rank(MPI_COMM_WORLD, &r);
   return r;
 }
 
 int size() {
-  int initialised = 0, finalised = 0;
-  MPI_Initialized(&initialised);
-  MPI_Finalized(&finalised);
-  if (!initialised || finalised) return 1;
   int n = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  if (mpi_running()) MPI_Comm_size(MPI_COMM_WORLD, &n);
   return n;
 }
 

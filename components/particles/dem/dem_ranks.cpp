@@ -64,6 +64,27 @@ std::vector<T> exchange_all(const std::vector<std::vector<T>>& send, std::vector
   return out;
 }
 
+// Every rank's list, concatenated in rank order, on every rank; with each entry's rank in
+// `from` if given.
+template <class T>
+std::vector<T> gather_all(const std::vector<T>& mine, std::vector<int>* from = nullptr) {
+  const int P = parallel::size();
+  std::vector<int> counts(static_cast<std::size_t>(P)), offsets(static_cast<std::size_t>(P), 0);
+  const int bytes = int(mine.size() * sizeof(T));
+  MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
+  int total = 0;
+  for (int r = 0; r < P; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
+  std::vector<char> buf(std::size_t(total) + 1);
+  MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, buf.data(), counts.data(), offsets.data(), MPI_BYTE, parallel::comm());
+  std::vector<T> out(std::size_t(total) / sizeof(T));
+  if (total) std::memcpy(static_cast<void*>(out.data()), buf.data(), std::size_t(total));
+  if (from) {
+    from->clear();
+    for (int r = 0; r < P; ++r) from->insert(from->end(), std::size_t(counts[std::size_t(r)]) / sizeof(T), r);
+  }
+  return out;
+}
+
 std::int64_t sum_over_ranks(std::int64_t v) {
   std::int64_t out = 0;
   MPI_Allreduce(&v, &out, 1, MPI_INT64_T, MPI_SUM, parallel::comm());
@@ -243,9 +264,9 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   std::sort(order.begin(), order.end(), before);
 
   ParticleStore ns;
-  ns.ghost.assign(1, 0);  // marks the array as present, so resize() sizes it
   const std::size_t n_presc = s.size() - nf;
   ns.resize(all.size() + n_presc);
+  ns.ghost.assign(ns.size(), 0);
   ns.n_free = all.size();
   ns.has_external = s.has_external;
   ghost_recv_.assign(std::size_t(P), {});
@@ -275,7 +296,6 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   for (std::size_t q = 0; q < n_presc; ++q) {
     const std::size_t k = ns.n_free + q;
     put_record(ns, k, record_of(s, presc[q]));
-    ns.ghost[k] = 0;
   }
   store_ = std::move(ns);
   owned_free_ = own.size();
@@ -305,21 +325,9 @@ void DemSolver::finish_distributed_build(std::vector<IdPairHistory>& pairs, std:
     MPI_Allreduce(MPI_IN_PLACE, list_.wall_clearance.data(), int(list_.wall_clearance.size()), MPI_DOUBLE, MPI_MIN,
                   parallel::comm());
   // The skin's counts over the rows of owned particles (each pair's row is its first particle's,
-  // which one rank owns), with the build's own distance test (neighbour_list.cpp).
-  std::int64_t cand = 0, half = 0;
-  for (std::uint32_t i = 0; i < s.n_free; ++i) {
-    if (!is_owned(i)) continue;
-    const PosRad pi = s.pos[i];
-    for (std::uint32_t k = list_.row_start[i]; k < list_.row_start[i + 1]; ++k) {
-      const PosRad pj = s.pos[list_.nbr[k]];
-      const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double cut_half = pi.r + pj.r + 0.5 * skin_;
-      ++cand;
-      half += d2 < cut_half * cut_half;
-    }
-  }
-  std::int64_t v[3] = {cand, half, std::int64_t(owned_free_)};
+  // which one rank owns), as the build counted them.
+  std::int64_t v[3] = {std::int64_t(list_.own_candidates), std::int64_t(list_.own_candidates_half_skin),
+                      std::int64_t(owned_free_)};
   MPI_Allreduce(MPI_IN_PLACE, v, 3, MPI_INT64_T, MPI_SUM, parallel::comm());
   global_candidates_ = std::size_t(v[0]), global_half_skin_ = std::size_t(v[1]), global_free_ = std::size_t(v[2]);
 }
@@ -386,9 +394,6 @@ void DemSolver::reduce_box(DisplacementBox& box) const {
   box = merge_boxes(parts);  // exact: minima, maxima and the two largest reaches
 }
 
-}  // namespace vb::dem
-
-namespace vb::dem {
 
 void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   const std::size_t n = total_particles_;
@@ -396,10 +401,12 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
     throw RunError("DEM: copy_to() into a particle set of a different size");
   ps.force.resize(std::max(ps.force.size(), n));
   ps.torque.resize(std::max(ps.torque.size(), n));
-  // Own free particles: 16 doubles each (the ParticleSet index first, exact in a double).
-  constexpr int kW = 16;
-  std::vector<double> mine;
-  mine.reserve(kW * owned_free_);
+  // Own free particles: the ParticleSet index (exact in a double) and the state, 16 doubles.
+  struct State {
+    double e[16];
+  };
+  std::vector<State> mine;
+  mine.reserve(owned_free_);
   for (std::size_t k = 0; k < store_.n_free; ++k) {
     if (!is_owned(k)) continue;
     const PosRad& p = store_.pos[k];
@@ -411,25 +418,16 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
       v = {u.vx, u.vy, u.vz}, w = {u.wx, u.wy, u.wz};
     }
     const ForceTorque& f = store_.ft[k];
-    const double e[kW] = {double(store_.source[k]), p.x, p.y, p.z, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(),
-                          f.fx, f.fy, f.fz, f.tx, f.ty, f.tz};
-    mine.insert(mine.end(), e, e + kW);
+    mine.push_back({{double(store_.source[k]), p.x, p.y, p.z, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), f.fx, f.fy,
+                     f.fz, f.tx, f.ty, f.tz}});
   }
-  std::vector<int> counts(static_cast<std::size_t>(ranks_)), offsets(std::size_t(ranks_), 0);
-  const int my_count = int(mine.size());
-  MPI_Allgather(&my_count, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
-  int total = 0;
-  for (int r = 0; r < ranks_; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
-  std::vector<double> all(static_cast<std::size_t>(total));
-  MPI_Allgatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-                 parallel::comm());
+  std::vector<int> from;
+  const std::vector<State> all = gather_all(mine, &from);
   ps.rank.resize(n);
-  int from = 0;
-  for (std::size_t q = 0; q + kW <= all.size(); q += kW) {
-    while (from + 1 < ranks_ && q >= std::size_t(offsets[std::size_t(from + 1)])) ++from;
-    const double* e = &all[q];
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    const double* e = all[q].e;
     const std::size_t i = std::size_t(e[0]);
-    ps.rank[i] = from;
+    ps.rank[i] = from[q];
     ps.position[i] = {e[1], e[2], e[3]};
     ps.velocity[i] = {e[4], e[5], e[6]};
     ps.angular_velocity[i] = {e[7], e[8], e[9]};
@@ -483,27 +481,7 @@ std::size_t DemSolver::count_outside_over_ranks() const {
   return std::size_t(sum_over_ranks(c));
 }
 
-}  // namespace vb::dem
 
-namespace vb::dem {
-
-namespace {
-// Every rank's list, concatenated in rank order, on every rank.
-template <class T>
-std::vector<T> gather_all(const std::vector<T>& mine) {
-  const int P = parallel::size();
-  std::vector<int> counts(static_cast<std::size_t>(P)), offsets(static_cast<std::size_t>(P), 0);
-  const int bytes = int(mine.size() * sizeof(T));
-  MPI_Allgather(&bytes, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
-  int total = 0;
-  for (int r = 0; r < P; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
-  std::vector<char> buf(std::size_t(total) + 1);
-  MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, buf.data(), counts.data(), offsets.data(), MPI_BYTE, parallel::comm());
-  std::vector<T> out(std::size_t(total) / sizeof(T));
-  if (total) std::memcpy(static_cast<void*>(out.data()), buf.data(), std::size_t(total));
-  return out;
-}
-}  // namespace
 
 void DemSolver::gather_state(ParticleStore& g, std::vector<Eigen::Vector3d>& built, std::vector<PairHistory>& pairs,
                              std::vector<WallHistory>& walls) const {
@@ -560,9 +538,6 @@ void DemSolver::gather_state(ParticleStore& g, std::vector<Eigen::Vector3d>& bui
   });
 }
 
-}  // namespace vb::dem
-
-namespace vb::dem {
 
 void DemSolver::owned_contacts(std::size_t& pairs, std::size_t& walls) const {
   pairs = walls = 0;
@@ -573,9 +548,6 @@ void DemSolver::owned_contacts(std::size_t& pairs, std::size_t& walls) const {
     walls += is_owned(list_.wall_particle[k]) && wall_entry_touching(k);
 }
 
-}  // namespace vb::dem
-
-namespace vb::dem {
 
 bool DemSolver::any_rank(bool mine) const {
   int v = mine ? 1 : 0;

@@ -286,8 +286,9 @@ void DemSolver::rebuild(bool sort) {
     list_ = NeighbourList{};
     if (sort) ++sorts_, rebuilds_since_sort_ = 0;
     else ++rebuilds_since_sort_;
-    timings_.redistribute += seconds(c0, Clock::now());
-    timings_.neighbour_sort += seconds(c0, Clock::now());
+    const double spent = seconds(c0, Clock::now());
+    timings_.redistribute += spent;
+    timings_.neighbour_sort += spent;
   } else if (sort) {
     const Clock::time_point c0 = Clock::now();
     const std::vector<std::uint32_t> order = spatial_order(store_, grid_);

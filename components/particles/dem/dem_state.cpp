@@ -6,6 +6,7 @@
 // from, so they are the lists of the saved run, entry for entry. Contact histories are stored
 // keyed by global particle ids (pairs) and by (id, wall index), so they do not depend on indices.
 #include <unordered_map>
+#include <unordered_set>
 
 #include "components/particles/dem/dem_solver.hpp"
 #include "components/particles/dem/integrator.hpp"
@@ -191,9 +192,9 @@ void DemSolver::load_state(const StateArchive& a) {
   std::unordered_map<std::uint64_t, std::uint32_t> index;
   index.reserve(store_.size());
   for (std::size_t k = 0; k < store_.size(); ++k) index.emplace(store_.id[k], std::uint32_t(k));
-  std::unordered_map<std::uint64_t, bool> all_ids;  // over ranks: ids held by other ranks are skipped
+  std::unordered_set<std::uint64_t> all_ids;  // over ranks: ids held by other ranks are skipped
   if (distributed_)
-    for (std::size_t k = 0; k < n; ++k) all_ids.emplace(std::uint64_t(id[k]), true);
+    for (std::size_t k = 0; k < n; ++k) all_ids.insert(std::uint64_t(id[k]));
   constexpr std::uint32_t kElsewhere = 0xffffffffu;
   auto lookup = [&](std::int64_t gid) {
     auto it = index.find(std::uint64_t(gid));

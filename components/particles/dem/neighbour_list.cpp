@@ -163,8 +163,9 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     p.wall_index.clear();
     p.clearance.assign(nw, INFINITY);
     p.len.reserve(hi - lo);
-    std::size_t half = 0;
+    std::size_t half = 0, own = 0, own_half = 0;
     for (std::size_t i = lo; i < hi; ++i) {
+      const std::size_t half_before = half;
       const PosRad pi = s.pos[i];
       int ix, iy, iz;
       grid.coords(pi.x, pi.y, pi.z, ix, iy, iz);
@@ -205,12 +206,13 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
           }
         }
       sort_row(out, count);
+      if (s.ghost.empty() || !s.ghost[i]) own += count, own_half += half - half_before;
       p.nbr.resize(first + count);
       p.len.push_back(count);
       row_work[i] = 1 + count + 6 * touching;
       built_at[i] = Eigen::Vector3d(pi.x, pi.y, pi.z);
     }
-    p.half_skin = half;
+    p.half_skin = half, p.own = own, p.own_half_skin = own_half;
     lapt(t0_times.pairs);
     for (std::size_t i = lo; i < hi; ++i) {
       const Eigen::Vector3d x(s.pos[i].x, s.pos[i].y, s.pos[i].z);
@@ -239,8 +241,9 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     wall_index.resize(wall_entries);
     wall_history.resize(wall_entries);
     wall_clearance.assign(nw, INFINITY);
-    candidates_half_skin = 0;
-    for (const Part& p : parts_) candidates_half_skin += p.half_skin;
+    candidates_half_skin = own_candidates = own_candidates_half_skin = 0;
+    for (const Part& p : parts_)
+      candidates_half_skin += p.half_skin, own_candidates += p.own, own_candidates_half_skin += p.own_half_skin;
     for (const Part& p : parts_)
       for (std::size_t w = 0; w < nw; ++w) wall_clearance[w] = std::min(wall_clearance[w], p.clearance[w]);
   };

@@ -87,6 +87,10 @@ class NeighbourList {
   // Candidates of the last build whose surfaces were closer than half the skin (with nbr.size(),
   // the two points the skin's choice draws its line through, kernels/skin_choice.hpp).
   std::size_t candidates_half_skin = 0;
+  // The candidates in the rows of the particles this store owns (all rows on one rank; over ranks
+  // the ghosts' rows are left out, so that the sums over ranks count every pair once) and, of
+  // those, the ones closer than half the skin.
+  std::size_t own_candidates = 0, own_candidates_half_skin = 0;
   RebuildTimings timings;
 
  private:
@@ -102,7 +106,7 @@ class NeighbourList {
     std::vector<std::uint16_t> wall_index;
     std::vector<double> clearance;
     std::size_t pair_offset = 0, wall_offset = 0;
-    std::size_t half_skin = 0;
+    std::size_t half_skin = 0, own = 0, own_half_skin = 0;
   };
   Lists old_;
   CellBins bins_;
