@@ -100,6 +100,7 @@ class CfdDemCoupling final : public Component {
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
                                 gas::owned_particles(*particles_), forces_->force, step.dt);
     }
+    ++forces_->version;
     // The last sub-step of a gas interval: the reaction that gas step gets, averaged over it.
     if (exchange_ticks_ > 0 && step.tick % exchange_ticks_ == 0) {
       if (split()) accumulator_->restore(summed_over_ranks(accumulator_->accumulated()), accumulator_->time());

@@ -345,6 +345,9 @@ AdvanceReport GasSolver::advance(double t0, double t1) {
     a.timings.assemble_s += r.timings.assemble_s;
     a.timings.solve_s += r.timings.solve_s;
     a.timings.other_s += r.timings.other_s;
+    a.iterations += r.iterations;
+    a.pressure_iterations += r.pressure_iterations;
+    a.pressure_solves += r.pressure_solves;
     if (!r.converged) {
       ++a.rejected;
       if (h <= s.dt_min * (1.0 + 1e-9)) step(t, h);  // throws with the diagnosis

@@ -143,6 +143,9 @@ struct AdvanceReport {
   int steps = 0;
   int rejected = 0;
   double dt_last = 0.0;
+  int iterations = 0;           // outer iterations, rejected tries included
+  int pressure_iterations = 0;  // Krylov iterations of the pressure solves
+  int pressure_solves = 0;
   StepTimings timings;
 };
 

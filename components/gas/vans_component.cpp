@@ -131,6 +131,11 @@ class VansComponent final : public Component {
     const auto report = solver_->advance(step.t_begin, step.t_end);
     iterations_ += report.steps;
     assemble_s_ += report.timings.assemble_s;
+    ++calls_;
+    outer_ += report.iterations;
+    rejected_ += report.rejected;
+    pressure_iterations_ += report.pressure_iterations;
+    pressure_solves_ += report.pressure_solves;
     solve_s_ += report.timings.solve_s;
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
   }
@@ -147,9 +152,17 @@ class VansComponent final : public Component {
     publish();
   }
   std::string performance_note(double seconds) const override {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "assembly %.0f%%, linear solve %.0f%%", seconds > 0 ? 100 * assemble_s_ / seconds : 0.0,
-                  seconds > 0 ? 100 * solve_s_ / seconds : 0.0);
+    // The counts say why a step costs what it does: outer iterations per step (the tolerances),
+    // Krylov iterations per pressure solve (the pressure solver), rejected tries (dt too long).
+    char buf[256];
+    const double per_call = calls_ > 0 ? 1.0 / double(calls_) : 0.0;
+    std::snprintf(buf, sizeof buf,
+                  "assembly %.0f%%, linear solve %.0f%%; %.2f outer iterations per step, %.1f pressure iterations "
+                  "per solve, %lld rejected",
+                  seconds > 0 ? 100 * assemble_s_ / seconds : 0.0, seconds > 0 ? 100 * solve_s_ / seconds : 0.0,
+                  double(outer_) * per_call,
+                  pressure_solves_ > 0 ? double(pressure_iterations_) / double(pressure_solves_) : 0.0,
+                  static_cast<long long>(rejected_));
     return buf;
   }
 
@@ -198,6 +211,7 @@ class VansComponent final : public Component {
   std::unique_ptr<gas::GasSolver> solver_;
   std::int64_t publish_ticks_ = 0, iterations_ = 0;
   double assemble_s_ = 0, solve_s_ = 0;
+  std::int64_t calls_ = 0, outer_ = 0, rejected_ = 0, pressure_iterations_ = 0, pressure_solves_ = 0;
   bool history_set_ = false, restarting_ = false;
 };
 

@@ -198,8 +198,13 @@ class DemComponent final : public Component {
   }
 
   void advance(const StepInfo& step) override {
-    if (fluid_forces_.declared() && fluid_forces_->force.size() == particles_->n_owned)
+    // The fluid forces change once per coupling step: take them when they are new (the store
+    // keeps them through sorts, migrations and checkpoints).
+    if (fluid_forces_.declared() && fluid_forces_->force.size() == particles_->n_owned &&
+        (fluid_forces_->version == 0 || fluid_forces_->version != forces_taken_)) {
       solver_->set_external_forces(fluid_forces_->force);
+      forces_taken_ = fluid_forces_->version;
+    }
     solver_->step();
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
   }
@@ -208,6 +213,7 @@ class DemComponent final : public Component {
   void save_state(StateArchive& a) const override { solver_->save_state(a); }
   void load_state(const StateArchive& a) override {
     solver_->load_state(a);
+    forces_taken_ = 0;  // the writer's count starts again too: take its next forces
     steps_before_ = solver_->steps_done();  // a resumed run times only its own steps
     publish();
   }
@@ -304,6 +310,7 @@ class DemComponent final : public Component {
   Output<ParticleCounts> contacts_;
   std::vector<Output<double>> wall_contacts_;
   Input<ParticleForces> fluid_forces_;
+  std::uint64_t forces_taken_ = 0;  // the fluid_forces version last given to the solver
   std::vector<std::string> material_names_;
   std::vector<dem::Material> materials_;
   struct PairSpec {

@@ -30,6 +30,7 @@ class FaultInjector final : public Component {
   void advance(const StepInfo& step) override {
     forces_->force.assign(particles_->n_owned, Eigen::Vector3d::Zero());
     if (step.t_end >= at_ && particle_ < forces_->force.size()) forces_->force[particle_].z() = value_;
+    ++forces_->version;
   }
 
  private:

@@ -37,6 +37,10 @@ struct ParticleSet {
 // to the contact forces and gravity of its next step.
 struct ParticleForces {
   std::vector<Eigen::Vector3d> force;  // N
+  // Bumped by the writer each time it writes new forces (0: never bumped, read as always new),
+  // so that a reader stepping more often than the writer (the DEM's sub-steps within one
+  // coupling step) takes them once instead of copying the same array at every sub-step.
+  std::uint64_t version = 0;
 };
 
 // A count per particle, in ParticleSet order: particles/dem's `<writes>.contacts`, the particles
