@@ -70,8 +70,13 @@ class CfdDemCoupling final : public Component {
     filter_key_ = in.location("filter_width").str() + ": " + in.key_path("filter_width");
   }
   double period() const override { return dt_; }
+  // Over ranks it deposits and drags its own share of the particles (ParticleSet::share).
+  bool takes_rank_share(const std::string& data) const override { return data == particles_.name(); }
   void setup(SetupContext& ctx) override {
     exchange_ticks_ = ctx.read_interval(exchange_);
+    // Over ranks the forces go to every rank only if some reader needs them all (a particle
+    // probe); the DEM applies those of the particles its rank owns, which are this rank's share.
+    gather_forces_ = !ctx.only_rank_shares_read(forces_);
     if (gas_->layout) {
       const auto& h = gas_->layout->grid().cells().spacing;
       const double cell = std::min({h[0], h[1], h[2]});
@@ -89,13 +94,17 @@ class CfdDemCoupling final : public Component {
     if (exchange_ticks_ > 0 && step.tick_begin % exchange_ticks_ == 0) deposit();
     forces_->force.resize(particles_->n_owned);
     if (split()) {
-      // Over ranks: this rank's share, then every rank's forces to every rank (so whoever reads
-      // them sees the whole set); the reaction is summed over ranks at the interval's end.
+      // Over ranks: this rank's share, written in place or sent to every rank (where a reader
+      // needs the whole set); the reaction is summed over ranks at the interval's end.
       take_share();
       share_force_.assign(share_.size(), Eigen::Vector3d::Zero());
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin),
                                 drag_, share_view(), share_force_, step.dt);
-      gather_forces();
+      if (gather_forces_) {
+        gather_forces();
+      } else {
+        for (std::size_t q = 0; q < share_.size(); ++q) forces_->force[share_[q]] = share_force_[q];
+      }
     } else {
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
                                 gas::owned_particles(*particles_), forces_->force, step.dt);
@@ -175,10 +184,7 @@ class CfdDemCoupling final : public Component {
   }
   void take_share() {
     const ParticleSet& p = *particles_;
-    const int me = parallel::rank(), n_ranks = parallel::size();
-    shares_.assign(std::size_t(n_ranks), {});
-    for (std::size_t i = 0; i < p.n_owned; ++i) shares_[std::size_t(p.rank[i])].push_back(std::uint32_t(i));
-    share_ = shares_[std::size_t(me)];
+    share_ = p.share;
     share_pos_.resize(share_.size()), share_vel_.resize(share_.size()), share_rad_.resize(share_.size());
     for (std::size_t q = 0; q < share_.size(); ++q) {
       const std::uint32_t i = share_[q];
@@ -186,20 +192,22 @@ class CfdDemCoupling final : public Component {
     }
   }
   gas::ParticleView share_view() const { return {share_pos_, share_vel_, share_rad_}; }
+  // Every rank's share of the forces to every rank: (ParticleSet index, force) records.
   void gather_forces() {
     const int n_ranks = parallel::size();
+    std::vector<double> mine(4 * share_.size());
+    for (std::size_t q = 0; q < share_.size(); ++q)
+      mine[4 * q] = double(share_[q]), mine[4 * q + 1] = share_force_[q].x(), mine[4 * q + 2] = share_force_[q].y(),
+                 mine[4 * q + 3] = share_force_[q].z();
     std::vector<int> counts(static_cast<std::size_t>(n_ranks)), offsets(static_cast<std::size_t>(n_ranks), 0);
+    const int n_mine = int(mine.size());
+    MPI_Allgather(&n_mine, 1, MPI_INT, counts.data(), 1, MPI_INT, parallel::comm());
     int total = 0;
-    for (int r = 0; r < n_ranks; ++r)
-      counts[std::size_t(r)] = int(3 * shares_[std::size_t(r)].size()), offsets[std::size_t(r)] = total,
-      total += counts[std::size_t(r)];
+    for (int r = 0; r < n_ranks; ++r) offsets[std::size_t(r)] = total, total += counts[std::size_t(r)];
     std::vector<double> all(static_cast<std::size_t>(total));
-    MPI_Allgatherv(share_force_.data(), int(3 * share_force_.size()), MPI_DOUBLE, all.data(), counts.data(),
-                   offsets.data(), MPI_DOUBLE, parallel::comm());
-    for (int r = 0; r < n_ranks; ++r) {
-      const double* f = all.data() + offsets[std::size_t(r)];
-      for (std::uint32_t i : shares_[std::size_t(r)]) forces_->force[i] = {f[0], f[1], f[2]}, f += 3;
-    }
+    MPI_Allgatherv(mine.data(), n_mine, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                   parallel::comm());
+    for (std::size_t q = 0; q + 3 < all.size(); q += 4) forces_->force[std::size_t(all[q])] = {all[q + 1], all[q + 2], all[q + 3]};
   }
 
   std::string name_;
@@ -216,8 +224,8 @@ class CfdDemCoupling final : public Component {
   std::unique_ptr<gas::DragCoupling> coupling_;
   std::unique_ptr<gas::DragAccumulator> accumulator_;
   std::int64_t exchange_ticks_ = 0;
-  std::vector<std::vector<std::uint32_t>> shares_;  // over ranks: every rank's particles
-  std::vector<std::uint32_t> share_;                // this rank's
+  std::vector<std::uint32_t> share_;  // over ranks: this rank's particles (ParticleSet::share)
+  bool gather_forces_ = true;         // over ranks: some reader needs every particle's force
   std::vector<Eigen::Vector3d> share_pos_, share_vel_, share_force_;
   std::vector<double> share_rad_;
 };

@@ -191,6 +191,11 @@ class DemComponent final : public Component {
                  solver_->time_step_report().message);
     publish_ticks_ = 0;
     for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
+    // Over ranks, where every reader of the particles takes only its rank's share (the coupling),
+    // each rank writes its own share in place; the whole set is gathered only at the ticks the
+    // energy and bed height are read (sums over the whole set, in one order on any rank count).
+    share_only_ = parallel::size() > 1 && ctx.only_rank_shares_read(particles_);
+    whole_ticks_ = share_only_ ? std::gcd(ctx.read_interval(kinetic_energy_), ctx.read_interval(bed_height_)) : 1;
     wall_contacts_read_ = false;
     for (const auto& out : wall_contacts_) wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval(out) > 0;
     contacts_read_ = ctx.read_interval(contacts_) > 0;
@@ -206,7 +211,8 @@ class DemComponent final : public Component {
       forces_taken_ = fluid_forces_->version;
     }
     solver_->step();
-    if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
+    if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0)
+      publish(!share_only_ || (whole_ticks_ > 0 && step.tick % whole_ticks_ == 0));
   }
   void finish() override { publish(); }
 
@@ -228,13 +234,21 @@ class DemComponent final : public Component {
                   100 * t.walls / seconds);
     if (solver_->ranks() > 1) {
       // Over ranks (this rank's line): its slab's particles, the ghosts it holds, the cut moves.
-      char more[160];
-      std::snprintf(more, sizeof more, "; rank %d of %d: %zu owned, %zu ghosts, cuts moved %lld times",
+      char more[256];
+      std::snprintf(more, sizeof more,
+                    "; rank %d of %d: %zu owned, %zu ghosts, cuts moved %lld times; %lld rebuilds, redistribution %.0f%%, "
+                    "ghost exchange %.0f%%",
                     solver_->rank(), solver_->ranks(), solver_->free_particles(), solver_->ghost_particles(),
-                    (long long)solver_->rebalances());
+                    (long long)solver_->rebalances(), (long long)solver_->stats().rebuilds, 100 * t.redistribute / seconds,
+                    100 * t.exchange / seconds);
       return std::string(buf) + more;
     }
     return buf;
+  }
+
+  // The DEM reads only the fluid forces of the particles its rank owns.
+  bool takes_rank_share(const std::string& data) const override {
+    return fluid_forces_.declared() && data == fluid_forces_.name();
   }
 
  private:
@@ -245,8 +259,14 @@ class DemComponent final : public Component {
                       did_you_mean(name, material_names_));
   }
 
-  void publish() {
-    solver_->copy_to(*particles_);
+  void publish(bool whole = true) {
+    solver_->copy_to(*particles_, whole);
+    if (!whole) {
+      *outside_ = double(solver_->count_outside_domain());
+      if (wall_contacts_read_) publish_wall_contacts();
+      if (contacts_read_) solver_->count_contacts(contacts_->count);
+      return;
+    }
     const ParticleSet& p = *particles_;
     double ke = 0.0, top = -1e300;
     for (std::size_t i = 0; i < p.n_owned; ++i) {
@@ -328,6 +348,8 @@ class DemComponent final : public Component {
   std::unique_ptr<dem::DemSolver> solver_;
   std::int64_t steps_before_ = 0;  // steps restored from a checkpoint (not timed by this process)
   std::int64_t publish_ticks_ = 0;
+  bool share_only_ = false;       // over ranks: publish this rank's share between whole ticks
+  std::int64_t whole_ticks_ = 1;  // ticks between publishes of the whole set (0: never read)
 };
 
 }  // namespace

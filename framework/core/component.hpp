@@ -51,6 +51,13 @@ struct SetupContext {
   // nothing reads it), so a writer publishes only when it will be read.
   std::function<std::int64_t(const std::string& data)> read_interval_ticks;
   template <class T> std::int64_t read_interval(const Output<T>& out) const { return read_interval_ticks(out.name()); }
+  // Over MPI ranks: whether every reader of `data` reads only its own rank's share of it
+  // (Component::takes_rank_share), so that the writer need not send every rank the whole of it.
+  // True when nothing reads it.
+  std::function<bool(const std::string& data)> every_reader_takes_rank_share;
+  template <class T> bool only_rank_shares_read(const Output<T>& out) const {
+    return every_reader_takes_rank_share && every_reader_takes_rank_share(out.name());
+  }
 };
 
 enum class Role {
@@ -92,6 +99,10 @@ class Component {
   // Complete state for an exact restart.
   virtual void save_state(StateArchive& out) const {}
   virtual void load_state(const StateArchive& in) {}
+
+  // Over MPI ranks: true if this component reads only its rank's share of `data` (a ParticleSet's
+  // `share`, the forces on the particles of it), so its writer may leave the rest of it stale.
+  virtual bool takes_rank_share(const std::string& data) const { return false; }
 
   // A line for the timing table, beyond wall time (e.g. "particle-steps/s 1.2e7").
   virtual std::string performance_note(double seconds) const { return {}; }

@@ -184,6 +184,12 @@ void Simulation::setup(OutputFiles* outputs) {
     }
     return g;
   };
+  ctx.every_reader_takes_rank_share = [this](const std::string& data) {
+    for (const auto& sc : schedule_.components)
+      for (const auto& r : sc.component->reads())
+        if (r.name == data && !sc.component->takes_rank_share(data)) return false;
+    return true;
+  };
   Diagnostics diag;
   // A component whose set-up failed leaves its data empty; set up its readers anyway and they
   // would report that emptiness as errors of their own. Skip them: one mistake, one message.

@@ -99,4 +99,18 @@ c1=$(ls "$work/f1/checkpoints" | grep before_failure); c2=$(ls "$work/f2/checkpo
 "$vb" diff "$work/f1/checkpoints/$c1" "$work/f2/checkpoints/$c2" --rtol 0 --atol 0 >"$work/diff.txt" ||
   { cat "$work/diff.txt"; fail "2 ranks: the failure checkpoint differs from one rank's"; }
 
-echo "cli mpi_dem_ranks: a failure seen by one rank stops all with one message and the failure checkpoint; 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks and on 2 x 2; a bad rank_grid is named"
+# The fault injector's NaN force on particle 3 (hard case 7, tests/hard/nan_injection.sh) over 2
+# ranks: the rank that owns it names it, every rank stops at the same step (exit 2, one message),
+# and the failure checkpoint is the one-rank run's file.
+nanrun() { "$@" "$src/tests/hard/data/nan_force.yaml" --set run.end_time=0.006; }
+nanrun "$vb" run -o "$work/n1" >"$work/n1.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/n1.txt"; fail "the NaN force on 1 rank: exit $code, not 2"; }
+nanrun on 2 "$vb" run -o "$work/n2" >"$work/n2.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/n2.txt"; fail "the NaN force on 2 ranks: exit $code, not 2"; }
+[ "$(count "non-finite external force (0, 0, nan) N on particle 3 at t = 0.00499 s" "$work/n2.txt")" = 1 ] ||
+  { cat "$work/n2.txt"; fail "2 ranks: the NaN force is not reported once, naming particle 3"; }
+[ -f "$work/n2/checkpoints/before_failure_000000000000499.h5" ] || fail "2 ranks: no failure checkpoint for the NaN force"
+"$vb" diff "$work/n1/checkpoints/before_failure_000000000000499.h5" "$work/n2/checkpoints/before_failure_000000000000499.h5" \
+  --rtol 0 --atol 0 >"$work/diff.txt" || { cat "$work/diff.txt"; fail "2 ranks: the NaN force's failure checkpoint differs from one rank's"; }
+
+echo "cli mpi_dem_ranks: a failure seen by one rank (an escaping bead, a NaN fluid force) stops all with one message and the failure checkpoint; 1, 2 and 3 ranks give the same probes, snapshots, packing and checkpoints, written once; checkpoints restart on other rank counts; the shaken distributor scene agrees on 3 ranks and on 2 x 2; a bad rank_grid is named"

@@ -58,6 +58,20 @@ for m in method1 method2 method3 method3_porous method4o; do
   done
 done
 
+# The coupling and the DEM over ranks pass only each rank's share of the particles and forces
+# where nothing else reads them (the runs above). A probe that reads every particle's state and
+# fluid force makes them send the whole set to every rank instead: mini Method 4 with full particle
+# snapshots (fluid forces, contacts, angular velocities) and particle reductions on 2 ranks gives
+# the one-rank snapshots and probes within rtol 1e-6.
+pm="$src/tests/cli/data/particles_mini.yaml"
+"$vb" run "$pm" -o "$work/pm1" --set run.end_time=0.002 >"$work/pm1.txt" 2>&1 || { cat "$work/pm1.txt"; fail "particles_mini on one rank exited $?"; }
+run_two pm2 "$pm" -o "$work/pm2" --set run.end_time=0.002
+[ "$code" = 0 ] || { cat "$work/pm2.txt"; fail "particles_mini over 2 ranks exited $code"; }
+for f in probes.h5 particles.h5 upper.h5 distributor_half.h5; do
+  "$vb" diff "$work/pm1/$f" "$work/pm2/$f" --rtol 1e-6 --atol 1e-300 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "particles_mini over 2 ranks: $f differs from the run on 1 rank by more than rtol 1e-6"; }
+done
+
 # A pipeline of test components: a value each step and a probe that records it.
 cat >"$work/node.yaml" <<'EOF'
 run: {end_time: 0.05, progress_interval: 100}
@@ -99,4 +113,4 @@ run_two fails "$work/node.yaml" -o "$work/fails" --set components.node.fail_at=0
   { cat "$work/fails.txt"; fail "rank 1's failure is not printed exactly once"; }
 ! grep -q "run stopped (rank 0)" "$work/fails.txt" || { cat "$work/fails.txt"; fail "rank 0 reported a failure of its own"; }
 ! ls "$work/fails/checkpoints" 2>/dev/null | grep -q before_failure || fail "a failure checkpoint was written over ranks"
-echo "cli mpi_run: coupled runs over ranks (mini Methods 1-4o) agree with the one-rank runs within rtol 1e-6, directory verdict shared, one set of outputs, a one-rank failure stops both"
+echo "cli mpi_run: coupled runs over ranks (mini Methods 1-4o, and with particle snapshots reading every force) agree with the one-rank runs within rtol 1e-6, directory verdict shared, one set of outputs, a one-rank failure stops both"

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstring>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -256,14 +257,22 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   all.insert(all.end(), ghosts.begin(), ghosts.end());
   if (sort)
     for (ParticleRecord& r : all) r.sort_cell = grid_.cell_of(r.pos.x, r.pos.y, r.pos.z);
-  std::vector<std::uint32_t> order(all.size());
-  std::iota(order.begin(), order.end(), 0u);
-  auto before = [&](std::uint32_t a, std::uint32_t b) {
-    return all[a].sort_cell != all[b].sort_cell ? all[a].sort_cell < all[b].sort_cell : all[a].id < all[b].id;
+  // Sorted by compact keys, not through the records (a record is some 200 bytes: comparing
+  // through them misses the cache at every step of the sort).
+  struct Key {
+    std::uint32_t cell, at;
+    std::uint64_t id;
   };
-  std::sort(order.begin(), order.end(), before);
+  std::vector<Key> keys(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) keys[k] = {all[k].sort_cell, std::uint32_t(k), all[k].id};
+  std::sort(keys.begin(), keys.end(),
+            [](const Key& a, const Key& b) { return a.cell != b.cell ? a.cell < b.cell : a.id < b.id; });
+  std::vector<std::uint32_t> order(all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) order[k] = keys[k].at;
 
-  ParticleStore ns;
+  // The new store in the memory of the one before last (kept in spare_store_): a rebuild then
+  // touches no fresh pages, which cost the kernel a page fault and a zeroing each.
+  ParticleStore ns = std::move(spare_store_);
   const std::size_t n_presc = s.size() - nf;
   ns.resize(all.size() + n_presc);
   ns.ghost.assign(ns.size(), 0);
@@ -297,6 +306,7 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
     const std::size_t k = ns.n_free + q;
     put_record(ns, k, record_of(s, presc[q]));
   }
+  spare_store_ = std::move(store_);
   store_ = std::move(ns);
   owned_free_ = own.size();
   send_buffer_.assign(std::size_t(P), {});
@@ -305,19 +315,35 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
 
 void DemSolver::finish_distributed_build(std::vector<IdPairHistory>& pairs, std::vector<IdWallHistory>& walls) {
   const ParticleStore& s = store_;
-  std::unordered_map<std::uint64_t, std::uint32_t> index;
-  index.reserve(s.size());
-  for (std::size_t k = 0; k < s.size(); ++k) index.emplace(s.id[k], std::uint32_t(k));
+  // Store index by id: a table over the ids where they are dense (the usual case: ids are the
+  // packing's order), a hash map otherwise.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::uint64_t max_id = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) max_id = std::max(max_id, s.id[k]);
+  const bool dense = max_id < 8 * std::uint64_t(std::max<std::size_t>(total_particles_, s.size())) + 1024;
+  std::unordered_map<std::uint64_t, std::uint32_t> sparse;
+  if (dense) {
+    index_of_id_.assign(std::size_t(max_id) + 1, kNone);
+    for (std::size_t k = 0; k < s.size(); ++k) index_of_id_[std::size_t(s.id[k])] = std::uint32_t(k);
+  } else {
+    sparse.reserve(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k) sparse.emplace(s.id[k], std::uint32_t(k));
+  }
+  auto index_of = [&](std::uint64_t id) -> std::uint32_t {
+    if (dense) return id <= max_id ? index_of_id_[std::size_t(id)] : kNone;
+    const auto it = sparse.find(id);
+    return it == sparse.end() ? kNone : it->second;
+  };
   std::vector<PairHistory> ph;
   ph.reserve(pairs.size());
   for (const IdPairHistory& h : pairs) {
-    auto a = index.find(h.a), b = index.find(h.b);
-    if (a != index.end() && b != index.end()) ph.push_back({a->second, b->second, h.xi});
+    const std::uint32_t a = index_of(h.a), b = index_of(h.b);
+    if (a != kNone && b != kNone) ph.push_back({a, b, h.xi});
   }
   std::vector<WallHistory> wh;
   wh.reserve(walls.size());
   for (const IdWallHistory& h : walls)
-    if (auto a = index.find(h.id); a != index.end()) wh.push_back({a->second, std::uint16_t(h.wall), h.xi});
+    if (const std::uint32_t a = index_of(h.id); a != kNone) wh.push_back({a, std::uint16_t(h.wall), h.xi});
   list_.restore(std::move(ph), std::move(wh));
 
   // What all ranks decide from: exact reductions.
@@ -424,10 +450,12 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   std::vector<int> from;
   const std::vector<State> all = gather_all(mine, &from);
   ps.rank.resize(n);
+  ps.share.clear();
   for (std::size_t q = 0; q < all.size(); ++q) {
     const double* e = all[q].e;
     const std::size_t i = std::size_t(e[0]);
     ps.rank[i] = from[q];
+    if (from[q] == rank_) ps.share.push_back(std::uint32_t(i));  // in this rank's store order
     ps.position[i] = {e[1], e[2], e[3]};
     ps.velocity[i] = {e[4], e[5], e[6]};
     ps.angular_velocity[i] = {e[7], e[8], e[9]};
@@ -440,6 +468,48 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
     const std::size_t i = store_.source[k];
     ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
     ps.rank[i] = cuts_.owner_of(store_.pos[k].x, store_.pos[k].z);
+    if (ps.rank[i] == rank_) ps.share.push_back(std::uint32_t(i));
+    ps.velocity[i] = prescribed_velocity;
+    ps.angular_velocity[i].setZero();
+    ps.force[i].setZero();
+    ps.torque[i].setZero();
+  }
+}
+
+void DemSolver::copy_share_to(ParticleSet& ps) const {
+  // The same entries, values and order as this rank's share in copy_to_from_ranks, written in
+  // place: the rest of the set keeps whatever it held (only readers of their share read it).
+  const std::size_t n = total_particles_;
+  if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
+    throw RunError("DEM: copy_to() into a particle set of a different size");
+  ps.force.resize(std::max(ps.force.size(), n));
+  ps.torque.resize(std::max(ps.torque.size(), n));
+  ps.rank.resize(n);
+  ps.share.clear();
+  for (std::size_t k = 0; k < store_.n_free; ++k) {
+    if (!is_owned(k)) continue;
+    const std::size_t i = store_.source[k];
+    const PosRad& p = store_.pos[k];
+    ps.position[i] = {p.x, p.y, p.z};
+    if (half_step_) {
+      whole_step_velocity(store_, k, settings_.dt, ps.velocity[i], ps.angular_velocity[i]);
+    } else {
+      const VelSpin& u = store_.vel[k];
+      ps.velocity[i] = {u.vx, u.vy, u.vz}, ps.angular_velocity[i] = {u.wx, u.wy, u.wz};
+    }
+    const ForceTorque& f = store_.ft[k];
+    ps.force[i] = {f.fx, f.fy, f.fz};
+    ps.torque[i] = {f.tx, f.ty, f.tz};
+    ps.rank[i] = rank_;
+    ps.share.push_back(std::uint32_t(i));
+  }
+  const Eigen::Vector3d prescribed_velocity = prescribed_.law->at(time()).velocity * prescribed_.axis;
+  for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
+    if (cuts_.owner_of(store_.pos[k].x, store_.pos[k].z) != rank_) continue;
+    const std::size_t i = store_.source[k];
+    ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
+    ps.rank[i] = rank_;
+    ps.share.push_back(std::uint32_t(i));
     ps.velocity[i] = prescribed_velocity;
     ps.angular_velocity[i].setZero();
     ps.force[i].setZero();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -283,7 +284,7 @@ void DemSolver::rebuild(bool sort) {
     // histories by id.
     const Clock::time_point c0 = Clock::now();
     redistribute(sort, carried_pairs, carried_walls);
-    list_ = NeighbourList{};
+    list_.forget();
     if (sort) ++sorts_, rebuilds_since_sort_ = 0;
     else ++rebuilds_since_sort_;
     const double spent = seconds(c0, Clock::now());
@@ -529,7 +530,8 @@ void DemSolver::force_rebuild(bool sort) {
 }
 
 void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
-  // In ParticleSet order, over ranks the whole set's (each rank takes its own and its ghosts').
+  // In ParticleSet order; over ranks each takes its own particles' (the writer may have filled
+  // only its share, ParticleSet::share: the ghosts' are not read, their owners apply them).
   const std::size_t n = distributed_ ? total_particles_ : store_.size();
   if (f.size() != n)
     throw RunError("DEM: " + std::to_string(f.size()) + " external forces for " + std::to_string(n) + " particles");
@@ -537,20 +539,30 @@ void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
   bool finite = true;
   std::size_t first_bad = 0;
   for (std::size_t k = 0; k < store_.n_free; ++k) {
+    if (distributed_ && !is_owned(k)) continue;
     const Eigen::Vector3d& e = store_.external[k] = f[store_.source[k]];
     store_.has_external = store_.has_external || !e.isZero(0.0);
     if (finite && !e.allFinite()) finite = false, first_bad = k;
   }
   if (distributed_ && settings_.check_finite) {
-    // Every rank has the whole array: each finds the same first bad entry, with no message.
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (!f[i].allFinite()) {
-        std::ostringstream os;
-        os << "DEM: non-finite external force (" << f[i].x() << ", " << f[i].y() << ", " << f[i].z()
-           << ") N on particle " << i << " at t = " << time()
-           << " s, from the component that writes the DEM's fluid_forces (the gas coupling)";
-        throw RunErrorOnEveryRank(os.str());
-      }
+    // Agreed by every rank; the message names the bad force with the lowest ParticleSet index.
+    std::uint64_t bad = finite ? std::numeric_limits<std::uint64_t>::max() : std::uint64_t(store_.source[first_bad]);
+    if (!finite)
+      for (std::size_t k = 0; k < store_.n_free; ++k)
+        if (is_owned(k) && !store_.external[k].allFinite()) bad = std::min<std::uint64_t>(bad, store_.source[k]);
+    MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_UINT64_T, MPI_MIN, parallel::comm());
+    if (bad != std::numeric_limits<std::uint64_t>::max()) {
+      std::ostringstream os;
+      std::string mine;
+      for (std::size_t k = 0; k < store_.n_free; ++k)
+        if (is_owned(k) && store_.source[k] == bad) {
+          const Eigen::Vector3d& e = store_.external[k];
+          os << "DEM: non-finite external force (" << e.x() << ", " << e.y() << ", " << e.z() << ") N on particle "
+             << bad << " at t = " << time() << " s, from the component that writes the DEM's fluid_forces (the gas coupling)";
+          mine = os.str();
+        }
+      fail_on_every_rank(mine);
+    }
     return;
   }
   if (settings_.check_finite && !finite) {
@@ -567,8 +579,8 @@ void DemSolver::set_external_forces(const std::vector<Eigen::Vector3d>& f) {
   }
 }
 
-void DemSolver::copy_to(ParticleSet& ps) const {
-  if (distributed_) return copy_to_from_ranks(ps);
+void DemSolver::copy_to(ParticleSet& ps, bool whole) const {
+  if (distributed_) return whole ? copy_to_from_ranks(ps) : copy_share_to(ps);
   const std::size_t n = store_.size();
   if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
     throw RunError("DEM: copy_to() into a particle set of a different size");

@@ -131,7 +131,10 @@ class DemSolver {
   // Copies position, velocity, angular velocity (all at time()), force and torque out, in
   // ParticleSet order. Prescribed particles get their law's state and zero force (their contact
   // forces are not accumulated).
-  void copy_to(ParticleSet& particles) const;
+  // Over ranks, `whole` = false writes only this rank's share (its free particles, the prescribed
+  // ones in its subdomain) and lists them in particles.share, with no communication; true gives
+  // every rank the whole set (a collective), with the share listed as well.
+  void copy_to(ParticleSet& particles, bool whole = true) const;
   // The contacts of each particle now, in ParticleSet order (resized to the particle count): the
   // particles and walls it touches by the force loop's own tests, so over all particles the sum
   // is 2 x stats().pair_contacts + stats().wall_contacts. Saturates at 65535. A pass over the
@@ -226,6 +229,7 @@ class DemSolver {
   void exchange_ghosts();
   // The whole particle set's state on every rank (a collective), for copy_to and the counts.
   void copy_to_from_ranks(ParticleSet& particles) const;
+  void copy_share_to(ParticleSet& particles) const;
   void count_contacts_over_ranks(std::vector<std::uint16_t>& out) const;
   std::size_t count_outside_over_ranks() const;
   void owned_contacts(std::size_t& pairs, std::size_t& walls) const;  // this rank's, no communication
@@ -276,6 +280,10 @@ class DemSolver {
   bool initialised_ = false;
 
   ParticleStore store_;
+  // Over ranks: the store before the last redistribution (its memory, for the next one) and the
+  // store index of each id (finish_distributed_build's table).
+  ParticleStore spare_store_;
+  std::vector<std::uint32_t> index_of_id_;
   NeighbourList list_;
   CellGrid grid_;
   std::vector<std::vector<ForceTorque>> spill_;

@@ -8,6 +8,15 @@
 
 namespace vb::dem {
 
+void NeighbourList::forget() {
+  row_start.clear();
+  nbr.clear();
+  history.clear();
+  wall_particle.clear();
+  wall_index.clear();
+  wall_history.clear();
+}
+
 std::vector<PairHistory> NeighbourList::pair_histories() const {
   std::vector<PairHistory> out;
   for (std::uint32_t i = 0; i + 1 < row_start.size(); ++i)

@@ -49,6 +49,10 @@ class NeighbourList {
                const std::vector<Wall>& walls, const std::vector<WallState>& wall_states,
                const std::vector<std::uint32_t>& renumber);
 
+  // Empties the lists (nothing carries into the next rebuild) but keeps their memory: over ranks
+  // the store is renumbered at every rebuild, and the histories come back by id (restore()).
+  void forget();
+
   // The non-zero histories, for checkpoints and transfers.
   std::vector<PairHistory> pair_histories() const;
   std::vector<WallHistory> wall_histories() const;
