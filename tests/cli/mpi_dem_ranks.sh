@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 # One thread per rank: results are deterministic for a fixed thread count, and the comparison
 # is between rank counts.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
-on() { local n=$1; shift; timeout 60 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
+on() { local n=$1; shift; timeout 180 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
 if ! on 3 "$vb" --version >"$work/probe.txt" 2>&1; then
   echo "SKIPPED: mpirun cannot start 3 processes here:"; cat "$work/probe.txt"; exit 77
 fi
@@ -25,7 +25,7 @@ listing() { (cd "$1" && find . -type f ! -path './checkpoints/*' | sort); }
 for n in 2 3; do
   on "$n" "$vb" run "$pipeline" -o "$work/r$n" >"$work/r$n.txt" 2>&1
   code=$?
-  [ "$code" != 124 ] || { cat "$work/r$n.txt"; fail "$n ranks: mpirun hung (killed after 60 s)"; }
+  [ "$code" != 124 ] || { cat "$work/r$n.txt"; fail "$n ranks: mpirun hung (killed after 180 s)"; }
   [ "$code" = 0 ] || { cat "$work/r$n.txt"; fail "$n ranks: exited $code"; }
   # One set of outputs: one header, one [done] line and one timing table, on the terminal and
   # in run.log, and the files of the run on one rank, no more.

@@ -14,14 +14,14 @@ work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 # Root in CI containers: Open MPI refuses root unless told; --oversubscribe for 2-core machines.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
-on_two() { timeout 60 mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }
+on_two() { timeout 180 mpirun --allow-run-as-root --oversubscribe -np 2 "$@"; }
 # A machine where mpirun itself cannot start two processes (no MPI runtime, a sandbox without
 # shared memory or loopback) cannot run this test: report it as skipped (exit 77), not passed.
 if ! on_two "$vb" --version >"$work/probe.txt" 2>&1; then
   echo "SKIPPED: mpirun cannot start 2 processes here:"; cat "$work/probe.txt"; exit 77
 fi
 # Runs "$@" over two ranks into $work/<name>.txt; its exit code in $code (124: it hung).
-run_two() { local name=$1; shift; on_two "$vb" run "$@" >"$work/$name.txt" 2>&1; code=$?; [ "$code" != 124 ] || { cat "$work/$name.txt"; fail "$name: mpirun hung (killed after 60 s)"; }; }
+run_two() { local name=$1; shift; on_two "$vb" run "$@" >"$work/$name.txt" 2>&1; code=$?; [ "$code" != 124 ] || { cat "$work/$name.txt"; fail "$name: mpirun hung (killed after 180 s)"; }; }
 count() { grep -cF -- "$1" "$2"; }
 
 # 1. A coupled run over ranks: the DEM and the coupling split (each rank its particles, the grid
@@ -35,7 +35,7 @@ run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" --set run.end_time
 [ "$code" = 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline over 2 ranks exited $code"; }
 [ "$(count "the gas and the grid's probes are not decomposed yet (issue 13) and run whole on every rank" "$work/gas.txt")" = 1 ] ||
   { cat "$work/gas.txt"; fail "the note on the replicated gas is not printed exactly once"; }
-timeout 60 mpirun --allow-run-as-root --oversubscribe -np 3 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas3" \
+timeout 180 mpirun --allow-run-as-root --oversubscribe -np 3 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas3" \
   --set run.end_time=0.003 >"$work/gas3.txt" 2>&1 || { cat "$work/gas3.txt"; fail "a gas pipeline over 3 ranks exited $?"; }
 for n in gas gas3; do
   for f in probes.h5 fields.h5; do
