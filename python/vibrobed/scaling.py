@@ -45,16 +45,18 @@ DEFAULTS = {
     "bandwidth": 5e9,
     "bytes_per_ghost": 72,
     # The gas, run whole on every rank for now, and the coupling, split as the DEM is (README,
-    # "What the full case costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread); at
-    # each of the 40,000 coupling steps the DEM gathers the particle set for the gas's side (16
-    # doubles a free particle) and the coupling its forces (3 doubles a particle, 1.6e6 with the
-    # distributor), and the grid sums go over ranks (the reaction's 6 and the solid volume's 1
-    # field on 100 x 5 x 80 cells; an allreduce moves about twice that).
+    # "What the full case costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread). At
+    # each of the 40,000 coupling steps the particles and their forces pass as each rank's share,
+    # in place (ParticleSet::share): nothing of them moves. The whole set (16 doubles a free
+    # particle) goes to every rank only where its energy and height are read, every 25 coupling
+    # steps in the paper's pipelines (monitors every 0.005 s); the grid sums go over ranks at every
+    # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
+    # allreduce moves about twice that).
     "gas_hours": 0.5,
     "coupling_hours": 2.4,
     "coupling_steps": 40_000,
+    "whole_set_every": 25,
     "bytes_per_gathered": 128,
-    "bytes_of_forces": 1_599_353 * 24,
     "bytes_of_grid_sums": 2 * 7 * 40_000 * 8,
 }
 
@@ -109,7 +111,7 @@ def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
-        moved = p["particles"] * p["bytes_per_gathered"] + p["bytes_of_forces"] + p["bytes_of_grid_sums"]
+        moved = p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
         gather = 0.0 if ranks == 1 else p["coupling_steps"] * moved / p["bandwidth"]
         replicated = p["gas_hours"] + p["coupling_hours"] / ranks + gather / 3600.0
         shape = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
