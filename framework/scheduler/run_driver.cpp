@@ -272,13 +272,15 @@ int run_pipeline(const std::string& file_arg, const std::vector<std::string>& ov
   auto old_term = std::signal(SIGTERM, on_signal);
   RunHooks hooks;
   // Over ranks the ranks stop at the same tick, whichever of them got the signal.
-  // The poll is a collective there: every 16th tick, so that it costs small scenes nothing
-  // (every rank calls it at every tick, so all count alike).
+  // The poll is a collective there: at macro-step ends at least 16 ticks apart, so that it costs
+  // small scenes nothing (every rank polls at the same ticks).
   if (over_ranks)
-    hooks.stop_requested = [n = std::int64_t(0)]() mutable {
-      return (++n & 15) == 0 && parallel::max_over_ranks(g_signal.load()) != 0;
+    hooks.stop_requested = [last = std::int64_t(0)](std::int64_t tick) mutable {
+      if (tick - last < 16) return false;
+      last = tick;
+      return parallel::max_over_ranks(g_signal.load()) != 0;
     };
-  else hooks.stop_requested = [] { return g_signal.load() != 0; };
+  else hooks.stop_requested = [](std::int64_t) { return g_signal.load() != 0; };
   hooks.checkpoint_ticks = checkpoint_ticks(sim);
   hooks.checkpoint = write_checkpoint;
   // The last good state, kept in memory (a copy of what a checkpoint holds), so that a run that

@@ -281,10 +281,11 @@ void Simulation::run(std::ostream* progress, const RunHooks& hooks) {
       if (tick_ % schedule_.period_ticks[i] == 0) advance_component(i, tick_ - schedule_.period_ticks[i], tick_);
     if (hooks.checkpoint_ticks > 0 && tick_ % hooks.checkpoint_ticks == 0 && hooks.checkpoint) hooks.checkpoint();
     if (hooks.snapshot_ticks > 0 && tick_ % hooks.snapshot_ticks == 0 && hooks.snapshot) hooks.snapshot();
-    // The stop flag is one atomic load: polled every tick, so that SIGTERM stops a large scene
-    // (a pour of 533,336 particles takes seconds per tick) at once, not after 256 ticks. The clock
+    // The stop flag is one atomic load, polled at every macro step's end: SIGTERM stops a large
+    // scene (a pour of 533,336 particles takes seconds per tick, one tick per macro step) at once,
+    // and a coupled one (20 DEM steps per gas step in the slice) within one gas step. The clock
     // for progress lines is read every 16 ticks.
-    if (hooks.stop_requested && hooks.stop_requested()) break;
+    if (hooks.stop_requested && tick_ % schedule_.macro_ticks == 0 && hooks.stop_requested(tick_)) break;
     if (progress && ((tick_ & 15) == 0 || tick_ == end_tick_) && clock::now() >= next_report) {
       report(false);
       next_report = clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(interval));

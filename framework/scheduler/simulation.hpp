@@ -20,7 +20,11 @@ struct ComponentTiming {
 };
 
 struct RunHooks {
-  std::function<bool()> stop_requested;  // polled every tick
+  // Polled at the end of every macro step (the tick, for a poll that must be cheap or collective):
+  // a run stops only where every component's interval ends, so the checkpoint it leaves is a
+  // state any restart can continue from (inside a gas interval the coupling's void fraction and
+  // reaction for the gas's step are written and not yet read, and no checkpoint holds them).
+  std::function<bool(std::int64_t tick)> stop_requested;
   std::int64_t checkpoint_ticks = 0;     // call `checkpoint` every this many ticks (0: never)
   std::function<void()> checkpoint;
   // The last good state for a failure checkpoint: `snapshot` is called once the initial state
