@@ -14,6 +14,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -421,17 +422,32 @@ void DemSolver::reduce_box(DisplacementBox& box) const {
 }
 
 
-void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
+namespace {
+// A particle's state as it travels to the ParticleSet: its index there (exact in a double), then
+// position, velocity, angular velocity, force and torque.
+using ParticleState = std::array<double, 16>;
+void put_state(ParticleSet& ps, const ParticleState& e) {
+  const std::size_t i = std::size_t(e[0]);
+  ps.position[i] = {e[1], e[2], e[3]};
+  ps.velocity[i] = {e[4], e[5], e[6]};
+  ps.angular_velocity[i] = {e[7], e[8], e[9]};
+  ps.force[i] = {e[10], e[11], e[12]};
+  ps.torque[i] = {e[13], e[14], e[15]};
+}
+}  // namespace
+
+void DemSolver::prepare_particle_set(ParticleSet& ps) const {
   const std::size_t n = total_particles_;
   if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
     throw RunError("DEM: copy_to() into a particle set of a different size");
   ps.force.resize(std::max(ps.force.size(), n));
   ps.torque.resize(std::max(ps.torque.size(), n));
-  // Own free particles: the ParticleSet index (exact in a double) and the state, 16 doubles.
-  struct State {
-    double e[16];
-  };
-  std::vector<State> mine;
+  ps.rank.resize(n);
+  ps.share.clear();
+}
+
+std::vector<std::array<double, 16>> DemSolver::own_states() const {
+  std::vector<ParticleState> mine;
   mine.reserve(owned_free_);
   for (std::size_t k = 0; k < store_.n_free; ++k) {
     if (!is_owned(k)) continue;
@@ -444,31 +460,23 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
       v = {u.vx, u.vy, u.vz}, w = {u.wx, u.wy, u.wz};
     }
     const ForceTorque& f = store_.ft[k];
-    mine.push_back({{double(store_.source[k]), p.x, p.y, p.z, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), f.fx, f.fy,
-                     f.fz, f.tx, f.ty, f.tz}});
+    mine.push_back({double(store_.source[k]), p.x, p.y, p.z, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), f.fx, f.fy, f.fz,
+                    f.tx, f.ty, f.tz});
   }
-  std::vector<int> from;
-  const std::vector<State> all = gather_all(mine, &from);
-  ps.rank.resize(n);
-  ps.share.clear();
-  for (std::size_t q = 0; q < all.size(); ++q) {
-    const double* e = all[q].e;
-    const std::size_t i = std::size_t(e[0]);
-    ps.rank[i] = from[q];
-    if (from[q] == rank_) ps.share.push_back(std::uint32_t(i));  // in this rank's store order
-    ps.position[i] = {e[1], e[2], e[3]};
-    ps.velocity[i] = {e[4], e[5], e[6]};
-    ps.angular_velocity[i] = {e[7], e[8], e[9]};
-    ps.force[i] = {e[10], e[11], e[12]};
-    ps.torque[i] = {e[13], e[14], e[15]};
-  }
-  // Every rank holds every prescribed particle.
+  return mine;
+}
+
+void DemSolver::copy_prescribed_to(ParticleSet& ps, bool only_mine) const {
+  // Every rank holds every prescribed particle; each is the share of the rank whose subdomain
+  // holds it.
   const Eigen::Vector3d prescribed_velocity = prescribed_.law->at(time()).velocity * prescribed_.axis;
   for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
+    const int owner = cuts_.owner_of(store_.pos[k].x, store_.pos[k].z);
+    if (only_mine && owner != rank_) continue;
     const std::size_t i = store_.source[k];
     ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
-    ps.rank[i] = cuts_.owner_of(store_.pos[k].x, store_.pos[k].z);
-    if (ps.rank[i] == rank_) ps.share.push_back(std::uint32_t(i));
+    ps.rank[i] = owner;
+    if (owner == rank_) ps.share.push_back(std::uint32_t(i));
     ps.velocity[i] = prescribed_velocity;
     ps.angular_velocity[i].setZero();
     ps.force[i].setZero();
@@ -476,45 +484,30 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   }
 }
 
+void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
+  prepare_particle_set(ps);
+  std::vector<int> from;
+  const std::vector<ParticleState> all = gather_all(own_states(), &from);
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    put_state(ps, all[q]);
+    const std::size_t i = std::size_t(all[q][0]);
+    ps.rank[i] = from[q];
+    if (from[q] == rank_) ps.share.push_back(std::uint32_t(i));  // in this rank's store order
+  }
+  copy_prescribed_to(ps, false);
+}
+
 void DemSolver::copy_share_to(ParticleSet& ps) const {
   // The same entries, values and order as this rank's share in copy_to_from_ranks, written in
   // place: the rest of the set keeps whatever it held (only readers of their share read it).
-  const std::size_t n = total_particles_;
-  if (ps.n_owned != n || ps.position.size() < n || ps.velocity.size() < n || ps.angular_velocity.size() < n)
-    throw RunError("DEM: copy_to() into a particle set of a different size");
-  ps.force.resize(std::max(ps.force.size(), n));
-  ps.torque.resize(std::max(ps.torque.size(), n));
-  ps.rank.resize(n);
-  ps.share.clear();
-  for (std::size_t k = 0; k < store_.n_free; ++k) {
-    if (!is_owned(k)) continue;
-    const std::size_t i = store_.source[k];
-    const PosRad& p = store_.pos[k];
-    ps.position[i] = {p.x, p.y, p.z};
-    if (half_step_) {
-      whole_step_velocity(store_, k, settings_.dt, ps.velocity[i], ps.angular_velocity[i]);
-    } else {
-      const VelSpin& u = store_.vel[k];
-      ps.velocity[i] = {u.vx, u.vy, u.vz}, ps.angular_velocity[i] = {u.wx, u.wy, u.wz};
-    }
-    const ForceTorque& f = store_.ft[k];
-    ps.force[i] = {f.fx, f.fy, f.fz};
-    ps.torque[i] = {f.tx, f.ty, f.tz};
+  prepare_particle_set(ps);
+  for (const ParticleState& e : own_states()) {
+    put_state(ps, e);
+    const std::size_t i = std::size_t(e[0]);
     ps.rank[i] = rank_;
     ps.share.push_back(std::uint32_t(i));
   }
-  const Eigen::Vector3d prescribed_velocity = prescribed_.law->at(time()).velocity * prescribed_.axis;
-  for (std::size_t k = store_.n_free; k < store_.size(); ++k) {
-    if (cuts_.owner_of(store_.pos[k].x, store_.pos[k].z) != rank_) continue;
-    const std::size_t i = store_.source[k];
-    ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
-    ps.rank[i] = rank_;
-    ps.share.push_back(std::uint32_t(i));
-    ps.velocity[i] = prescribed_velocity;
-    ps.angular_velocity[i].setZero();
-    ps.force[i].setZero();
-    ps.torque[i].setZero();
-  }
+  copy_prescribed_to(ps, true);
 }
 
 void DemSolver::count_contacts_over_ranks(std::vector<std::uint16_t>& out) const {

@@ -230,6 +230,11 @@ class DemSolver {
   // The whole particle set's state on every rank (a collective), for copy_to and the counts.
   void copy_to_from_ranks(ParticleSet& particles) const;
   void copy_share_to(ParticleSet& particles) const;
+  // Their parts: the set's size checked and its share emptied; this rank's free particles'
+  // states (ParticleSet index first); the prescribed particles (all, or this rank's share).
+  void prepare_particle_set(ParticleSet& particles) const;
+  std::vector<std::array<double, 16>> own_states() const;
+  void copy_prescribed_to(ParticleSet& particles, bool only_mine) const;
   void count_contacts_over_ranks(std::vector<std::uint16_t>& out) const;
   std::size_t count_outside_over_ranks() const;
   void owned_contacts(std::size_t& pairs, std::size_t& walls) const;  // this rank's, no communication
