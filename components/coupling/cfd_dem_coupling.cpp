@@ -97,13 +97,14 @@ class CfdDemCoupling final : public Component {
       // Over ranks: this rank's share, written in place or sent to every rank (where a reader
       // needs the whole set); the reaction is summed over ranks at the interval's end.
       take_share();
-      share_force_.assign(share_.size(), Eigen::Vector3d::Zero());
+      const std::vector<std::uint32_t>& share = particles_->share;
+      share_force_.assign(share.size(), Eigen::Vector3d::Zero());
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin),
                                 drag_, share_view(), share_force_, step.dt);
       if (gather_forces_) {
         gather_forces();
       } else {
-        for (std::size_t q = 0; q < share_.size(); ++q) forces_->force[share_[q]] = share_force_[q];
+        for (std::size_t q = 0; q < share.size(); ++q) forces_->force[share[q]] = share_force_[q];
       }
     } else {
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin), drag_,
@@ -172,9 +173,9 @@ class CfdDemCoupling final : public Component {
   }
 
   // Over ranks (issue 13): each rank computes the void fraction and the drag of its share of the
-  // particles (ParticleSet::rank, the DEM's split), and the grid sums are added over ranks. The
+  // particles (ParticleSet::share, the DEM's split), and the grid sums are added over ranks. The
   // gas then differs from a one-rank run's in the rounding of those sums only.
-  bool split() const { return parallel::size() > 1 && particles_->rank.size() == particles_->n_owned; }
+  bool split() const { return parallel::size() > 1 && particles_->split_over_ranks; }
   static void sum_over_ranks(std::vector<double>& v) {
     MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_SUM, parallel::comm());
   }
@@ -184,10 +185,10 @@ class CfdDemCoupling final : public Component {
   }
   void take_share() {
     const ParticleSet& p = *particles_;
-    share_ = p.share;
-    share_pos_.resize(share_.size()), share_vel_.resize(share_.size()), share_rad_.resize(share_.size());
-    for (std::size_t q = 0; q < share_.size(); ++q) {
-      const std::uint32_t i = share_[q];
+    const std::vector<std::uint32_t>& share = p.share;
+    share_pos_.resize(share.size()), share_vel_.resize(share.size()), share_rad_.resize(share.size());
+    for (std::size_t q = 0; q < share.size(); ++q) {
+      const std::uint32_t i = share[q];
       share_pos_[q] = p.position[i], share_vel_[q] = p.velocity[i], share_rad_[q] = p.radius[i];
     }
   }
@@ -195,9 +196,10 @@ class CfdDemCoupling final : public Component {
   // Every rank's share of the forces to every rank: (ParticleSet index, force) records.
   void gather_forces() {
     const int n_ranks = parallel::size();
-    std::vector<double> mine(4 * share_.size());
-    for (std::size_t q = 0; q < share_.size(); ++q)
-      mine[4 * q] = double(share_[q]), mine[4 * q + 1] = share_force_[q].x(), mine[4 * q + 2] = share_force_[q].y(),
+    const std::vector<std::uint32_t>& share = particles_->share;
+    std::vector<double> mine(4 * share.size());
+    for (std::size_t q = 0; q < share.size(); ++q)
+      mine[4 * q] = double(share[q]), mine[4 * q + 1] = share_force_[q].x(), mine[4 * q + 2] = share_force_[q].y(),
                  mine[4 * q + 3] = share_force_[q].z();
     std::vector<int> counts(static_cast<std::size_t>(n_ranks)), offsets(static_cast<std::size_t>(n_ranks), 0);
     const int n_mine = int(mine.size());
@@ -224,8 +226,7 @@ class CfdDemCoupling final : public Component {
   std::unique_ptr<gas::DragCoupling> coupling_;
   std::unique_ptr<gas::DragAccumulator> accumulator_;
   std::int64_t exchange_ticks_ = 0;
-  std::vector<std::uint32_t> share_;  // over ranks: this rank's particles (ParticleSet::share)
-  bool gather_forces_ = true;         // over ranks: some reader needs every particle's force
+  bool gather_forces_ = true;  // over ranks: some reader needs every particle's force
   std::vector<Eigen::Vector3d> share_pos_, share_vel_, share_force_;
   std::vector<double> share_rad_;
 };

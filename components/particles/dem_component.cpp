@@ -191,13 +191,18 @@ class DemComponent final : public Component {
                  solver_->time_step_report().message);
     publish_ticks_ = 0;
     for (const auto& w : writes()) publish_ticks_ = std::gcd(publish_ticks_, ctx.read_interval_ticks(w.name));
-    // Over ranks, where every reader of the particles takes only its rank's share (the coupling),
-    // each rank writes its own share in place; the whole set is gathered only at the ticks the
-    // energy and bed height are read (sums over the whole set, in one order on any rank count).
-    share_only_ = parallel::size() > 1 && ctx.only_rank_shares_read(particles_);
-    whole_ticks_ = share_only_ ? std::gcd(ctx.read_interval(kinetic_energy_), ctx.read_interval(bed_height_)) : 1;
     wall_contacts_read_ = false;
     for (const auto& out : wall_contacts_) wall_contacts_read_ = wall_contacts_read_ || ctx.read_interval(out) > 0;
+    // Over ranks, where every reader of the particles takes only its rank's share (the coupling),
+    // each rank writes its own share in place; the whole set is gathered only at the ticks a
+    // measure taken from it is read (the energy, the bed height, the wall contacts: computed from
+    // the whole set, in one order on any rank count).
+    share_only_ = parallel::size() > 1 && ctx.only_rank_shares_read(particles_);
+    whole_ticks_ = 1;
+    if (share_only_) {
+      whole_ticks_ = std::gcd(ctx.read_interval(kinetic_energy_), ctx.read_interval(bed_height_));
+      for (const auto& out : wall_contacts_) whole_ticks_ = std::gcd(whole_ticks_, ctx.read_interval(out));
+    }
     contacts_read_ = ctx.read_interval(contacts_) > 0;
     publish();
   }
@@ -261,23 +266,20 @@ class DemComponent final : public Component {
 
   void publish(bool whole = true) {
     solver_->copy_to(*particles_, whole);
-    if (!whole) {
-      *outside_ = double(solver_->count_outside_domain());
+    if (whole) {
+      // The measures taken from the whole set (over ranks only at the ticks they are read).
+      const ParticleSet& p = *particles_;
+      double ke = 0.0, top = -1e300;
+      for (std::size_t i = 0; i < p.n_owned; ++i) {
+        if (p.kind[i] != std::uint8_t(ParticleKind::free)) continue;
+        ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+        top = std::max(top, p.position[i].z() + p.radius[i]);
+      }
+      *kinetic_energy_ = ke;
+      *bed_height_ = top;
       if (wall_contacts_read_) publish_wall_contacts();
-      if (contacts_read_) solver_->count_contacts(contacts_->count);
-      return;
     }
-    const ParticleSet& p = *particles_;
-    double ke = 0.0, top = -1e300;
-    for (std::size_t i = 0; i < p.n_owned; ++i) {
-      if (p.kind[i] != std::uint8_t(ParticleKind::free)) continue;
-      ke += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
-      top = std::max(top, p.position[i].z() + p.radius[i]);
-    }
-    *kinetic_energy_ = ke;
-    *bed_height_ = top;
     *outside_ = double(solver_->count_outside_domain());
-    if (wall_contacts_read_) publish_wall_contacts();
     if (contacts_read_) solver_->count_contacts(contacts_->count);
   }
 

@@ -26,13 +26,12 @@ struct ParticleSet {
   std::vector<std::uint8_t> kind;                 // ParticleKind
   std::vector<std::uint16_t> material;            // index into the material table
   std::vector<std::uint64_t> id;                  // global id, stable across sorting and ranks
-  // Over MPI ranks (issue 13; empty on one rank): the rank whose share of the per-particle work
-  // each particle is. The DEM's owner for a free particle, the slab holding it for a prescribed one.
-  std::vector<std::int32_t> rank;
-  // Over MPI ranks: the entries that are this rank's share (its free particles in the DEM's
-  // order, then the prescribed ones in its subdomain). Where every reader takes only its share
-  // (SetupContext::every_reader_takes_rank_share), only these entries are kept up to date
-  // between the moments a reader of the whole set needs it.
+  // Over MPI ranks (issue 13; false and empty on one rank): the set is split among the ranks, and
+  // `share` lists the entries that are this rank's part of the per-particle work (its free
+  // particles in the DEM's order, then the prescribed ones in its subdomain). Where every reader
+  // takes only its share (SetupContext::every_reader_takes_rank_share), only these entries are
+  // kept up to date between the moments a reader of the whole set needs it.
+  bool split_over_ranks = false;
   std::vector<std::uint32_t> share;
 
   std::size_t size() const { return n_owned + n_ghost; }

@@ -99,6 +99,26 @@ c1=$(ls "$work/f1/checkpoints" | grep before_failure); c2=$(ls "$work/f2/checkpo
 "$vb" diff "$work/f1/checkpoints/$c1" "$work/f2/checkpoints/$c2" --rtol 0 --atol 0 >"$work/diff.txt" ||
   { cat "$work/diff.txt"; fail "2 ranks: the failure checkpoint differs from one rank's"; }
 
+# With no reader of the whole particle set, each rank keeps only its share of it between the
+# ticks a measure of the whole set is read: the beads' floor contacts, read every 0.1 ms while they
+# pour (against the energy's 2 ms), are the one-rank counts on 2 ranks, to the bit.
+cat >"$work/walls.yaml" <<EOF2
+extend: $src/tests/cli/data/dem_ranks.yaml
+run: {end_time: 0.004}
+components:
+  state: {quantities: {com_z: ~, rms_v: ~, height_p90: ~}, every: 2.0e-3}
+  snap: ~
+  final: ~
+  walls_probe:
+    type: probe/scalar_series
+    every: 1.0e-4
+    quantities: {floor: {data: particles.wall_contacts.box.floor_contacts, units: "1"}}
+EOF2
+"$vb" run "$work/walls.yaml" -o "$work/wl1" >"$work/wl1.txt" 2>&1 || { cat "$work/wl1.txt"; fail "the wall-contact scene on 1 rank exited $?"; }
+on 2 "$vb" run "$work/walls.yaml" -o "$work/wl2" >"$work/wl2.txt" 2>&1 || { cat "$work/wl2.txt"; fail "the wall-contact scene on 2 ranks exited $?"; }
+"$vb" diff "$work/wl1/probes.h5" "$work/wl2/probes.h5" --rtol 0 --atol 0 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "2 ranks: the floor contacts differ from one rank's"; }
+
 # The fault injector's NaN force on particle 3 (hard case 7, tests/hard/nan_injection.sh) over 2
 # ranks: the rank that owns it names it, every rank stops at the same step (exit 2, one message),
 # and the failure checkpoint is the one-rank run's file.

@@ -58,6 +58,21 @@ for m in method1 method2 method3 method3_porous method4o; do
   done
 done
 
+# Between the ticks the bed's energy is read, each rank holds only its share of the particles; a
+# measure taken from the whole set read at other ticks (the wall contacts, every 0.5 ms here
+# against the monitors' 5 ms) has the whole set gathered for it: mini Method 4 on 2 ranks gives the
+# one-rank contact counts of the box's floor and the plate's walls.
+wallp=(--set run.end_time=0.003 --set components.wallp.type=probe/scalar_series --set components.wallp.every=0.0005
+       --set components.wallp.quantities.box_floor.data=particles.wall_contacts.box.floor_contacts
+       --set 'components.wallp.quantities.box_floor.units="1"'
+       --set components.wallp.quantities.plate_side.data=particles.wall_contacts.plate.side_contacts
+       --set 'components.wallp.quantities.plate_side.units="1"')
+"$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/w1" "${wallp[@]}" >"$work/w1.txt" 2>&1 || { cat "$work/w1.txt"; fail "mini method 4 with wall contacts on one rank exited $?"; }
+run_two w2 "$src/pipelines/mini/method4.yaml" -o "$work/w2" "${wallp[@]}"
+[ "$code" = 0 ] || { cat "$work/w2.txt"; fail "mini method 4 with wall contacts over 2 ranks exited $code"; }
+"$vb" diff "$work/w1/probes.h5" "$work/w2/probes.h5" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "mini method 4 over 2 ranks: the wall contacts differ from the run on 1 rank"; }
+
 # The coupling and the DEM over ranks pass only each rank's share of the particles and forces
 # where nothing else reads them (the runs above). A probe that reads every particle's state and
 # fluid force makes them send the whole set to every rank instead: mini Method 4 with full particle

@@ -442,7 +442,7 @@ void DemSolver::prepare_particle_set(ParticleSet& ps) const {
     throw RunError("DEM: copy_to() into a particle set of a different size");
   ps.force.resize(std::max(ps.force.size(), n));
   ps.torque.resize(std::max(ps.torque.size(), n));
-  ps.rank.resize(n);
+  ps.split_over_ranks = true;
   ps.share.clear();
 }
 
@@ -475,7 +475,6 @@ void DemSolver::copy_prescribed_to(ParticleSet& ps, bool only_mine) const {
     if (only_mine && owner != rank_) continue;
     const std::size_t i = store_.source[k];
     ps.position[i] = {store_.pos[k].x, store_.pos[k].y, store_.pos[k].z};
-    ps.rank[i] = owner;
     if (owner == rank_) ps.share.push_back(std::uint32_t(i));
     ps.velocity[i] = prescribed_velocity;
     ps.angular_velocity[i].setZero();
@@ -490,9 +489,7 @@ void DemSolver::copy_to_from_ranks(ParticleSet& ps) const {
   const std::vector<ParticleState> all = gather_all(own_states(), &from);
   for (std::size_t q = 0; q < all.size(); ++q) {
     put_state(ps, all[q]);
-    const std::size_t i = std::size_t(all[q][0]);
-    ps.rank[i] = from[q];
-    if (from[q] == rank_) ps.share.push_back(std::uint32_t(i));  // in this rank's store order
+    if (from[q] == rank_) ps.share.push_back(std::uint32_t(all[q][0]));  // in this rank's store order
   }
   copy_prescribed_to(ps, false);
 }
@@ -503,9 +500,7 @@ void DemSolver::copy_share_to(ParticleSet& ps) const {
   prepare_particle_set(ps);
   for (const ParticleState& e : own_states()) {
     put_state(ps, e);
-    const std::size_t i = std::size_t(e[0]);
-    ps.rank[i] = rank_;
-    ps.share.push_back(std::uint32_t(i));
+    ps.share.push_back(std::uint32_t(e[0]));
   }
   copy_prescribed_to(ps, true);
 }
