@@ -7,11 +7,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "components/gas/kernels/finite_volume.hpp"
 #include "framework/core/errors.hpp"
+#include "framework/parallel/ranks.hpp"
 
 namespace vb::gas {
 
@@ -214,9 +216,49 @@ GasSolver::GasSolver(GasConfig config)
     }
   }
   m.pc.assign(ncell, 0.0);
+
+  // Over ranks: this rank's slab of cells along z and the rows it owns in each system (rank_slabs.hpp).
+  m.slabs = config_.solver.decomposition == GasDecomposition::z_slabs;
+  const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
+  const int me = nranks > 1 ? parallel::rank() : 0;
+  if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
+  if (nz < nranks)
+    throw ConfigError("the gas's z-slabs need at least one cell along z per rank: " + std::to_string(nz) +
+                      " cells over " + std::to_string(nranks) + " ranks");
+  const std::size_t layer = std::size_t(nx) * std::size_t(ny);
+  m.cell_ranges.assign(std::size_t(nranks), {});
+  for (int r = 0; r < nranks; ++r) {
+    const ZSlab sl = z_slab(nz, r, nranks);
+    m.cell_ranges[std::size_t(r)] = {std::size_t(sl.k0) * layer, std::size_t(sl.k1) * layer};
+  }
+  m.own_cells = m.cell_ranges[std::size_t(me)];
+  for (int c = 0; c < 3; ++c) {
+    // A row belongs to the rank whose slab holds its node's k (the top faces to the top rank).
+    const auto& rows = m.rows[c];
+    m.ranges[c].assign(std::size_t(nranks), {});
+    std::size_t b = 0;
+    for (int r = 0; r < nranks; ++r) {
+      const int k1 = r + 1 < nranks ? z_slab(nz, r, nranks).k1 : std::numeric_limits<int>::max();
+      std::size_t e = b;
+      while (e < rows.size() && rows[e][2] < k1) ++e;
+      m.ranges[c][std::size_t(r)] = {b, e};
+      b = e;
+    }
+    m.own[c] = m.ranges[c][std::size_t(me)];
+    if (nranks > 1) m.halo[c].build(m.momentum[c].matrix(), m.ranges[c], me);
+  }
+
   m.threads = row_threads(config_.solver.threads, ncell);
   PressureSolverSettings ps = config_.solver.pressure_solver;
   ps.threads = m.threads;
+  if (m.slabs) {
+    if (ps.kind != PressureSolverKind::pfmg)
+      throw ConfigError("the gas's z-slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
+    const ZSlab sl = z_slab(nz, me, nranks);
+    ps.ranks = m.ranks;
+    ps.slab_k0 = sl.k0;
+    ps.slab_k1 = sl.k1;
+  }
   m.p_solver = make_pressure_solver(ps, m.pressure.dims, m.pressure.periodic);
   m.m_solver = make_linear_solver(config_.solver.momentum_solver);
   m.dt_next = config_.solver.dt_max;
@@ -570,7 +612,11 @@ class GasSolver::Step {
     // The compressed-row position of each link of an interior row (-z, -y, -x, diagonal, +x,
     // +y, +z).
     constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
-    return max_over_rows(nt_, nrows, [&](std::size_t r) {
+    // This rank's rows (all of them without a decomposition); the residual is the largest over ranks.
+    const RowRange own = m_.own[c];
+    (void)nrows;
+    return m_.ranks.max(max_over_rows(nt_, own.size(), [&](std::size_t q) {
+      const std::size_t r = own.begin + q;
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
       const double eps_f = fv::face_mean(eps[L], eps[R]);
@@ -646,7 +692,7 @@ class GasSolver::Step {
         for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[entry_node[q]];
       }
       return std::fabs(rhs - ax) / (ap * u_ref);
-    });
+    }));
   }
 
   double cell_imbalance(std::size_t r) const {
@@ -679,7 +725,9 @@ class GasSolver::Step {
     const double* val = A.valuePtr();
     const double* eps = f_.void_fraction.values.data();
     const std::size_t csc = std::size_t(cs_[c]);
-    for_rows(kLightThreads, nrow, [&](std::size_t r) {
+    const RowRange own = m_.own[c];
+    for_rows(kLightThreads, own.size(), [&](std::size_t q) {
+      const std::size_t r = own.begin + q;
       const double ap = m_.a_diag[c][r];
       if (alpha != 1.0) {
         M.add_diagonal(r, ap / alpha - ap);
@@ -697,8 +745,19 @@ class GasSolver::Step {
     rep_.timings.assemble_s += seconds_since(t_asm);
     if (nrow == 0) return;
     auto t_sol = Clock::now();
-    const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
-    rep_.momentum_iterations += lr.iterations;
+    if (m_.slabs) {
+      // The pressure equation reads d on the faces of the slab's cells, the top ones owned by
+      // the rank above; the correction reads all of it.
+      m_.ranks.gather_rows(m_.d_coef[c].data(), m_.ranges[c]);
+      const LinearSolverSettings& ms = st_.momentum_solver;
+      const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks,
+                                                 ms.tolerance, ms.max_iterations, m_.krylov);
+      m_.ranks.gather_rows(m_.x[c].data(), m_.ranges[c]);
+      rep_.momentum_iterations += lr.iterations;
+    } else {
+      const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
+      rep_.momentum_iterations += lr.iterations;
+    }
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();
@@ -712,7 +771,9 @@ class GasSolver::Step {
     CellStencil& P = m_.pressure;
     const double* eps = f_.void_fraction.values.data();
     const double* rho = f_.density.values.data();
-    for_rows(nt_, m_.cells.size(), [&](std::size_t r) {
+    const RowRange own = m_.own_cells;
+    for_rows(nt_, own.size(), [&](std::size_t q) {
+      const std::size_t r = own.begin + q;
       const std::size_t cell = m_.pcell[r];
       double diag = fv::pressure_time_coefficient(eps[cell], psi_, V_, inv_dt_);
       P.rhs[r] = -cell_imbalance(r);
@@ -743,6 +804,7 @@ class GasSolver::Step {
   bool solve_pressure() {
     std::fill(m_.pc.begin(), m_.pc.end(), 0.0);
     const LinearSolveResult lr = m_.p_solver->solve(m_.pressure, m_.pc);
+    if (m_.slabs) m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
     rep_.pressure_iterations += lr.iterations;
     ++rep_.pressure_solves;
     if (st_.log_iterations)

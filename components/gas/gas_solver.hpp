@@ -59,8 +59,16 @@ enum class PressureCoupling {
             // needs pressure_relaxation < 1 (about 0.3)
 };
 
+// How the gas runs over the ranks of one run (rank_slabs.hpp).
+enum class GasDecomposition {
+  none,     // whole on every rank (each rank solves the same gas, bitwise)
+  z_slabs,  // one slab of cells along z per rank; the momentum solve is the row-split Jacobi
+            // BiCGSTAB and the pressure solve hypre's PFMG over the ranks, on one rank too
+};
+
 struct SolverSettings {
   ConvectionScheme convection = ConvectionScheme::smart;
+  GasDecomposition decomposition = GasDecomposition::none;
   PressureCoupling coupling = PressureCoupling::simplec;
   int max_iterations = 40;      // outer iterations per step
   int pressure_correctors = 1;  // pressure corrections per outer iteration

@@ -68,6 +68,18 @@ struct GasSolver::Impl {
   CellStencil pressure;
   std::vector<double> pc;
 
+  // Over ranks (SolverSettings::decomposition): the rows each rank assembles and solves, this
+  // rank's (own*) and every rank's (ranges*), and the momentum products' halos. Without a
+  // decomposition `own` is every row and `ranks` one process.
+  GasRanks ranks;
+  bool slabs = false;
+  std::array<RowRange, 3> own;
+  RowRange own_cells;
+  std::array<std::vector<RowRange>, 3> ranges;
+  std::vector<RowRange> cell_ranges;
+  std::array<RowHalo, 3> halo;
+  RowKrylovWork krylov;
+
   std::unique_ptr<PressureSolver> p_solver;
   std::unique_ptr<LinearSolver> m_solver;
   int threads = 1;  // of the row loops, from SolverSettings::threads and the grid size

@@ -1,5 +1,6 @@
 // The pressure solve through hypre's Struct interface: BiCGSTAB preconditioned by one PFMG
-// V-cycle per application, on MPI_COMM_SELF (one box: this process's whole grid).
+// V-cycle per application, on MPI_COMM_SELF (one box: this process's whole grid) or over the
+// gas's ranks, each rank's z-slab its box (rank_slabs.hpp).
 #include <HYPRE_struct_ls.h>
 #include <HYPRE_utilities.h>
 #include <mpi.h>
@@ -32,7 +33,8 @@ constexpr HYPRE_Int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 
 class HyprePfmg final : public PressureSolver {
  public:
   HyprePfmg(const PressureSolverSettings& s, std::array<int, 3> dims, std::array<bool, 3> periodic)
-      : s_(s), dims_(dims), periodic_(periodic) {}
+      : s_(s), dims_(dims), periodic_(periodic), comm_(s.ranks.distributed() ? s.ranks.comm() : MPI_COMM_SELF),
+        k0_(s.slab_k0), k1_(s.slab_k1 < 0 ? dims[2] : s.slab_k1) {}
   ~HyprePfmg() override {
     if (!ready_) return;
     HYPRE_StructVectorDestroy(x_);
@@ -48,20 +50,24 @@ class HyprePfmg final : public PressureSolver {
     LinearSolveResult r;
     const std::size_t n = a.rows();
     if (x.size() != n) x.assign(n, 0.0);
+    // This rank's rows: the cells of its slab (all of them on one process).
+    const std::size_t layer = std::size_t(dims_[0]) * std::size_t(dims_[1]);
+    const std::size_t r0 = std::size_t(k0_) * layer, r1 = std::size_t(k1_) * layer;
     double bb = 0.0;
-    for (double v : a.rhs) bb += v * v;
+    for (std::size_t q = r0; q < r1; ++q) bb += a.rhs[q] * a.rhs[q];
+    bb = s_.ranks.sum(bb);  // every rank takes the same branch
     if (bb == 0.0) {
-      std::fill(x.begin(), x.end(), 0.0);
+      std::fill(x.begin() + std::ptrdiff_t(r0), x.begin() + std::ptrdiff_t(r1), 0.0);
       return r;
     }
     auto t0 = std::chrono::steady_clock::now();
     create();  // MPI and the grid on the first solve, so that `vibrobed check` never starts MPI
     // Interleaved values, point by point: centre, then the six links. A periodic axis of one
     // cell links a row to itself: that link belongs to the centre.
-    vals_.resize(7 * n);
-    for (std::size_t q = 0; q < n; ++q) {
+    vals_.resize(7 * (r1 - r0));
+    for (std::size_t q = r0; q < r1; ++q) {
       double c = a.diag[q];
-      double* v = &vals_[7 * q];
+      double* v = &vals_[7 * (q - r0)];
       for (int l = 0; l < 6; ++l) {
         const double w = a.link[l][q];
         if (self_link_[l / 2]) {
@@ -73,21 +79,21 @@ class HyprePfmg final : public PressureSolver {
       }
       v[0] = c;
     }
-    HYPRE_Int lo[3] = {0, 0, 0}, hi[3] = {dims_[0] - 1, dims_[1] - 1, dims_[2] - 1};
+    HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
     HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
     HYPRE_StructMatrixSetBoxValues(a_, lo, hi, 7, entries, vals_.data());
     HYPRE_StructMatrixAssemble(a_);
-    HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data()));
+    HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data() + r0));
     HYPRE_StructVectorAssemble(b_);
-    HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data());
+    HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data() + r0);
     HYPRE_StructVectorAssemble(x_);
 
     HYPRE_StructSolver krylov, pfmg;
-    HYPRE_StructBiCGSTABCreate(MPI_COMM_SELF, &krylov);
+    HYPRE_StructBiCGSTABCreate(comm_, &krylov);
     HYPRE_StructBiCGSTABSetTol(krylov, s_.tolerance);
     HYPRE_StructBiCGSTABSetMaxIter(krylov, s_.max_iterations);
     HYPRE_StructBiCGSTABSetLogging(krylov, 1);
-    HYPRE_StructPFMGCreate(MPI_COMM_SELF, &pfmg);
+    HYPRE_StructPFMGCreate(comm_, &pfmg);
     HYPRE_StructPFMGSetTol(pfmg, 0.0);
     HYPRE_StructPFMGSetMaxIter(pfmg, 1);
     HYPRE_StructPFMGSetZeroGuess(pfmg);
@@ -104,15 +110,15 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
     HYPRE_StructBiCGSTABDestroy(krylov);
     HYPRE_StructPFMGDestroy(pfmg);
-    HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data());
+    HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data() + r0);
     HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
     r.setup_s = std::chrono::duration<double>(t1 - t0).count();
     r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     r.preconditioner_rebuilt = true;
     r.iterations = int(its);
     r.relative_residual = res;
-    bool finite = true;
-    for (double v : x) finite = finite && std::isfinite(v);
+    bool finite = std::isfinite(res);
+    for (std::size_t q = r0; q < r1; ++q) finite = finite && std::isfinite(x[q]);
     r.converged = finite && res <= s_.tolerance;
     return r;
   }
@@ -122,8 +128,8 @@ class HyprePfmg final : public PressureSolver {
   void create() {
     if (ready_) return;
     ensure_hypre_initialised();
-    HYPRE_StructGridCreate(MPI_COMM_SELF, 3, &grid_);
-    HYPRE_Int lo[3] = {0, 0, 0}, hi[3] = {dims_[0] - 1, dims_[1] - 1, dims_[2] - 1};
+    HYPRE_StructGridCreate(comm_, 3, &grid_);
+    HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
     HYPRE_StructGridSetExtents(grid_, lo, hi);
     HYPRE_Int period[3] = {0, 0, 0};
     for (int d = 0; d < 3; ++d) {
@@ -135,11 +141,11 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructStencilCreate(3, 7, &stencil_);
     for (int e = 0; e < 7; ++e)
       HYPRE_StructStencilSetElement(stencil_, e, const_cast<HYPRE_Int*>(kOffsets[e]));
-    HYPRE_StructMatrixCreate(MPI_COMM_SELF, grid_, stencil_, &a_);
+    HYPRE_StructMatrixCreate(comm_, grid_, stencil_, &a_);
     HYPRE_StructMatrixInitialize(a_);
-    HYPRE_StructVectorCreate(MPI_COMM_SELF, grid_, &b_);
+    HYPRE_StructVectorCreate(comm_, grid_, &b_);
     HYPRE_StructVectorInitialize(b_);
-    HYPRE_StructVectorCreate(MPI_COMM_SELF, grid_, &x_);
+    HYPRE_StructVectorCreate(comm_, grid_, &x_);
     HYPRE_StructVectorInitialize(x_);
     ready_ = true;
   }
@@ -147,6 +153,8 @@ class HyprePfmg final : public PressureSolver {
   PressureSolverSettings s_;
   std::array<int, 3> dims_;
   std::array<bool, 3> periodic_;
+  MPI_Comm comm_;
+  int k0_, k1_;  // this rank's cells along z
   std::array<bool, 3> self_link_{false, false, false};
   bool ready_ = false;
   HYPRE_StructGrid grid_{};

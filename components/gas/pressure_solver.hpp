@@ -4,8 +4,8 @@
 //
 //   pfmg       hypre's Struct interface: BiCGSTAB preconditioned by one PFMG V-cycle
 //              (semi-coarsening multigrid, Ashby & Falgout 1996; red-black Gauss-Seidel,
-//              Galerkin coarse operators). Runs on MPI_COMM_SELF today; the same grid and stencil
-//              split into boxes per rank is the distributed solve.
+//              Galerkin coarse operators). On MPI_COMM_SELF, or over the ranks of the gas's
+//              z-slabs with each rank's slab as its box (PressureSolverSettings::ranks).
 //   multigrid  BiCGSTAB preconditioned by a geometric multigrid V-cycle of our own on the same
 //              stencil arrays (structured_multigrid.hpp): 2x2x2 agglomeration with Galerkin
 //              coarse stencils, red-black Gauss-Seidel smoothing.
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "components/gas/linear_solver.hpp"
+#include "components/gas/rank_slabs.hpp"
 
 namespace vb::gas {
 
@@ -60,6 +61,11 @@ struct PressureSolverSettings {
   int threads = 1;                         // for the solvers that use threads (multigrid)
   double multigrid_correction_scale = 1.4;  // multigrid: scale of the coarse-grid correction
   LinearSolverSettings eigen{KrylovMethod::bicgstab, Preconditioner::multigrid, 1e-6, 500};
+  // pfmg only: the ranks the cells are split over and this rank's slab of cells k in
+  // [slab_k0, slab_k1) (rank_slabs.hpp; -1: to the top). The solver then reads and writes only
+  // the slab's rows of the stencil and of x; the caller gathers x.
+  GasRanks ranks{};
+  int slab_k0 = 0, slab_k1 = -1;
 };
 
 class PressureSolver {

@@ -21,6 +21,9 @@ const Choices<gas::ConvectionScheme> kConvectionSchemes{"gas/vans", "solver.conv
                                                          {"van_leer", gas::ConvectionScheme::van_leer},
                                                          {"minmod", gas::ConvectionScheme::minmod},
                                                          {"upwind", gas::ConvectionScheme::upwind}}};
+const Choices<gas::GasDecomposition> kDecompositions{"gas/vans", "solver.decomposition",
+                                                     {{"none", gas::GasDecomposition::none},
+                                                      {"z_slabs", gas::GasDecomposition::z_slabs}}};
 const Choices<gas::PressureSolverKind> kPressureSolvers{"gas/vans", "solver.pressure_solver",
                                                         {{"multigrid", gas::PressureSolverKind::multigrid},
                                                          {"pfmg", gas::PressureSolverKind::pfmg}}};
@@ -73,6 +76,18 @@ class VansComponent final : public Component {
     const auto s = cfg.child("solver");
     config_.solver.convection = s.choice("convection", kConvectionSchemes);
     config_.solver.pressure_solver.kind = s.choice("pressure_solver", kPressureSolvers);
+    config_.solver.decomposition = s.choice("decomposition", kDecompositions);
+    if (config_.solver.decomposition == gas::GasDecomposition::z_slabs) {
+      if (config_.solver.pressure_solver.kind != gas::PressureSolverKind::pfmg)
+        s.fail("decomposition", "z_slabs solves the pressure with hypre's PFMG over the ranks: set solver.pressure_solver: pfmg");
+      if (config_.grid.cells[2] < parallel::size())
+        g.fail("cells", "the gas's z-slabs need a cell along z per rank: " + std::to_string(config_.grid.cells[2]) +
+                            " cells over " + std::to_string(parallel::size()) + " ranks");
+      static bool said = false;  // once, though `run` builds the components twice (check, then run)
+      if (parallel::size() > 1 && parallel::is_root() && !said)
+        said = true, spdlog::info("{}: the gas is split over the {} ranks in slabs along z (solver.decomposition: z_slabs)", name_,
+                     parallel::size());
+    }
     config_.solver.threads = int(s.integer("threads"));
     config_.solver.max_iterations = int(s.integer("max_iterations"));
     config_.solver.mass_tolerance = s.number("mass_tolerance");

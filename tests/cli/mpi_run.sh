@@ -29,14 +29,18 @@ count() { grep -cF -- "$1" "$2"; }
 #    Method 4 (moving side walls, the gas, the coupling, the grid probes) on 2 and 3 ranks agree
 #    with the one-rank run within rtol 1e-6 (issue 13's criterion; only the rounding of the sums
 #    over ranks differs, about 1e-16 here). The note on the gas is printed once.
-"$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas1" --set run.end_time=0.003 >"$work/gas1.txt" 2>&1 ||
+#    The probes and fields are recorded every 5 gas steps (the scene's own intervals are longer
+#    than the run).
+often=(--set run.end_time=0.003 --set components.monitors.every=0.0005 --set components.frames.every=0.0005
+       --set components.fields.every=0.0005)
+"$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas1" "${often[@]}" >"$work/gas1.txt" 2>&1 ||
   { cat "$work/gas1.txt"; fail "mini method 4 on one rank exited $?"; }
-run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" --set run.end_time=0.003
+run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" "${often[@]}"
 [ "$code" = 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline over 2 ranks exited $code"; }
-[ "$(count "the gas and the grid's probes are not decomposed yet (issue 13) and run whole on every rank" "$work/gas.txt")" = 1 ] ||
+[ "$(count "the grid's components (the gas unless its solver.decomposition is z_slabs, the grid's probes) run whole on every rank" "$work/gas.txt")" = 1 ] ||
   { cat "$work/gas.txt"; fail "the note on the replicated gas is not printed exactly once"; }
 timeout 180 mpirun --allow-run-as-root --oversubscribe -np 3 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas3" \
-  --set run.end_time=0.003 >"$work/gas3.txt" 2>&1 || { cat "$work/gas3.txt"; fail "a gas pipeline over 3 ranks exited $?"; }
+  "${often[@]}" >"$work/gas3.txt" 2>&1 || { cat "$work/gas3.txt"; fail "a gas pipeline over 3 ranks exited $?"; }
 for n in gas gas3; do
   for f in probes.h5 fields.h5; do
     "$vb" diff "$work/gas1/$f" "$work/$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||

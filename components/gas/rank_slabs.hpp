@@ -1,0 +1,96 @@
+#pragma once
+// The gas over ranks (issue 13): the cell grid is cut into slabs along z, one per rank, and each
+// rank assembles and solves the rows of its slab.
+//
+// Why z: the rows of every system (the three momentum lattices and the cells) run i fastest,
+// then j, then k, so a z-slab owns one contiguous block of rows in each of them. The solvers
+// then work on plain row ranges, hypre's Struct interface takes the slab as the rank's box, and
+// every periodic image (x and y may be periodic, z never is) stays inside the slab.
+//
+// What is decomposed and what is not. The assembly of the momentum and pressure-correction
+// systems (most of the step's arithmetic) and both linear solves run on each rank's rows only;
+// the momentum Krylov products exchange one layer of halo rows with the neighbouring slabs
+// (RowHalo), the pressure solve is hypre's over the communicator. The fields are stored whole
+// on every rank: after each solve the owned rows are gathered to all (gather_rows), and the
+// light stages (fluxes, corrections, boundary fills) run on the whole arrays, the same on every
+// rank. So the coupling, the probes and the checkpoints read the gas as before.
+#include <mpi.h>
+
+#include <cstddef>
+#include <vector>
+
+#include "components/gas/linear_solver.hpp"
+
+namespace vb::gas {
+
+// Rows [begin, end) of one system.
+struct RowRange {
+  std::size_t begin = 0, end = 0;
+  std::size_t size() const { return end - begin; }
+};
+
+// Cells k in [k0, k1) of rank r of P over nz cells: nz r / P to nz (r + 1) / P.
+struct ZSlab {
+  int k0 = 0, k1 = 0;
+};
+ZSlab z_slab(int nz, int rank, int ranks);
+
+// The ranks the gas is split over; default-constructed it is one process and every call below is
+// local (no MPI call), so one code path serves one and many ranks.
+class GasRanks {
+ public:
+  GasRanks() = default;
+  GasRanks(MPI_Comm comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
+  bool distributed() const { return size_ > 1; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  MPI_Comm comm() const { return comm_; }
+
+  double max(double v) const;
+  double sum(double v) const;
+  void sum(double* v, int n) const;  // element-wise over ranks, in place
+  // values[ranges[r]] of every rank r onto every rank (each rank's own rows are current on
+  // entry, the others' are overwritten).
+  void gather_rows(double* values, const std::vector<RowRange>& ranges) const;
+
+ private:
+  MPI_Comm comm_ = MPI_COMM_SELF;
+  int rank_ = 0, size_ = 1;
+};
+
+// For a matrix whose rows are shared among the ranks as the contiguous ranges `ranges`, the
+// entries of a vector each rank reads from the others in its rows' products. Every rank holds the
+// whole pattern, so each works out both what it sends and what it receives without asking.
+class RowHalo {
+ public:
+  void build(const SparseMatrix& a, const std::vector<RowRange>& ranges, int rank);
+  // Fills this rank's halo entries of x (a vector over all rows) from their owners.
+  void exchange(double* x, const GasRanks& ranks) const;
+  std::size_t halo_size() const;
+
+ private:
+  struct Link {
+    int rank = 0;
+    std::vector<int> send, recv;  // rows: this rank's read by `rank`; `rank`'s read by this one
+  };
+  std::vector<Link> links_;
+  mutable std::vector<double> send_buf_, recv_buf_;
+};
+
+// Work vectors of bicgstab_rows (kept between solves, so a solve allocates nothing).
+struct RowKrylovWork {
+  Eigen::VectorXd r, r0, p, v, s, t, y, z, inv_diag;
+};
+
+// BiCGSTAB with the diagonal (Jacobi) preconditioner on the rows `own` of a system shared among
+// the ranks (van der Vorst 1992; the same recurrences and restart rule as Eigen's BiCGSTAB, so
+// one rank gives what Eigen's diagonal-preconditioned solve gives, to round-off). Stops at
+// ||b - A x|| <= tolerance ||b|| over all rows. x: the guess on entry in the owned rows, the
+// solution on return in the owned rows (the halo rows hold the last exchange). The Jacobi
+// preconditioner does not depend on the split, so the iterates on any rank count differ only
+// by the order of the dot products' sums.
+LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                                RowRange own, const RowHalo& halo, const GasRanks& ranks,
+                                double tolerance, int max_iterations, RowKrylovWork& w);
+
+}  // namespace vb::gas

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The gas split over ranks (issue 13; components/gas/rank_slabs.hpp): `solver.decomposition:
+# z_slabs` gives each rank a slab of cells along z to assemble and solve.
+#   - Mini Method 4 (the gas, the coupling, the DEM, moving side walls), 20 gas steps with its
+#     probes and fields every 5 gas steps: on 2 and 3 ranks within rtol 1e-6 of one rank (issue
+#     13's criterion for a coupled run), and on one rank within rtol 1e-6 of the whole gas
+#     (decomposition: none, the same PFMG), since the split solvers are the same algorithms (Jacobi
+#     BiCGSTAB for the momentum, PFMG for the pressure) and differ only in the order of their sums.
+#   - The split is real: the log says so once, and the probes over ranks are not those of one rank
+#     to the bit (the sums over ranks round differently).
+#   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key.
+set -u
+vb="$1"; src="$2"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+on() { local n=$1; shift; timeout 180 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
+if ! on 2 "$vb" --version >"$work/probe.txt" 2>&1; then
+  echo "SKIPPED: mpirun cannot start 2 processes here:"; cat "$work/probe.txt"; exit 77
+fi
+m4="$src/pipelines/mini/method4.yaml"
+common=(--set run.end_time=0.002 --set components.gas.solver.pressure_solver=pfmg
+        --set components.monitors.every=0.0005 --set components.frames.every=0.0005 --set components.fields.every=0.0005)
+slabs=("${common[@]}" --set components.gas.solver.decomposition=z_slabs)
+
+"$vb" run "$m4" -o "$work/whole" "${common[@]}" >"$work/whole.txt" 2>&1 || { cat "$work/whole.txt"; fail "mini method 4 (whole gas) exited $?"; }
+"$vb" run "$m4" -o "$work/s1" "${slabs[@]}" >"$work/s1.txt" 2>&1 || { cat "$work/s1.txt"; fail "mini method 4 in z-slabs on one rank exited $?"; }
+for f in probes.h5 fields.h5; do
+  "$vb" diff "$work/whole/$f" "$work/s1/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "z-slabs on one rank: $f differs from the whole gas by more than rtol 1e-6"; }
+done
+for n in 2 3; do
+  on "$n" "$vb" run "$m4" -o "$work/s$n" "${slabs[@]}" >"$work/s$n.txt" 2>&1; code=$?
+  [ "$code" = 0 ] || { cat "$work/s$n.txt"; fail "mini method 4 in z-slabs over $n ranks exited $code"; }
+  [ "$(grep -cF "the gas is split over the $n ranks in slabs along z" "$work/s$n.txt")" = 1 ] ||
+    { cat "$work/s$n.txt"; fail "over $n ranks the log does not say once that the gas is split"; }
+  for f in probes.h5 fields.h5; do
+    "$vb" diff "$work/s1/$f" "$work/s$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "z-slabs over $n ranks: $f differs from one rank by more than rtol 1e-6"; }
+  done
+  ! "$vb" diff "$work/s1/fields.h5" "$work/s$n/fields.h5" --rtol 0 --atol 0 >/dev/null ||
+    fail "z-slabs over $n ranks gave one rank's fields to the bit: was the gas split at all?"
+done
+
+# Bad input: the multigrid pressure solve runs on one process only.
+"$vb" check "$m4" --set components.gas.solver.decomposition=z_slabs >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/bad.txt"; fail "z_slabs with the multigrid pressure solve: exit $code, not 2"; }
+grep -q "solver.decomposition" "$work/bad.txt" && grep -q "pressure_solver: pfmg" "$work/bad.txt" ||
+  { cat "$work/bad.txt"; fail "the refusal of z_slabs with multigrid does not name the key and the fix"; }
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; multigrid with z_slabs refused"

@@ -1,0 +1,92 @@
+// The pieces of the gas over ranks (components/gas/rank_slabs.hpp) on one process: the z-slab
+// split, the halo lists a rank works out for a split matrix, and the row-split BiCGSTAB.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseLU>
+#include <vector>
+
+#include "components/gas/rank_slabs.hpp"
+
+using namespace vb::gas;
+
+namespace {
+
+// A 7-point convection-diffusion matrix on an n0 x n1 x n2 lattice (i fastest), periodic along x:
+// diagonally dominant and not symmetric (upwinded convection along z), as the momentum systems.
+SparseMatrix convection_diffusion(int n0, int n1, int n2) {
+  std::vector<Eigen::Triplet<double, int>> t;
+  auto row = [&](int i, int j, int k) { return (k * n1 + j) * n0 + i; };
+  for (int k = 0; k < n2; ++k)
+    for (int j = 0; j < n1; ++j)
+      for (int i = 0; i < n0; ++i) {
+        const int r = row(i, j, k);
+        double diag = 2.0;  // the time term
+        auto link = [&](int c, double a) {
+          t.emplace_back(r, c, -a);
+          diag += a;
+        };
+        link(row((i + n0 - 1) % n0, j, k), 1.0);
+        link(row((i + 1) % n0, j, k), 1.0);
+        if (j > 0) link(row(i, j - 1, k), 1.0);
+        if (j + 1 < n1) link(row(i, j + 1, k), 1.0);
+        if (k > 0) link(row(i, j, k - 1), 1.0 + 3.0);  // upwind: the flow comes from below
+        if (k + 1 < n2) link(row(i, j, k + 1), 1.0);
+        t.emplace_back(r, r, diag);
+      }
+  SparseMatrix a(n0 * n1 * n2, n0 * n1 * n2);
+  a.setFromTriplets(t.begin(), t.end());
+  a.makeCompressed();
+  return a;
+}
+
+}  // namespace
+
+TEST(GasRankSlabs, ZSlabsCoverTheCellsInOrder) {
+  // 80 cells over 3 ranks: 26, 27, 27; over 80 ranks one each.
+  EXPECT_EQ(z_slab(80, 0, 3).k0, 0);
+  EXPECT_EQ(z_slab(80, 0, 3).k1, 26);
+  EXPECT_EQ(z_slab(80, 1, 3).k1, 53);
+  EXPECT_EQ(z_slab(80, 2, 3).k1, 80);
+  for (int r = 0; r < 80; ++r) EXPECT_EQ(z_slab(80, r, 80).k1 - z_slab(80, r, 80).k0, 1);
+  EXPECT_EQ(z_slab(5, 0, 1).k1, 5);
+}
+
+TEST(GasRankSlabs, HaloIsTheNeighbouringLayers) {
+  // 4 x 3 x 6 lattice, rows split in three slabs of two z-layers (12 rows a layer): the middle
+  // rank reads the top layer of the rank below and the bottom layer of the rank above, and they
+  // read its two edge layers; nothing else.
+  const SparseMatrix a = convection_diffusion(4, 3, 6);
+  const std::vector<RowRange> ranges = {{0, 24}, {24, 48}, {48, 72}};
+  RowHalo middle, bottom;
+  middle.build(a, ranges, 1);
+  bottom.build(a, ranges, 0);
+  EXPECT_EQ(middle.halo_size(), 24u);
+  EXPECT_EQ(bottom.halo_size(), 12u);
+}
+
+TEST(GasRankSlabs, RowBicgstabSolvesTheSystem) {
+  // Reference: the sparse LU solution of the same system (Eigen's direct solver). One process
+  // owns every row: the split solver must reach the tolerance it was given.
+  const SparseMatrix a = convection_diffusion(6, 3, 8);
+  const Eigen::Index n = a.rows();
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = std::sin(0.37 * double(i)) + 0.5;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+  const Eigen::SparseMatrix<double> ac = a;
+  lu.compute(ac);
+  const Eigen::VectorXd exact = lu.solve(b);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  RowHalo halo;
+  halo.build(a, {{0, std::size_t(n)}}, 0);
+  RowKrylovWork w;
+  const LinearSolveResult r = bicgstab_rows(a, b, x, {0, std::size_t(n)}, halo, GasRanks{}, 1e-10, 200, w);
+  EXPECT_TRUE(r.converged);
+  EXPECT_GT(r.iterations, 1);
+  EXPECT_LE((a * x - b).norm(), 1e-10 * b.norm() * 1.0001);
+  EXPECT_LT((x - exact).cwiseAbs().maxCoeff(), 1e-9 * exact.cwiseAbs().maxCoeff());
+  // A zero right-hand side gives zero at once.
+  Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
+  const LinearSolveResult z = bicgstab_rows(a, Eigen::VectorXd::Zero(n), x0, {0, std::size_t(n)}, halo, GasRanks{}, 1e-10, 200, w);
+  EXPECT_EQ(z.iterations, 0);
+  EXPECT_EQ(x0.cwiseAbs().maxCoeff(), 0.0);
+}
