@@ -222,13 +222,13 @@ GasSolver::GasSolver(GasConfig config)
   const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
   const int me = nranks > 1 ? parallel::rank() : 0;
   if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
-  if (nz < nranks)
-    throw ConfigError("the gas's z-slabs need at least one cell along z per rank: " + std::to_string(nz) +
-                      " cells over " + std::to_string(nranks) + " ranks");
+  // At most one slab per cell layer: past nz ranks the others hold no rows (they wait for the
+  // gas's reductions and gathers, as for its whole step on every rank before).
+  const int slabs = std::min(nranks, nz);
   const std::size_t layer = std::size_t(nx) * std::size_t(ny);
-  m.cell_ranges.assign(std::size_t(nranks), {});
-  for (int r = 0; r < nranks; ++r) {
-    const ZSlab sl = z_slab(nz, r, nranks);
+  m.cell_ranges.assign(std::size_t(nranks), {ncell, ncell});
+  for (int r = 0; r < slabs; ++r) {
+    const ZSlab sl = z_slab(nz, r, slabs);
     m.cell_ranges[std::size_t(r)] = {std::size_t(sl.k0) * layer, std::size_t(sl.k1) * layer};
   }
   m.own_cells = m.cell_ranges[std::size_t(me)];
@@ -238,7 +238,11 @@ GasSolver::GasSolver(GasConfig config)
     m.ranges[c].assign(std::size_t(nranks), {});
     std::size_t b = 0;
     for (int r = 0; r < nranks; ++r) {
-      const int k1 = r + 1 < nranks ? z_slab(nz, r, nranks).k1 : std::numeric_limits<int>::max();
+      const int k1 = r + 1 < slabs ? z_slab(nz, r, slabs).k1 : std::numeric_limits<int>::max();
+      if (r >= slabs) {
+        m.ranges[c][std::size_t(r)] = {rows.size(), rows.size()};
+        continue;
+      }
       std::size_t e = b;
       while (e < rows.size() && rows[e][2] < k1) ++e;
       m.ranges[c][std::size_t(r)] = {b, e};
@@ -254,7 +258,7 @@ GasSolver::GasSolver(GasConfig config)
   if (m.slabs) {
     if (ps.kind != PressureSolverKind::pfmg)
       throw ConfigError("the gas's z-slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
-    const ZSlab sl = z_slab(nz, me, nranks);
+    const ZSlab sl = me < slabs ? z_slab(nz, me, slabs) : ZSlab{nz, nz};
     ps.ranks = m.ranks;
     ps.slab_k0 = sl.k0;
     ps.slab_k1 = sl.k1;

@@ -81,11 +81,12 @@ class HyprePfmg final : public PressureSolver {
     }
     HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
     HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
-    HYPRE_StructMatrixSetBoxValues(a_, lo, hi, 7, entries, vals_.data());
+    const bool mine = r1 > r0;  // a rank past the slabs holds no box
+    if (mine) HYPRE_StructMatrixSetBoxValues(a_, lo, hi, 7, entries, vals_.data());
     HYPRE_StructMatrixAssemble(a_);
-    HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data() + r0));
+    if (mine) HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data() + r0));
     HYPRE_StructVectorAssemble(b_);
-    HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data() + r0);
+    if (mine) HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data() + r0);
     HYPRE_StructVectorAssemble(x_);
 
     HYPRE_StructSolver krylov, pfmg;
@@ -110,7 +111,7 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
     HYPRE_StructBiCGSTABDestroy(krylov);
     HYPRE_StructPFMGDestroy(pfmg);
-    HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data() + r0);
+    if (mine) HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data() + r0);
     HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
     r.setup_s = std::chrono::duration<double>(t1 - t0).count();
     r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -130,7 +131,7 @@ class HyprePfmg final : public PressureSolver {
     ensure_hypre_initialised();
     HYPRE_StructGridCreate(comm_, 3, &grid_);
     HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
-    HYPRE_StructGridSetExtents(grid_, lo, hi);
+    if (k1_ > k0_) HYPRE_StructGridSetExtents(grid_, lo, hi);
     HYPRE_Int period[3] = {0, 0, 0};
     for (int d = 0; d < 3; ++d) {
       self_link_[d] = periodic_[d] && dims_[d] == 1;

@@ -80,13 +80,10 @@ class VansComponent final : public Component {
     if (config_.solver.decomposition == gas::GasDecomposition::z_slabs) {
       if (config_.solver.pressure_solver.kind != gas::PressureSolverKind::pfmg)
         s.fail("decomposition", "z_slabs solves the pressure with hypre's PFMG over the ranks: set solver.pressure_solver: pfmg");
-      if (config_.grid.cells[2] < parallel::size())
-        g.fail("cells", "the gas's z-slabs need a cell along z per rank: " + std::to_string(config_.grid.cells[2]) +
-                            " cells over " + std::to_string(parallel::size()) + " ranks");
       static bool said = false;  // once, though `run` builds the components twice (check, then run)
       if (parallel::size() > 1 && parallel::is_root() && !said)
-        said = true, spdlog::info("{}: the gas is split over the {} ranks in slabs along z (solver.decomposition: z_slabs)", name_,
-                     parallel::size());
+        said = true, spdlog::info("{}: the gas is split over {} of the {} ranks in slabs along z (solver.decomposition: z_slabs)",
+                                  name_, std::min(parallel::size(), config_.grid.cells[2]), parallel::size());
     }
     config_.solver.threads = int(s.integer("threads"));
     config_.solver.max_iterations = int(s.integer("max_iterations"));

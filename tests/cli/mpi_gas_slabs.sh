@@ -8,6 +8,7 @@
 #     BiCGSTAB for the momentum, PFMG for the pressure) and differ only in the order of their sums.
 #   - The split is real: the log says so once, and the probes over ranks are not those of one rank
 #     to the bit (the sums over ranks round differently).
+#   - More ranks than cell layers along z: the ranks past them hold no rows.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key.
 set -u
 vb="$1"; src="$2"
@@ -32,7 +33,7 @@ done
 for n in 2 3; do
   on "$n" "$vb" run "$m4" -o "$work/s$n" "${slabs[@]}" >"$work/s$n.txt" 2>&1; code=$?
   [ "$code" = 0 ] || { cat "$work/s$n.txt"; fail "mini method 4 in z-slabs over $n ranks exited $code"; }
-  [ "$(grep -cF "the gas is split over the $n ranks in slabs along z" "$work/s$n.txt")" = 1 ] ||
+  [ "$(grep -cF "the gas is split over $n of the $n ranks in slabs along z" "$work/s$n.txt")" = 1 ] ||
     { cat "$work/s$n.txt"; fail "over $n ranks the log does not say once that the gas is split"; }
   for f in probes.h5 fields.h5; do
     "$vb" diff "$work/s1/$f" "$work/s$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
@@ -42,9 +43,31 @@ for n in 2 3; do
     fail "z-slabs over $n ranks gave one rank's fields to the bit: was the gas split at all?"
 done
 
+# More ranks than cell layers: a gas alone on 2 layers over 3 ranks takes 2 slabs, the third rank
+# holds no rows (and no hypre box) and waits in the gas's reductions; within rtol 1e-6 of one rank.
+cat >"$work/gas.yaml" <<'EOF'
+run: {end_time: 0.001, progress_interval: 100}
+components:
+  gravity: {type: gravity/constant, acceleration: [0.0, 0.0, -9.81]}
+  inlet: {type: inlet/velocity, superficial_velocity: 0.30}
+  gas:
+    type: gas/vans
+    dt: 1.0e-4
+    grid: {lo: [0.0, 0.0, 0.0], hi: [0.02, 0.004, 0.004], cells: [10, 2, 2]}
+    inlet: inlet
+    solver: {pressure_solver: pfmg, decomposition: z_slabs}
+  fields: {type: probe/field_snapshot, every: 0.0005, fields: [gas.pressure, gas.velocity]}
+EOF
+"$vb" run "$work/gas.yaml" -o "$work/thin1" >"$work/thin1.txt" 2>&1 || { cat "$work/thin1.txt"; fail "the thin gas on one rank exited $?"; }
+on 3 "$vb" run "$work/gas.yaml" -o "$work/thin3" >"$work/thin3.txt" 2>&1; code=$?
+[ "$code" = 0 ] || { cat "$work/thin3.txt"; fail "the thin gas over 3 ranks exited $code"; }
+grep -qF "the gas is split over 2 of the 3 ranks" "$work/thin3.txt" || { cat "$work/thin3.txt"; fail "the log does not say that 2 of 3 ranks hold the gas"; }
+"$vb" diff "$work/thin1/fields.h5" "$work/thin3/fields.h5" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "the thin gas over 3 ranks differs from one rank by more than rtol 1e-6"; }
+
 # Bad input: the multigrid pressure solve runs on one process only.
 "$vb" check "$m4" --set components.gas.solver.decomposition=z_slabs >"$work/bad.txt" 2>&1; code=$?
 [ "$code" = 2 ] || { cat "$work/bad.txt"; fail "z_slabs with the multigrid pressure solve: exit $code, not 2"; }
 grep -q "solver.decomposition" "$work/bad.txt" && grep -q "pressure_solver: pfmg" "$work/bad.txt" ||
   { cat "$work/bad.txt"; fail "the refusal of z_slabs with multigrid does not name the key and the fix"; }
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; multigrid with z_slabs refused"
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; more ranks than layers; multigrid with z_slabs refused"
