@@ -61,7 +61,9 @@ components:
     inlet: inlet
     void_fraction: void_fraction
     exchange: interphase_exchange
-    solver: {convection: smart}
+    # Over MPI ranks each rank assembles and solves a slab of cells along z (README "One run over
+    # many ranks"); on one rank the same solvers, PFMG being the faster pressure solve there too.
+    solver: {convection: smart, pressure_solver: pfmg, decomposition: z_slabs}
   points:
     type: probe/point_monitor
     every: 0.005

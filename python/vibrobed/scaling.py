@@ -19,7 +19,7 @@ what an owned particle costs: its row is computed in full.
 
 Every input has a command-line option; the defaults and where they were measured are in
 DEFAULTS (README, "One run over many ranks"). The last column adds the rest of a coupled run: the
-gas, not split yet (whole on every rank), the coupling, split as the DEM is, and what they move.
+gas in z-slabs (gas_step_seconds), the coupling, split as the DEM is, and what they move.
 """
 import argparse
 import math
@@ -53,6 +53,16 @@ DEFAULTS = {
     # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
     # allreduce moves about twice that).
     "gas_hours": 0.5,
+    # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks, 18 Dec): the assembly and
+    # the solves, 0.81 of a one-rank step (44.6 + 31.2 of 93.6 ms), split over at most one rank
+    # per cell layer (80); the light stages (0.19) whole on every rank. Per gas step, 2 outer
+    # iterations each gather 7 row fields (d and the velocity of 3 lattices, p') of 40,000 cells
+    # to every rank, and the Krylov iterations (about 12 momentum and 6 pressure per step) take
+    # about 110 reductions or halo exchanges, each log2(P) latencies.
+    "gas_split_fraction": 0.81,
+    "gas_layers": 80,
+    "gas_gathered_bytes_per_step": 2 * 7 * 40_000 * 8,
+    "gas_collectives_per_step": 110,
     "coupling_hours": 2.4,
     "coupling_steps": 40_000,
     "whole_set_every": 25,
@@ -107,13 +117,24 @@ def step_seconds(ranks, t_particle, p):
             "volume": volume, "total": compute + redistribute + latency + volume}
 
 
+def gas_hours(ranks, p):
+    """The gas of the whole run on each rank, in z-slabs over min(ranks, gas_layers) of them."""
+    if ranks == 1:
+        return p["gas_hours"]
+    split = min(ranks, p["gas_layers"])
+    compute = p["gas_hours"] * (p["gas_split_fraction"] / split + 1.0 - p["gas_split_fraction"])
+    per_step = (p["gas_gathered_bytes_per_step"] / p["bandwidth"]
+                + p["gas_collectives_per_step"] * math.log2(ranks) * p["latency"])
+    return compute + p["coupling_steps"] * per_step / 3600.0
+
+
 def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
         moved = p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
         gather = 0.0 if ranks == 1 else p["coupling_steps"] * moved / p["bandwidth"]
-        replicated = p["gas_hours"] + p["coupling_hours"] / ranks + gather / 3600.0
+        replicated = gas_hours(ranks, p) + p["coupling_hours"] / ranks + gather / 3600.0
         shape = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
         rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"], "shape": shape,
                      "run_hours": (p["steps"] * fast["total"] / 3600.0 + replicated,
@@ -136,7 +157,7 @@ def main(argv=None):
             p[key] = getattr(a, key)
     rows = table([int(x) for x in a.ranks.split(",")], p)
     print("ranks  grid    ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
-          "communication share  run hours (gas whole on every rank)")
+          "communication share  run hours (gas in z-slabs)")
     for r in rows:
         print(f"{r['ranks']:5d}  {r['shape'][0]:3d}x{r['shape'][1]:<3d} {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
               f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
