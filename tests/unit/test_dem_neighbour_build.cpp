@@ -132,3 +132,41 @@ TEST(DemNeighbourBuild, RebuildIsTheSameForEveryThreadCountAndHistoryPath) {
       EXPECT_EQ(nl.wall_history[k].x, by_collect.wall_history[k].x) << threads << " threads, wall entry " << k;
   }
 }
+
+// The lists hold exactly the pairs j > i closer than r_i + r_j + skin (a brute-force check over
+// all pairs): radii from 0.05 to 0.3 mm, some beads in a thin layer, a few far outside the grid's
+// box (clamped into its edge cells), free beads and prescribed ones.
+TEST(DemNeighbourBuild, ListsAreEveryPairWithinTheSkinForMixedSizesAndOutliers) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 0.004), r(0.05e-3, 0.3e-3), thin(0.0, 0.0004);
+  ParticleStore s;
+  const std::size_t n = 1500, n_free = 1200;
+  s.resize(n);
+  s.n_free = n_free;
+  for (std::size_t k = 0; k < n; ++k) s.pos[k] = {u(rng), k % 3 == 0 ? thin(rng) : u(rng), u(rng), r(rng)};
+  s.pos[7] = {0.05, 0.0, 0.0, 0.2e-3};    // far away on its own
+  s.pos[8] = {0.0502, 0.0, 0.0, 0.1e-3};  // and a partner of it
+  s.pos[1300] = {-0.03, 0.001, 0.002, 0.25e-3};
+  const double skin = 0.04e-3;
+  for (bool prescribed : {true, false}) {
+    NeighbourList nl;
+    nl.threads = 2;
+    nl.rebuild(s, kGrid, skin, prescribed, {}, {}, {});
+    std::size_t expected = 0;
+    for (std::size_t i = 0; i < n_free; ++i) {
+      std::vector<std::uint32_t> want;
+      for (std::size_t j = i + 1; j < (prescribed ? n : n_free); ++j) {
+        const PosRad& a = s.pos[i];
+        const PosRad& b = s.pos[j];
+        const double d2 = (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z);
+        const double cut = a.r + b.r + skin;
+        if (d2 < cut * cut) want.push_back(std::uint32_t(j));
+      }
+      const std::vector<std::uint32_t> got(nl.nbr.begin() + nl.row_start[i], nl.nbr.begin() + nl.row_start[i + 1]);
+      EXPECT_EQ(got, want) << "row " << i << (prescribed ? " with" : " without") << " prescribed";
+      expected += want.size();
+    }
+    EXPECT_EQ(nl.nbr.size(), expected);
+    EXPECT_GT(expected, 2000u);
+  }
+}
