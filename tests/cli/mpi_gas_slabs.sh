@@ -8,6 +8,7 @@
 #     BiCGSTAB for the momentum, PFMG for the pressure) and differ only in the order of their sums.
 #   - The split is real: the log says so once, and the probes over ranks are not those of one rank
 #     to the bit (the sums over ranks round differently).
+#   - A checkpoint of a 2-rank run resumes on 3 ranks.
 #   - More ranks than cell layers along z: the ranks past them hold no rows.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key.
 set -u
@@ -22,7 +23,7 @@ fi
 m4="$src/pipelines/mini/method4.yaml"
 common=(--set run.end_time=0.002 --set components.gas.solver.pressure_solver=pfmg
         --set components.monitors.every=0.0005 --set components.frames.every=0.0005 --set components.fields.every=0.0005)
-slabs=("${common[@]}" --set components.gas.solver.decomposition=z_slabs)
+slabs=("${common[@]}" --set components.gas.solver.decomposition=z_slabs --set run.checkpoint.every=0.001)
 
 "$vb" run "$m4" -o "$work/whole" "${common[@]}" >"$work/whole.txt" 2>&1 || { cat "$work/whole.txt"; fail "mini method 4 (whole gas) exited $?"; }
 "$vb" run "$m4" -o "$work/s1" "${slabs[@]}" >"$work/s1.txt" 2>&1 || { cat "$work/s1.txt"; fail "mini method 4 in z-slabs on one rank exited $?"; }
@@ -41,6 +42,18 @@ for n in 2 3; do
   done
   ! "$vb" diff "$work/s1/fields.h5" "$work/s$n/fields.h5" --rtol 0 --atol 0 >/dev/null ||
     fail "z-slabs over $n ranks gave one rank's fields to the bit: was the gas split at all?"
+done
+
+# A checkpoint of the split gas restarts on another rank count: the 2-rank run's first
+# checkpoint (t = 1 ms) resumed on 3 ranks ends within rtol 1e-6 of the uninterrupted 1-rank run
+# (the gas's state is whole in the checkpoint, whatever the split).
+rm -rf "$work/re"; cp -r "$work/s2" "$work/re"
+ls "$work/re/checkpoints" | tail -n +2 | while read -r c; do rm "$work/re/checkpoints/$c"; done
+[ "$(ls "$work/re/checkpoints" | wc -l)" = 1 ] || fail "the 2-rank run left no checkpoint to resume"
+on 3 "$vb" run --resume "$work/re" >"$work/re.txt" 2>&1 || { cat "$work/re.txt"; fail "resuming the 2-rank z-slab run on 3 ranks exited $?"; }
+for f in probes.h5 fields.h5; do
+  "$vb" diff "$work/s1/$f" "$work/re/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "the 2-rank z-slab run resumed on 3 ranks: $f differs from one rank by more than rtol 1e-6"; }
 done
 
 # More ranks than cell layers: a gas alone on 2 layers over 3 ranks takes 2 slabs, the third rank
@@ -70,4 +83,4 @@ grep -qF "the gas is split over 2 of the 3 ranks" "$work/thin3.txt" || { cat "$w
 [ "$code" = 2 ] || { cat "$work/bad.txt"; fail "z_slabs with the multigrid pressure solve: exit $code, not 2"; }
 grep -q "solver.decomposition" "$work/bad.txt" && grep -q "pressure_solver: pfmg" "$work/bad.txt" ||
   { cat "$work/bad.txt"; fail "the refusal of z_slabs with multigrid does not name the key and the fix"; }
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; more ranks than layers; multigrid with z_slabs refused"
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; multigrid with z_slabs refused"
