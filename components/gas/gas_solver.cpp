@@ -593,7 +593,6 @@ class GasSolver::Step {
     double* b = M.rhs().data();
     double* x = m_.x[c].data();
     const MomentumRow* rows = m_.mrows[c].data();
-    const std::size_t nrows = m_.mrows[c].size();
     const auto* links = m_.links[c].data();
     const unsigned char* interior = m_.interior[c].data();
     double* a_diag = m_.a_diag[c].data();
@@ -618,7 +617,6 @@ class GasSolver::Step {
     constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
     // This rank's rows (all of them without a decomposition); the residual is the largest over ranks.
     const RowRange own = m_.own[c];
-    (void)nrows;
     return m_.ranks.max(max_over_rows(nt_, own.size(), [&](std::size_t q) {
       const std::size_t r = own.begin + q;
       const MomentumRow& mr = rows[r];
