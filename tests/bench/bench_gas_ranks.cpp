@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
 #include "framework/parallel/ranks.hpp"
+#include "packed_layer.hpp"
 
 using namespace vb::gas;
 using Clock = std::chrono::steady_clock;
@@ -47,12 +47,11 @@ static GasConfig paper_grid(GasDecomposition d) {
 static void run(GasDecomposition d, int steps) {
   GasConfig c = paper_grid(d);
   GasSolver gas(c);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const std::size_t n = 200000;
-  std::vector<Eigen::Vector3d> x(n), f(n), v(n, Eigen::Vector3d::Zero());
-  std::vector<double> r(n, 2.5e-4);
-  for (auto& p : x) p = Eigen::Vector3d(0.2 * u(rng), 0.01 * u(rng), 17e-3 + 11e-3 * u(rng));
+  const PackedLayer layer = packed_layer(200000);
+  const auto& x = layer.x;
+  const auto& v = layer.v;
+  const auto& r = layer.r;
+  std::vector<Eigen::Vector3d> f(x.size());
   VoidFractionSettings vf;
   DragSettings ds;
   vb::GridField solid;

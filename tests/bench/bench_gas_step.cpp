@@ -40,7 +40,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -50,6 +49,7 @@
 #include "components/gas/gas_solver.hpp"
 #include "components/particles/dem/dem_solver.hpp"
 #include "components/particles/dem/scene.hpp"
+#include "packed_layer.hpp"
 
 using namespace vb::gas;
 using Clock = std::chrono::steady_clock;
@@ -194,13 +194,12 @@ static void run_config(const GasConfig& base, long np, int steps, bool upwind, i
   c.solver.threads = threads;
   GasSolver gas(c);
 
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
   const std::size_t n_particles = std::size_t(np);
-  std::vector<Eigen::Vector3d> x(n_particles), f(n_particles);
-  std::vector<Eigen::Vector3d> v(n_particles, Eigen::Vector3d::Zero());
-  std::vector<double> r(n_particles, 2.5e-4);
-  for (auto& p : x) p = Eigen::Vector3d(0.2 * u(rng), 0.01 * u(rng), 17e-3 + 11e-3 * u(rng));
+  PackedLayer layer = packed_layer(n_particles);
+  std::vector<Eigen::Vector3d>& x = layer.x;
+  const std::vector<Eigen::Vector3d>& v = layer.v;
+  const std::vector<double>& r = layer.r;
+  std::vector<Eigen::Vector3d> f(n_particles);
   if (coupling_order_sorted()) sort_by_cell(x, c.grid.spacing);
 
   VoidFractionSettings vf;
