@@ -93,6 +93,20 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
                                          std::span<Eigen::Vector3d> force,
                                          InterphaseExchange* exchange, double weight,
                                          std::size_t begin, std::size_t end) const {
+  // Square-filter stencils are sparse (StencilMaker::sparse): their loop visits only the nodes of
+  // nonzero weight (apply_stencil_nonzero), bitwise the same as the dense loop.
+  if (s.interpolation_filter_width > 0.0)
+    return particle_loop<true>(gas, props, wall_velocity_z, s, particles, force, exchange, weight, begin, end);
+  return particle_loop<false>(gas, props, wall_velocity_z, s, particles, force, exchange, weight, begin, end);
+}
+
+template <bool Sparse>
+CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProperties& props,
+                                           double wall_velocity_z, const DragSettings& s,
+                                           const ParticleView& particles,
+                                           std::span<Eigen::Vector3d> force,
+                                           InterphaseExchange* exchange, double weight,
+                                           std::size_t begin, std::size_t end) const {
   const StaggeredGrid& g = layout_.grid();
   const int H = g.halo();
   const double inv_vf = 1.0 / g.cell_volume();
@@ -117,6 +131,14 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
   const double* const eps_v = gas.void_fraction.values.data();
   const double* const rho_v = gas.density.values.data();
   const LatticeStrides stride[4] = {make.strides(0), make.strides(1), make.strides(2), make.strides(3)};
+  const StencilOffsets offsets[4] = {StencilOffsets(stride[0]), StencilOffsets(stride[1]),
+                                     StencilOffsets(stride[2]), StencilOffsets(stride[3])};
+  auto gather = [&](const double* v, const Stencil8& sten, int lattice) {
+    if constexpr (Sparse)
+      return apply_stencil_nonzero(v, sten, offsets[lattice]);
+    else
+      return apply_stencil(v, sten, stride[lattice]);
+  };
   CouplingTotals tot;
   ParticleStencils st;
   for (std::size_t p = begin; p < end; ++p) {
@@ -125,15 +147,15 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
     const double r = particles.radius[p];
     const double vp = four_thirds_pi * r * r * r;
 
-    make(x, st);
+    make.make<Sparse>(x, st);
     const Stencil8* const fst = st.face;
     Eigen::Vector3d ug, gp;
     for (int c = 0; c < 3; ++c) {
-      ug[c] = apply_stencil(u[c], fst[c], stride[c]);
-      gp[c] = apply_stencil(dp[c], fst[c], stride[c]);
+      ug[c] = gather(u[c], fst[c], c);
+      gp[c] = gather(dp[c], fst[c], c);
     }
-    const double eps = apply_stencil(eps_v, st.cell, stride[3]);
-    const double rho = apply_stencil(rho_v, st.cell, stride[3]);
+    const double eps = gather(eps_v, st.cell, 3);
+    const double rho = gather(rho_v, st.cell, 3);
     const Eigen::Vector3d slip = ug - up;
     const double beta = drag_beta(s.law, eps, rho, 2.0 * r, slip.norm(), props.viscosity);
     const double bv = beta * vp;
@@ -154,13 +176,20 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
       const auto& f0 = st.face_first[std::size_t(c)];
       if (f0[0] >= lo[c][0] && f0[0] <= hi[c][0] && f0[1] >= lo[c][1] && f0[1] <= hi[c][1] &&
           f0[2] >= lo[c][2] && f0[2] <= hi[c][2]) {
-        const std::ptrdiff_t off[8] = {0, 1, stride[c].y, stride[c].y + 1, stride[c].z, stride[c].z + 1,
-                                       stride[c].z + stride[c].y, stride[c].z + stride[c].y + 1};
+        const std::ptrdiff_t* const off = offsets[c].q;
         double* const k0 = K + fst[c].base;
         double* const s0 = S + fst[c].base;
-        for (int q = 0; q < 8; ++q) {
-          k0[off[q]] += kk * fst[c].weight[q];
-          s0[off[q]] += ss * fst[c].weight[q];
+        if constexpr (Sparse) {
+          for (unsigned m = fst[c].nonzero; m; m &= m - 1) {
+            const int q = __builtin_ctz(m);
+            k0[off[q]] += kk * fst[c].weight[q];
+            s0[off[q]] += ss * fst[c].weight[q];
+          }
+        } else {
+          for (int q = 0; q < 8; ++q) {
+            k0[off[q]] += kk * fst[c].weight[q];
+            s0[off[q]] += ss * fst[c].weight[q];
+          }
         }
         continue;
       }

@@ -101,6 +101,12 @@ class DragCoupling {
                              const ParticleView& particles, std::span<Eigen::Vector3d> force,
                              InterphaseExchange* exchange, double weight, std::size_t begin,
                              std::size_t end) const;
+  template <bool Sparse>
+  CouplingTotals particle_loop(const GasFields& gas, const GasProperties& props,
+                               double wall_velocity_z, const DragSettings& s,
+                               const ParticleView& particles, std::span<Eigen::Vector3d> force,
+                               InterphaseExchange* exchange, double weight, std::size_t begin,
+                               std::size_t end) const;
   mutable std::vector<InterphaseExchange> scratch_;  // per-thread reaction, see apply()
   struct Image {
     int node;

@@ -73,6 +73,7 @@ inline double apply_stencil(const double* v, const FlatStencil& s) {
 struct Stencil8 {
   std::size_t base;
   double weight[8];  // (i, j, k) = (q & 1, q >> 1 & 1, q >> 2), the order of FlatStencil
+  unsigned nonzero;  // square filter: bit q set where weight[q] != 0; trilinear: 0xff
 };
 
 struct LatticeStrides {
@@ -100,6 +101,27 @@ inline double apply_stencil(const double* v, const Stencil8& s, LatticeStrides d
   return r;
 }
 
+// The eight node offsets of a lattice's stencil, in the order of Stencil8::weight.
+struct StencilOffsets {
+  std::ptrdiff_t q[8];
+  explicit StencilOffsets(LatticeStrides d)
+      : q{0, 1, d.y, d.y + 1, d.z, d.z + 1, d.z + d.y, d.z + d.y + 1} {}
+};
+
+// apply_stencil() over the nodes of nonzero weight only, in the same order: bitwise the same
+// for finite fields (adding w p = +0 changes no sum), and with the paper's 0.5 mm square filter
+// on 2 mm cells a stencil holds 1 to 8 such nodes, about 2 on average (each axis needs its second
+// node only within a quarter of a millimetre of a dual-cell face), instead of 8.
+inline double apply_stencil_nonzero(const double* v, const Stencil8& s, const StencilOffsets& o) {
+  const double* p = v + s.base;
+  double r = 0.0;
+  for (unsigned m = s.nonzero; m; m &= m - 1) {
+    const int q = __builtin_ctz(m);
+    r += s.weight[q] * p[o.q[q]];
+  }
+  return r;
+}
+
 class StencilMaker {
  public:
   // interior_only[c]: the axes along which face lattice c stops at its interior nodes (see
@@ -109,19 +131,29 @@ class StencilMaker {
   StencilMaker(const StaggeredGrid& g, const std::array<std::array<bool, 3>, 3>& interior_only,
                double filter_width);
 
+  // Square-filter weights: most stencil weights are zero (Stencil8::nonzero).
+  bool sparse() const { return sparse_; }
   // Strides of the face lattice c (0..2) or of the cells (3).
   LatticeStrides strides(int lattice) const { return {lattice_[lattice].sx, lattice_[lattice].sx * lattice_[lattice].sy}; }
 
   void operator()(const Eigen::Vector3d& x, ParticleStencils& out) const {
+    if (sparse_)
+      make<true>(x, out);
+    else
+      make<false>(x, out);
+  }
+  // The same with the kind of weights known at compile time (Sparse == sparse()).
+  template <bool Sparse>
+  void make(const Eigen::Vector3d& x, ParticleStencils& out) const {
     // Per axis: 0 node-aligned (face lattice d), 1 centre-aligned for the face lattices,
     // 2 centre-aligned for the cells (differs from 1 only where 1 stops at interior nodes).
     Axis1 w[3][3];
     for (int d = 0; d < 3; ++d) {
       const double s = (x[d] - origin_[d]) / spacing_[d];
       const Axis& a = axis_[d];
-      w[d][0] = axis_weights(s - 0.0, a.v[0]);
-      w[d][1] = axis_weights(s - 0.5, a.v[1]);
-      w[d][2] = a.same_centre ? w[d][1] : axis_weights(s - 0.5, a.v[2]);
+      w[d][0] = axis_weights<Sparse>(s - 0.0, a.v[0]);
+      w[d][1] = axis_weights<Sparse>(s - 0.5, a.v[1]);
+      w[d][2] = a.same_centre ? w[d][1] : axis_weights<Sparse>(s - 0.5, a.v[2]);
     }
     for (int c = 0; c < 3; ++c) {
       const Axis1& wx = w[0][c == 0 ? 0 : 1];
@@ -130,9 +162,9 @@ class StencilMaker {
       out.face_first[c][0] = wx.first;
       out.face_first[c][1] = wy.first;
       out.face_first[c][2] = wz.first;
-      fill(lattice_[c], wx, wy, wz, out.face[c]);
+      fill<Sparse>(lattice_[c], wx, wy, wz, out.face[c]);
     }
-    fill(lattice_[3], w[0][2], w[1][2], w[2][2], out.cell);
+    fill<Sparse>(lattice_[3], w[0][2], w[1][2], w[2][2], out.cell);
   }
 
  private:
@@ -152,12 +184,26 @@ class StencilMaker {
   struct Lattice {
     std::ptrdiff_t halo, sx, sy;  // field layout: index = ((k+h) sy + (j+h)) sx + (i+h)
   };
+  template <bool Sparse>
   static Axis1 axis_weights(double s, const Variant& v) {
     s = std::clamp(s, v.lo, v.hi);
-    const LinearWeights l = v.half_width <= 0.0 ? linear_weights(s) : square_filter_weights(s, v.half_width);
-    if (v.half_width > 0.0 && l.first > v.last_first) return {v.last_first, l.w[1], l.w[0]};  // all weight on the upper node
-    return {l.first, l.w[0], l.w[1]};
+    if constexpr (!Sparse) {  // linear_weights(s), bitwise
+      const double f = floor_clamped(s);
+      const double t = s - f;
+      return {int(f), 1.0 - t, t};
+    }
+    // square_filter_weights(s, half_width), bitwise.
+    const double lo = s + 0.5 - v.half_width;
+    const double hi = s + 0.5 + v.half_width;
+    const double f = floor_clamped(lo);
+    const bool single = floor_clamped(hi) == f || hi == f + 1.0;
+    const double w0 = (f + 1.0 - lo) / (hi - lo);
+    Axis1 a{int(f), single ? 1.0 : w0, single ? 0.0 : 1.0 - w0};
+    if (a.first > v.last_first) a = {v.last_first, a.w1, a.w0};  // all weight on the upper node
+    return a;
   }
+  static double floor_clamped(double x) { return floor_small(x); }  // x is clamped: small
+  template <bool Sparse>
   static void fill(const Lattice& l, const Axis1& wx, const Axis1& wy, const Axis1& wz, Stencil8& s) {
     s.base = std::size_t(((wz.first + l.halo) * l.sy + (wy.first + l.halo)) * l.sx + wx.first + l.halo);
     const double xy[4] = {wx.w0 * wy.w0, wx.w1 * wy.w0, wx.w0 * wy.w1, wx.w1 * wy.w1};
@@ -165,10 +211,26 @@ class StencilMaker {
       s.weight[q] = xy[q] * wz.w0;
       s.weight[q + 4] = xy[q] * wz.w1;
     }
+    if constexpr (!Sparse) {
+      s.nonzero = 0xffu;
+      return;
+    }
+    // The nodes of nonzero weight, from the axes' (the weights are fractions of a cell, far from
+    // underflow, so a product is zero exactly where one of its factors is).
+    const unsigned mx = (wx.w0 != 0.0 ? 1u : 0u) | (wx.w1 != 0.0 ? 2u : 0u);
+    const unsigned my = (wy.w0 != 0.0 ? 1u : 0u) | (wy.w1 != 0.0 ? 2u : 0u);
+    const unsigned mz = (wz.w0 != 0.0 ? 1u : 0u) | (wz.w1 != 0.0 ? 2u : 0u);
+    unsigned mxy = 0;
+    for (int b = 0; b < 2; ++b)
+      if (my >> b & 1u) mxy |= mx << (2 * b);
+    s.nonzero = 0;
+    for (int c = 0; c < 2; ++c)
+      if (mz >> c & 1u) s.nonzero |= mxy << (4 * c);
   }
   Eigen::Vector3d origin_, spacing_;
   Axis axis_[3];
   Lattice lattice_[4];
+  bool sparse_ = false;
 };
 
 GasSample sample_gas(const StaggeredGrid& g, const GasFields& f, const Eigen::Vector3d& x);

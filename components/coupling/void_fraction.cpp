@@ -16,6 +16,7 @@ namespace {
 
 // A cell index along one axis for a deposit: wrap through periodic sides, clamp elsewhere.
 inline int fold_cell(int n, int N, bool periodic) {
+  if (n >= 0 && n < N) return n;  // nearly every cell: no integer division
   if (periodic) {
     const int m = n % N;
     return m < 0 ? m + N : m;

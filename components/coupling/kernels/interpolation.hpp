@@ -10,6 +10,13 @@
 
 namespace vb::gas {
 
+// std::floor(x), exact, for |x| < 2^62 (lattice coordinates are far below): SSE2, the baseline
+// this builds for, has no rounding instruction, and GCC's inline std::floor is a long sequence.
+inline double floor_small(double x) {
+  const double t = double(static_cast<long long>(x));  // truncation towards zero
+  return t - double(t > x);
+}
+
 // Linear weights along one axis: value = w[0] f(first) + w[1] f(first + 1).
 struct LinearWeights {
   int first = 0;
@@ -17,7 +24,7 @@ struct LinearWeights {
 };
 
 inline LinearWeights linear_weights(double s) {
-  const double f = std::floor(s);
+  const double f = floor_small(s);
   const double t = s - f;
   return {int(f), {1.0 - t, t}};
 }
@@ -47,14 +54,14 @@ inline TrilinearWeights trilinear_weights(double sx, double sy, double sz) {
 inline int box_filter_fractions(double x, double width, double h, int& first, double* fraction,
                                 int max_cells) {
   if (width <= 0.0) {
-    first = int(std::floor(x / h));
+    first = int(floor_small(x / h));
     fraction[0] = 1.0;
     return 1;
   }
   const double lo = (x - 0.5 * width) / h;
   const double hi = (x + 0.5 * width) / h;
-  first = int(std::floor(lo));
-  int last = int(std::floor(hi));
+  first = int(floor_small(lo));
+  int last = int(floor_small(hi));
   if (last > first && double(last) == hi) --last;  // the right end on a face adds nothing
   int count = last - first + 1;
   if (count > max_cells) count = max_cells;  // caller sized max_cells from width/h; guard only
@@ -83,8 +90,8 @@ inline int box_filter_fractions(double x, double width, double h, int& first, do
 inline LinearWeights square_filter_weights(double s, double half_width) {
   const double lo = s + 0.5 - half_width;  // in dual-cell units, dual cell n is [n, n + 1)
   const double hi = s + 0.5 + half_width;
-  const double f = std::floor(lo);
-  if (std::floor(hi) == f || hi == f + 1.0) return {int(f), {1.0, 0.0}};
+  const double f = floor_small(lo);
+  if (floor_small(hi) == f || hi == f + 1.0) return {int(f), {1.0, 0.0}};
   const double w0 = (f + 1.0 - lo) / (hi - lo);
   return {int(f), {w0, 1.0 - w0}};
 }
