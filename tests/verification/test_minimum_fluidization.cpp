@@ -315,7 +315,9 @@ TEST(GasVerification, MinimumFluidizationOfThePapersBed) {
   std::vector<double> us, dps;
   for (const Step& s : curve) {
     us.push_back(s.U), dps.push_back(s.dp);
-    if (s.U >= 0.30 - 1e-12) EXPECT_NEAR(s.dp / weight, 1.0, 0.05) << "U = " << s.U;
+    if (s.U >= 0.30 - 1e-12) {
+      EXPECT_NEAR(s.dp / weight, 1.0, 0.05) << "U = " << s.U;
+    }
   }
   const vb::testing::UmfFit fit = vb::testing::fit_umf(us, dps, weight);
   ASSERT_GT(fit.plateau_points, 0);
