@@ -93,17 +93,24 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
                                          std::span<Eigen::Vector3d> force,
                                          InterphaseExchange* exchange, double weight,
                                          std::size_t begin, std::size_t end) const {
-  // Square-filter stencils are sparse (StencilMaker::sparse): their loop visits only the nodes of
-  // nonzero weight (apply_stencil_nonzero), bitwise the same as the dense loop.
-  if (s.interpolation_filter_width > 0.0)
-    return particle_loop<true>(gas, props, wall_velocity_z, s, particles, force, exchange, weight, begin, end);
-  return particle_loop<false>(gas, props, wall_velocity_z, s, particles, force, exchange, weight, begin, end);
+  // Tangential lattices stop at their interior nodes along no-slip axes (DragSettings::near_walls);
+  // interpolation and reaction share the weights, so the exchange still balances to round-off.
+  std::array<std::array<bool, 3>, 3> interior_only{};
+  if (s.near_walls == NearWallInterpolation::nearest_interior)
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 2; ++d) interior_only[c][d] = d != c && layout_.kind(d) == AxisKind::no_slip;
+  const StencilMaker make(layout_.grid(), interior_only, s.interpolation_filter_width);
+  // Square-filter stencils are sparse: their loop visits only the nodes of nonzero weight
+  // (apply_stencil_nonzero), bitwise the same as the dense loop.
+  if (make.sparse())
+    return particle_loop<true>(gas, props, wall_velocity_z, s, make, particles, force, exchange, weight, begin, end);
+  return particle_loop<false>(gas, props, wall_velocity_z, s, make, particles, force, exchange, weight, begin, end);
 }
 
 template <bool Sparse>
 CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProperties& props,
                                            double wall_velocity_z, const DragSettings& s,
-                                           const ParticleView& particles,
+                                           const StencilMaker& make, const ParticleView& particles,
                                            std::span<Eigen::Vector3d> force,
                                            InterphaseExchange* exchange, double weight,
                                            std::size_t begin, std::size_t end) const {
@@ -118,13 +125,6 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
       lo[c][d] = layout_.active_lo(c, d);
       hi[c][d] = layout_.active_hi(c, d) - 1;
     }
-  // Tangential lattices stop at their interior nodes along no-slip axes (DragSettings::near_walls);
-  // interpolation and reaction share the weights, so the exchange still balances to round-off.
-  std::array<std::array<bool, 3>, 3> interior_only{};
-  if (s.near_walls == NearWallInterpolation::nearest_interior)
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < 2; ++d) interior_only[c][d] = d != c && layout_.kind(d) == AxisKind::no_slip;
-  const StencilMaker make(g, interior_only, s.interpolation_filter_width);
   const double* const u[3] = {gas.velocity[0].values.data(), gas.velocity[1].values.data(), gas.velocity[2].values.data()};
   const double* const dp[3] = {gas.pressure_gradient[0].values.data(), gas.pressure_gradient[1].values.data(),
                                gas.pressure_gradient[2].values.data()};

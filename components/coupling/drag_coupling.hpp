@@ -36,6 +36,7 @@
 
 #include "components/gas/boundary.hpp"
 #include "components/gas/gas_solver.hpp"
+#include "components/coupling/interpolation.hpp"
 #include "components/coupling/kernels/drag.hpp"
 #include "framework/data/particle_set.hpp"
 
@@ -101,10 +102,12 @@ class DragCoupling {
                              const ParticleView& particles, std::span<Eigen::Vector3d> force,
                              InterphaseExchange* exchange, double weight, std::size_t begin,
                              std::size_t end) const;
+  // apply_range's particles with `make`'s stencils (Sparse == make.sparse()).
   template <bool Sparse>
   CouplingTotals particle_loop(const GasFields& gas, const GasProperties& props,
                                double wall_velocity_z, const DragSettings& s,
-                               const ParticleView& particles, std::span<Eigen::Vector3d> force,
+                               const StencilMaker& make, const ParticleView& particles,
+                               std::span<Eigen::Vector3d> force,
                                InterphaseExchange* exchange, double weight, std::size_t begin,
                                std::size_t end) const;
   mutable std::vector<InterphaseExchange> scratch_;  // per-thread reaction, see apply()

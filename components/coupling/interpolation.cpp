@@ -48,7 +48,6 @@ StencilMaker::StencilMaker(const StaggeredGrid& g, const std::array<std::array<b
   origin_ = cs.origin;
   spacing_ = cs.spacing;
   sparse_ = filter_width > 0.0;
-  sparse_ = filter_width > 0.0;
   for (int d = 0; d < 3; ++d) {
     // The centre-aligned face lattices all stop at interior nodes along d, or none does.
     const bool centre_interior = interior_only[std::size_t((d + 1) % 3)][std::size_t(d)];

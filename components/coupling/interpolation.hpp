@@ -187,22 +187,14 @@ class StencilMaker {
   template <bool Sparse>
   static Axis1 axis_weights(double s, const Variant& v) {
     s = std::clamp(s, v.lo, v.hi);
-    if constexpr (!Sparse) {  // linear_weights(s), bitwise
-      const double f = floor_clamped(s);
-      const double t = s - f;
-      return {int(f), 1.0 - t, t};
+    if constexpr (!Sparse) {
+      const LinearWeights l = linear_weights(s);
+      return {l.first, l.w[0], l.w[1]};
     }
-    // square_filter_weights(s, half_width), bitwise.
-    const double lo = s + 0.5 - v.half_width;
-    const double hi = s + 0.5 + v.half_width;
-    const double f = floor_clamped(lo);
-    const bool single = floor_clamped(hi) == f || hi == f + 1.0;
-    const double w0 = (f + 1.0 - lo) / (hi - lo);
-    Axis1 a{int(f), single ? 1.0 : w0, single ? 0.0 : 1.0 - w0};
-    if (a.first > v.last_first) a = {v.last_first, a.w1, a.w0};  // all weight on the upper node
-    return a;
+    const LinearWeights l = square_filter_weights(s, v.half_width);
+    if (l.first > v.last_first) return {v.last_first, l.w[1], l.w[0]};  // all weight on the upper node
+    return {l.first, l.w[0], l.w[1]};
   }
-  static double floor_clamped(double x) { return floor_small(x); }  // x is clamped: small
   template <bool Sparse>
   static void fill(const Lattice& l, const Axis1& wx, const Axis1& wy, const Axis1& wz, Stencil8& s) {
     s.base = std::size_t(((wz.first + l.halo) * l.sy + (wy.first + l.halo)) * l.sx + wx.first + l.halo);
