@@ -25,9 +25,16 @@ std::size_t pair_block(ParticleStore& s, NeighbourList& nl, const ContactContext
   const PosRad* __restrict pos = s.pos.data();
   const std::uint32_t* __restrict nbr = nl.nbr.data();
   Vec3* __restrict hist = nl.history.data();
+  std::uint8_t* __restrict set = nl.history_set.data();
   const std::uint32_t* __restrict row = nl.row_start.data();
   std::size_t contacts = 0;
   Batch b;
+  if (c.filter && nl.pair_row.size() == nl.nbr.size()) {
+    contacts = c.filter(b, L, nl.pair_row.data(), nbr, set, row[lo], row[hi], rolling, uniform);
+    if (b.count > 0) contacts += std::size_t(b.count), evaluate(b, L, rolling, uniform);
+    flush_row(b, s.ft.data());
+    return contacts;
+  }
   for (std::uint32_t i = lo; i < hi; ++i) {
     const PosRad pi = pos[i];
     const std::uint32_t end = row[i + 1];
@@ -41,7 +48,10 @@ std::size_t pair_block(ParticleStore& s, NeighbourList& nl, const ContactContext
       const bool touching = dx * dx + dy * dy + dz * dz < rsum * rsum;
       b.i[b.count] = i, b.j[b.count] = j, b.k[b.count] = k;
       b.count += touching;
-      if (!touching & !is_zero(hist[k])) hist[k] = Vec3{};  // a contact just ended (rare)
+      // A contact just ended (rare): its history goes back to zero. The flag byte stands in for
+      // reading the history itself, which cost more than the distance test.
+      if (!touching & (set[k] != 0) && !is_zero(hist[k])) hist[k] = Vec3{};
+      set[k] = touching;
       if (b.count == kBatch) contacts += kBatch, evaluate(b, L, rolling, uniform);
     }
   }
@@ -117,6 +127,8 @@ ContactCounts add_contact_forces(ParticleStore& s, NeighbourList& nl, const std:
                                  std::vector<std::vector<ForceTorque>>& spill) {
   const int nt = nl.threads;
   spill.resize(nt);
+  // The lists keep their flags (rebuild, restore); this is for lists whose histories were edited.
+  if (nl.history_set.size() != nl.history.size()) nl.mark_histories();
   // No OpenMP region for one thread: a team costs microseconds per call.
   if (nt == 1) return contact_forces_in_region(0, s, nl, walls, states, c, spill);
   std::vector<ContactCounts> part(nt);

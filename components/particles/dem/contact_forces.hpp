@@ -25,6 +25,10 @@ struct ContactContext {
   bool rolling = false;
   // The SIMD pair-batch kernel (pair_batch.hpp).
   void (*kernel)(Batch&, const PairLoop&, bool rolling, bool uniform) = nullptr;
+  // Its candidate test W entries at a time (pair_batch.hpp's PairFilter), or nullptr for the
+  // scalar test; both queue the same contacts in the same order.
+  std::size_t (*filter)(Batch&, const PairLoop&, const std::uint32_t*, const std::uint32_t*, std::uint8_t*,
+                        std::uint32_t, std::uint32_t, bool, bool) = nullptr;
 };
 
 struct ContactCounts {
@@ -40,7 +44,8 @@ ContactCounts add_contact_forces(ParticleStore& s, NeighbourList& nl, const std:
 // The same from inside an OpenMP region of nl.threads threads, each calling it with its number t
 // (spill must hold nl.threads buffers): block t's pairs, a barrier, the spills landing in block
 // t, a barrier, block t's wall entries. Returns thread t's counts; thread 0's times are the
-// phases' ends, measured after the barriers.
+// phases' ends, measured after the barriers. nl.history_set must match nl.history (as rebuild()
+// and restore() leave it; add_contact_forces re-marks edited lists).
 ContactCounts contact_forces_in_region(int t, ParticleStore& s, NeighbourList& nl, const std::vector<Wall>& walls,
                                        const std::vector<WallState>& states, const ContactContext& c,
                                        std::vector<std::vector<ForceTorque>>& spill);

@@ -56,6 +56,7 @@ DemSolver::DemSolver(DemSettings settings, MaterialTable materials)
   ranks_ = parallel::size();
   const BatchKernel k = batch_kernel(settings_.simd);
   kernel_ = k.evaluate;
+  filter_ = k.filter;
   kernel_isa_ = k.isa;
 }
 
@@ -393,7 +394,7 @@ void DemSolver::compute_forces(double t, double history_dt) {
   if (nt != list_.threads) list_.partition(nt);
   reset_forces(store_, gravity_(t), nt);
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t);
-  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), history_dt, rolling_, kernel_};
+  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), history_dt, rolling_, kernel_, filter_};
   const ContactCounts n = add_contact_forces(store_, list_, walls_, wall_now_, ctx, spill_);
   pair_contacts_ = n.pairs;
   wall_contacts_ = n.walls;
@@ -419,7 +420,7 @@ void DemSolver::step() {
   if (store_.size() > store_.n_free)
     presc = {prescribed_.law->at(t).displacement, prescribed_.law->at(t_half).velocity, prescribed_.axis};
   const Eigen::Vector3d g = gravity_(t);
-  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), dt, rolling_, kernel_};
+  const ContactContext ctx{materials_.pair_table(), int(materials_.size()), dt, rolling_, kernel_, filter_};
   const bool whole = !half_step_;
   spill_.resize(nt);
   if (relaxing_) limit_drift_speeds(store_, dt, settings_.relax_max_speed, whole);

@@ -12,6 +12,8 @@ void NeighbourList::forget() {
   row_start.clear();
   nbr.clear();
   history.clear();
+  history_set.clear();
+  pair_row.clear();
   wall_particle.clear();
   wall_index.clear();
   wall_history.clear();
@@ -75,6 +77,12 @@ void NeighbourList::restore(std::vector<PairHistory> pairs, std::vector<WallHist
       ++w;
     if (w < wall_particle.size() && wall_particle[w] == h.particle && wall_index[w] == h.wall) wall_history[w] = h.xi;
   }
+  mark_histories();
+}
+
+void NeighbourList::mark_histories() {
+  history_set.resize(history.size());
+  for (std::size_t k = 0; k < history.size(); ++k) history_set[k] = !is_zero(history[k]);
 }
 
 namespace {
@@ -245,6 +253,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       pairs += p.nbr.size(), wall_entries += p.wall_particle.size();
     }
     nbr.resize(pairs);
+    pair_row.resize(pairs);
     history.resize(pairs);
     wall_particle.resize(wall_entries);
     wall_index.resize(wall_entries);
@@ -261,7 +270,11 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     const Part& p = parts_[t];
     const std::size_t lo = n_free * t / nt, hi = n_free * (t + 1) / nt;
     std::uint32_t k = std::uint32_t(p.pair_offset);
-    for (std::size_t i = lo; i < hi; ++i) row_start[i] = k, k += p.len[i - lo];
+    for (std::size_t i = lo; i < hi; ++i) {
+      row_start[i] = k;
+      std::fill(pair_row.begin() + k, pair_row.begin() + k + p.len[i - lo], std::uint32_t(i));
+      k += p.len[i - lo];
+    }
     if (t == nt - 1) row_start[n_free] = k;
     std::copy(p.nbr.begin(), p.nbr.end(), nbr.begin() + std::ptrdiff_t(p.pair_offset));
     std::copy(p.wall_particle.begin(), p.wall_particle.end(), wall_particle.begin() + std::ptrdiff_t(p.wall_offset));
@@ -315,6 +328,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
   timings.carry -= t0_times.pairs + t0_times.walls;
 
   if (!by_row) restore(std::move(old_pairs), std::move(old_walls));
+  else mark_histories();
   partition(threads);
   lap(timings.carry);
 }

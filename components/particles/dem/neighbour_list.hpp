@@ -69,6 +69,14 @@ class NeighbourList {
   std::vector<std::uint32_t> row_start;
   std::vector<std::uint32_t> nbr;
   std::vector<Vec3> history;
+  // Per pair entry, its row's particle i (so the pair loop can test entries across rows).
+  std::vector<std::uint32_t> pair_row;
+  // Per pair entry, 1 where its history may be non-zero: it touched at the last evaluation or was
+  // carried or restored non-zero (0 means the history is zero of either sign). The pair loop
+  // reads these bytes, not the 24-byte histories, to find the contacts that have just ended.
+  std::vector<std::uint8_t> history_set;
+  // Recomputes history_set from history (after a rebuild, restore(), or a direct edit of history).
+  void mark_histories();
   // Wall entries.
   std::vector<std::uint32_t> wall_particle;
   std::vector<std::uint16_t> wall_index;

@@ -60,8 +60,23 @@ inline void flush_row(Batch& b, ForceTorque* ft) {
   for (double& v : b.row_sum) v = 0.0;
 }
 
+// The pair loop's candidate test over the list entries [k0, k1) of a thread's rows, W entries at
+// a time across row boundaries (row_of gives each entry's particle i): queues the touching pairs
+// into b in list order, evaluating each batch that fills, clears the history of a contact that
+// has just ended, and sets history_set to the touching flags (NeighbourList::history_set).
+// Returns the contacts queued. The same contacts in the same order as the scalar loop
+// (contact_forces.cpp), so the sums are bitwise the same; batches are evaluated when fewer than W
+// places are left, and where a batch ends does not change a sum (Batch::row).
+using PairFilter = std::size_t (*)(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
+                                   std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
+                                   bool uniform);
+std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
+                                std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
+                                bool uniform);
+
 struct BatchKernel {
   BatchEvaluator evaluate;
+  PairFilter filter;  // nullptr: the scalar candidate test
   const char* isa;  // "sse2", "avx2", "avx512"
   int width;
 };
