@@ -5,6 +5,7 @@
 // histories bitwise (signs of zero included), the touching flags, and the contact counts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -104,5 +105,51 @@ TEST(DemPairFilter, EightWideTestQueuesTheScalarTestsContacts) {
       }
     }
     EXPECT_GT(ended, 300u);
+  }
+}
+
+// The rebuild's AVX-512 candidate scan (eight binned records at a time, one chunk per run of
+// cells) builds the scalar scan's lists entry for entry, with the same counts for the skin's
+// choice and the row work: mixed radii, a few beads far outside the grid's box (clamped into its
+// edge cells), prescribed beads, sorted and unsorted stores, 1 to 3 threads.
+TEST(DemPairFilter, EightWideScanBuildsTheScalarScansLists) {
+  BatchKernel wide;
+  try {
+    wide = batch_kernel("avx512");
+  } catch (const ConfigError&) {
+    GTEST_SKIP() << "this CPU has no AVX-512; the scalar scan is the only one it runs";
+  }
+  ASSERT_NE(wide.scan, nullptr);
+  const CellGrid grid({0, 0, 0}, {0.004, 0.004, 0.004}, 0.65e-3);
+  for (bool sorted : {false, true}) {
+    ParticleStore s = random_store(3000, 150, 5);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> far(-0.01, 0.014), small(0.05e-3, 0.3e-3);
+    for (std::size_t i = 0; i < s.size(); i += 7) s.pos[i].r = small(rng);
+    for (std::size_t i = 3; i < s.size(); i += 211) s.pos[i].x = far(rng), s.pos[i].z = far(rng);
+    if (sorted) {  // index order = cell order, as after the solver's spatial sort
+      std::vector<std::uint32_t> order(s.n_free);
+      for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return grid.cell_of(s.pos[a].x, s.pos[a].y, s.pos[a].z) < grid.cell_of(s.pos[b].x, s.pos[b].y, s.pos[b].z);
+      });
+      for (std::uint32_t i = std::uint32_t(s.n_free); i < s.size(); ++i) order.push_back(i);
+      s.permute(order);
+    }
+    for (int threads : {1, 2, 3}) {
+      NeighbourList scalar, eight;
+      scalar.threads = eight.threads = threads;
+      eight.scan = wide.scan;
+      scalar.rebuild(s, grid, 0.06e-3, true, {}, {}, {});
+      eight.rebuild(s, grid, 0.06e-3, true, {}, {}, {});
+      ASSERT_GT(scalar.nbr.size(), 3000u);
+      EXPECT_EQ(eight.row_start, scalar.row_start) << threads << " threads, sorted " << sorted;
+      EXPECT_EQ(eight.nbr, scalar.nbr) << threads << " threads, sorted " << sorted;
+      EXPECT_EQ(eight.pair_row, scalar.pair_row) << threads << " threads, sorted " << sorted;
+      EXPECT_EQ(eight.row_work, scalar.row_work) << threads << " threads, sorted " << sorted;
+      EXPECT_EQ(eight.candidates_half_skin, scalar.candidates_half_skin) << threads << " threads";
+      EXPECT_EQ(eight.own_candidates, scalar.own_candidates) << threads << " threads";
+      EXPECT_GT(scalar.candidates_half_skin, 0u);
+    }
   }
 }

@@ -57,6 +57,7 @@ DemSolver::DemSolver(DemSettings settings, MaterialTable materials)
   const BatchKernel k = batch_kernel(settings_.simd);
   kernel_ = k.evaluate;
   filter_ = k.filter;
+  list_.scan = k.scan;
   kernel_isa_ = k.isa;
 }
 

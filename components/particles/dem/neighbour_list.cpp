@@ -181,34 +181,53 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     p.clearance.assign(nw, INFINITY);
     p.len.reserve(hi - lo);
     std::size_t half = 0, own = 0, own_half = 0;
+    std::size_t used = 0;  // entries of p.nbr in use; its size is the room reserved
     for (std::size_t i = lo; i < hi; ++i) {
       const std::size_t half_before = half;
       const PosRad pi = s.pos[i];
       int ix, iy, iz;
       grid.coords(pi.x, pi.y, pi.z, ix, iy, iz);
+      // The nine runs of the bins the 27 cells around the particle's cell make (x is the fastest
+      // index, so each row of three cells is one run).
       const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, grid.nx - 1);
-      // Room for every particle of the 27 cells, so the scan below can store branch-free.
-      std::size_t room = 0;
-      for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
-        for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy)
-          room += cell_start[grid.index(x1, cy, cz) + 1] - cell_start[grid.index(x0, cy, cz)];
-      const std::size_t first = p.nbr.size();
-      p.nbr.resize(first + room);
-      std::uint32_t* out = p.nbr.data() + first;
-      std::uint32_t count = 0, touching = 0;
+      const int run_cells = x1 - x0 + 1;
+      CandidateRuns runs;
+      std::uint32_t run_first_cell[9];
+      std::uint32_t room = 0;
       for (int cz = std::max(iz - 1, 0); cz <= std::min(iz + 1, grid.nz - 1); ++cz)
         for (int cy = std::max(iy - 1, 0); cy <= std::min(iy + 1, grid.ny - 1); ++cy) {
-          // Cells whose last (largest) index is <= i hold no j > i: skipped before any position
-          // is read. Since the store is sorted by these cells every few rebuilds, that is most
-          // of the layer below a particle and part of its own row of cells.
-          std::uint32_t m0 = cell_start[grid.index(x0, cy, cz)];
-          const std::uint32_t m1 = cell_start[grid.index(x1, cy, cz) + 1];
-          for (int cx = x0; cx < x1 && m0 < m1; ++cx) {
-            const std::uint32_t e = cell_start[grid.index(cx, cy, cz) + 1];
-            if (e > m0 && items[e - 1] > i) break;
-            m0 = e;
-          }
-          for (std::uint32_t m = m0; m < m1; ++m) {
+          const std::uint32_t c0 = grid.index(x0, cy, cz);
+          run_first_cell[runs.n] = c0;
+          runs.begin[runs.n] = cell_start[c0];
+          runs.end[runs.n] = cell_start[c0 + std::uint32_t(run_cells)];
+          room += runs.end[runs.n] - runs.begin[runs.n];
+          ++runs.n;
+        }
+      // Room for every particle of the 27 cells (and the SIMD scan's eight-entry stores), so
+      // the scan can store branch-free.
+      if (used + room + 8 > p.nbr.size()) p.nbr.resize(std::max(2 * p.nbr.size(), used + room + 8));
+      std::uint32_t* out = p.nbr.data() + used;
+      std::uint32_t count = 0, touching = 0;
+      // Cells whose last (largest) index is <= i hold no j > i: skipped before any position is
+      // read. Since the store is sorted by these cells every few rebuilds, that is most of the
+      // layer below a particle and part of its own row of cells.
+      // Branch-free (which cells go is in no pattern a predictor could follow): a leading cell
+      // goes while every cell before it went and it is empty or its last index is <= i.
+      for (int r = 0; r < runs.n; ++r) {
+        std::uint32_t m0 = runs.begin[r];
+        bool skipping = true;
+        for (int cx = 0; cx + 1 < run_cells; ++cx) {
+          const std::uint32_t e = cell_start[run_first_cell[r] + std::uint32_t(cx) + 1];
+          skipping = skipping & ((e <= m0) | (items[std::max(e, 1u) - 1] <= i));
+          m0 = skipping ? e : m0;
+        }
+        runs.begin[r] = m0;
+      }
+      if (scan) {
+        count = scan(pi, std::uint32_t(i), skin, items, binned, runs, out, half, touching);
+      } else {
+        for (int r = 0; r < runs.n; ++r)
+          for (std::uint32_t m = runs.begin[r]; m < runs.end[r]; ++m) {
             const std::uint32_t j = items[m];
             const PosRad pj = binned[m];
             const double dx = pi.x - pj.x, dy = pi.y - pj.y, dz = pi.z - pj.z;
@@ -221,14 +240,15 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
             // 1 + candidates + 6 x contacts at the build (row_work in neighbour_list.hpp).
             touching += keep & (d2 < rs * rs);
           }
-        }
+      }
       sort_row(out, count);
       if (s.ghost.empty() || !s.ghost[i]) own += count, own_half += half - half_before;
-      p.nbr.resize(first + count);
+      used += count;
       p.len.push_back(count);
       row_work[i] = 1 + count + 6 * touching;
       built_at[i] = Eigen::Vector3d(pi.x, pi.y, pi.z);
     }
+    p.nbr.resize(used);
     p.half_skin = half, p.own = own, p.own_half_skin = own_half;
     lapt(t0_times.pairs);
     for (std::size_t i = lo; i < hi; ++i) {

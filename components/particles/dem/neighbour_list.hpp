@@ -21,6 +21,13 @@
 
 namespace vb::dem {
 
+// The runs of the cell bins a rebuild scans for one particle's row: the rows of cells around it,
+// less the cells that hold no j > i (neighbour_list.cpp).
+struct CandidateRuns {
+  std::uint32_t begin[9], end[9];
+  int n = 0;
+};
+
 struct PairHistory {
   std::uint32_t i, j;  // store indices, i < j
   Vec3 xi;  // tangential displacement of i relative to j
@@ -104,6 +111,10 @@ class NeighbourList {
   // those, the ones closer than half the skin.
   std::size_t own_candidates = 0, own_candidates_half_skin = 0;
   RebuildTimings timings;
+  // The SIMD candidate scan of the pair rows (pair_batch.hpp), or nullptr for the scalar one;
+  // both build the same lists.
+  std::uint32_t (*scan)(const PosRad&, std::uint32_t, double, const std::uint32_t*, const PosRad*,
+                        const CandidateRuns&, std::uint32_t*, std::size_t&, std::uint32_t&) = nullptr;
 
  private:
   // Kept between rebuilds so that a rebuild allocates nothing in the common case: the previous

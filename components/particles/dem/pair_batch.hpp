@@ -74,9 +74,23 @@ std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t
                                 std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
                                 bool uniform);
 
+// The rebuild's candidate test of particle i (position and radius pi) against the binned
+// particles of the runs (their indices items[m], their positions binned[m]): appends to out, in
+// run order, every j > i closer than r_i + r_j + skin, and adds to `half` and `touching` how many
+// of those are closer than r_i + r_j + skin / 2 and r_i + r_j. Returns how many it appended; out
+// must have room for all the runs' particles and 8 more. The same lists and counts as the scalar
+// scan in neighbour_list.cpp.
+using CandidateScan = std::uint32_t (*)(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
+                                        const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
+                                        std::size_t& half, std::uint32_t& touching);
+std::uint32_t scan_candidates_avx512(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
+                                     const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
+                                     std::size_t& half, std::uint32_t& touching);
+
 struct BatchKernel {
   BatchEvaluator evaluate;
   PairFilter filter;  // nullptr: the scalar candidate test
+  CandidateScan scan;  // nullptr: the scalar scan of the rebuild
   const char* isa;  // "sse2", "avx2", "avx512"
   int width;
 };

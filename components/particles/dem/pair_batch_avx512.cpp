@@ -33,12 +33,37 @@ constexpr ByteMasks kByteMasks;
 // Bytes of 0 or 1 to their mask: the multiplier puts byte l's bit at bit 56 + l, and no two of
 // its partial products share a bit, so nothing carries.
 inline unsigned mask_of_bytes(std::uint64_t b) { return unsigned((b * 0x0102040810204080ULL) >> 56); }
+
+// x, y, z and r of eight PosRad records held two to a register ([x0 y0 z0 r0 x1 y1 z1 r1], ...):
+// two rounds of two-source permutes.
+struct Fields {
+  __m512d x, y, z, r;
+};
+inline Fields transpose(__m512d q0, __m512d q1, __m512d q2, __m512d q3) {
+  const __m512i first = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), second = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
+  const __m512i lower = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), upper = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  const __m512d xy01 = _mm512_permutex2var_pd(q0, first, q1), zr01 = _mm512_permutex2var_pd(q0, second, q1);
+  const __m512d xy23 = _mm512_permutex2var_pd(q2, first, q3), zr23 = _mm512_permutex2var_pd(q2, second, q3);
+  return {_mm512_permutex2var_pd(xy01, lower, xy23), _mm512_permutex2var_pd(xy01, upper, xy23),
+          _mm512_permutex2var_pd(zr01, lower, zr23), _mm512_permutex2var_pd(zr01, upper, zr23)};
+}
+// The records pos[idx[l]] of lanes l < n (lanes from n on repeat lane 0's): one 32-byte load per
+// record (hardware gathers of the four fields measured slower).
+inline Fields load_records(const PosRad* pos, const std::uint32_t* idx, std::uint32_t n) {
+  std::uint32_t id[8];
+  if (n == 8) std::memcpy(id, idx, sizeof id);
+  else
+    for (std::uint32_t l = 0; l < 8; ++l) id[l] = idx[l < n ? l : 0];
+  auto two = [&](int l) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(&pos[id[l]].x)), _mm256_load_pd(&pos[id[l + 1]].x), 1);
+  };
+  return transpose(two(0), two(2), two(4), two(6));
+}
 }  // namespace
 
 std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
                                 std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
                                 bool uniform) {
-  const double* pb = &L.pos[0].x;
   std::size_t contacts = 0;
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 0, 0, 0, 0, 0, 0, 0);
   for (std::uint32_t k = k0; k < k1; k += 8) {
@@ -46,13 +71,9 @@ std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t
     const __mmask16 valid = __mmask16((1u << n) - 1);
     const __m512i vi = _mm512_maskz_loadu_epi32(valid, row_of + k);
     const __m512i vj = _mm512_maskz_loadu_epi32(valid, nbr + k);
-    // PosRad is four doubles: record m starts at double 4 m.
-    const __m256i oi = _mm512_castsi512_si256(_mm512_slli_epi32(vi, 2));
-    const __m256i oj = _mm512_castsi512_si256(_mm512_slli_epi32(vj, 2));
-    const __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(oi, pb + 0, 8), _mm512_i32gather_pd(oj, pb + 0, 8));
-    const __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(oi, pb + 1, 8), _mm512_i32gather_pd(oj, pb + 1, 8));
-    const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(oi, pb + 2, 8), _mm512_i32gather_pd(oj, pb + 2, 8));
-    const __m512d rs = _mm512_add_pd(_mm512_i32gather_pd(oi, pb + 3, 8), _mm512_i32gather_pd(oj, pb + 3, 8));
+    const Fields a = load_records(L.pos, row_of + k, n), c = load_records(L.pos, nbr + k, n);
+    const __m512d dx = _mm512_sub_pd(a.x, c.x), dy = _mm512_sub_pd(a.y, c.y), dz = _mm512_sub_pd(a.z, c.z);
+    const __m512d rs = _mm512_add_pd(a.r, c.r);
     // (dx dx + dy dy) + dz dz < rs rs, as the scalar test rounds it.
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     const unsigned touch = unsigned(_mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ)) & unsigned(valid);
@@ -78,7 +99,52 @@ std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t
   }
   return contacts;
 }
+std::uint32_t scan_candidates_avx512(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
+                                     const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
+                                     std::size_t& half, std::uint32_t& touching) {
+  const __m512d xi = _mm512_set1_pd(pi.x), yi = _mm512_set1_pd(pi.y), zi = _mm512_set1_pd(pi.z);
+  const __m512d ri = _mm512_set1_pd(pi.r), sk = _mm512_set1_pd(skin), half_sk = _mm512_set1_pd(0.5 * skin);
+  const __m512i vi = _mm512_set1_epi32(int(i));
+  // The binned records are contiguous: eight of them are four loads of two records each.
+  auto doubles = [](int d) { return __mmask8(d >= 8 ? 0xFF : d <= 0 ? 0 : (1u << d) - 1); };
+  std::uint32_t count = 0, near_half = 0, near = 0;
+  // Eight records from m, of which the first n (0 to 8) are the run's.
+  auto chunk = [&](std::uint32_t m, std::uint32_t n) {
+    const __mmask8 valid = __mmask8((1u << n) - 1);
+    const __m512i vj = _mm512_maskz_loadu_epi32(__mmask16(valid), items + m);
+    const double* base = &binned[m].x;
+    const int d = int(4 * n);
+    const __m512d q0 = _mm512_maskz_loadu_pd(doubles(d), base), q1 = _mm512_maskz_loadu_pd(doubles(d - 8), base + 8);
+    const __m512d q2 = _mm512_maskz_loadu_pd(doubles(d - 16), base + 16), q3 = _mm512_maskz_loadu_pd(doubles(d - 24), base + 24);
+    const Fields c = transpose(q0, q1, q2, q3);
+    const __m512d dx = _mm512_sub_pd(xi, c.x), dy = _mm512_sub_pd(yi, c.y), dz = _mm512_sub_pd(zi, c.z);
+    const __m512d rs = _mm512_add_pd(ri, c.r);
+    // (dx dx + dy dy) + dz dz against (r_i + r_j + skin)^2, ..., as the scalar scan rounds them.
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __m512d cut = _mm512_add_pd(rs, sk), cut_half = _mm512_add_pd(rs, half_sk);
+    const unsigned keep = unsigned(_mm512_cmpgt_epu32_mask(vj, vi)) & unsigned(valid) &
+                          unsigned(_mm512_cmp_pd_mask(d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ));
+    near_half += unsigned(__builtin_popcount(keep & unsigned(_mm512_cmp_pd_mask(d2, _mm512_mul_pd(cut_half, cut_half), _CMP_LT_OQ))));
+    near += unsigned(__builtin_popcount(keep & unsigned(_mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ))));
+    _mm512_mask_storeu_epi32(out + count, 0xFF, _mm512_maskz_compress_epi32(__mmask16(keep), vj));
+    count += unsigned(__builtin_popcount(keep));
+  };
+  // One chunk per run whatever its length (most runs hold fewer than eight), so the loop does not
+  // branch on the runs' lengths; longer runs go on in a second loop.
+  for (int r = 0; r < runs.n; ++r) {
+    const std::uint32_t m0 = runs.begin[r], len = runs.end[r] - m0;
+    chunk(m0, std::min<std::uint32_t>(len, 8));
+    for (std::uint32_t m = m0 + 8; m < runs.end[r]; m += 8) chunk(m, std::min<std::uint32_t>(runs.end[r] - m, 8));
+  }
+  half += near_half;
+  touching += near;
+  return count;
+}
 #else
+std::uint32_t scan_candidates_avx512(const PosRad&, std::uint32_t, double, const std::uint32_t*, const PosRad*,
+                                     const CandidateRuns&, std::uint32_t*, std::size_t&, std::uint32_t&) {
+  return 0;  // never chosen: batch_kernel offers it only on x86-64
+}
 std::size_t filter_pairs_avx512(Batch&, const PairLoop&, const std::uint32_t*, const std::uint32_t*, std::uint8_t*,
                                 std::uint32_t, std::uint32_t, bool, bool) {
   return 0;  // never chosen: batch_kernel offers it only on x86-64
