@@ -71,7 +71,7 @@ TEST(SkinChoice, StepsAtMostByItsFactorAndStaysInItsBounds) {
 namespace {
 constexpr double kR = 0.25e-3, kRho = 2500.0;
 
-// A dense granular gas in a closed 4 mm box under gravity (216 beads, 0.5 m/s or 0.05 m/s).
+// A dense granular gas in a closed 4 mm box under gravity (216 beads, 0.5 m/s or 0.02 m/s).
 struct GasRun {
   std::vector<Eigen::Vector3d> position;
   double skin = 0.0;
@@ -110,7 +110,7 @@ GasRun granular_gas(double skin, double speed, int steps) {
 TEST(SkinChoice, SolverFollowsTheMotionWithoutChangingTheForces) {
   const double start = 0.2 * 1.2 * kR;  // the solver's first skin: a tenth of the largest diameter
   const GasRun fast = granular_gas(-1.0, 0.5, 3000);
-  const GasRun slow = granular_gas(-1.0, 0.05, 3000);
+  const GasRun slow = granular_gas(-1.0, 0.02, 3000);
   EXPECT_GT(fast.rebuilds, 5);
   // A fast gas wears its skin out in a few steps: a wider one pays; a slow one keeps the
   // default, the lower bound.

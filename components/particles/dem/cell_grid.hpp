@@ -30,9 +30,12 @@ struct CellGrid {
     inv_width = Eigen::Vector3d(nx / ext.x(), ny / ext.y(), nz / ext.z());
   }
   std::size_t cells() const { return std::size_t(nx) * ny * nz; }
+  // floor((x - o) / w) clamped into [0, n - 1]. For t >= 0 the truncation is the floor, and a
+  // t < 0 clamps to 0 either way, so no std::floor is needed (without SSE4.1 it is a long
+  // sequence, and the rebuild calls this three times per particle). A NaN lands in cell 0.
   static int coord(double x, double o, double inv_w, int n) {
-    const double c = std::floor((x - o) * inv_w);
-    return c < 0.0 ? 0 : (c >= n ? n - 1 : int(c));
+    const double t = (x - o) * inv_w;
+    return t >= double(n) ? n - 1 : (t >= 0.0 ? int(t) : 0);
   }
   void coords(double x, double y, double z, int& ix, int& iy, int& iz) const {
     ix = coord(x, origin.x(), inv_width.x(), nx);
@@ -57,6 +60,7 @@ struct CellGrid {
 struct CellBins {
   std::vector<std::uint32_t> cell_start, items;
   std::vector<PosRad> position;
+
   // Work space, kept between builds so a rebuild allocates nothing: the cell of each particle
   // and one count per cell and thread.
   std::vector<std::uint32_t> cell, count;

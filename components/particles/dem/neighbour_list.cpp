@@ -101,12 +101,14 @@ void sort_row(std::uint32_t* a, std::size_t n) {
 }  // namespace
 
 void carry_row_histories(const std::uint32_t* old_nbr, const Vec3* old_history, std::size_t old_n,
-                         const std::uint32_t* nbr, Vec3* history, std::size_t n) {
+                         const std::uint32_t* nbr, Vec3* history, std::size_t n, std::uint8_t* history_set) {
   std::size_t q = 0;
   for (std::size_t k = 0; k < n; ++k) {
     while (q < old_n && old_nbr[q] < nbr[k]) ++q;
     // A zero history of either sign is carried as +0, as the collect-and-restore path does.
-    history[k] = q < old_n && old_nbr[q] == nbr[k] && !is_zero(old_history[q]) ? old_history[q] : Vec3{};
+    const bool carried = q < old_n && old_nbr[q] == nbr[k] && !is_zero(old_history[q]);
+    history[k] = carried ? old_history[q] : Vec3{};
+    if (history_set) history_set[k] = carried;
   }
 }
 
@@ -275,6 +277,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     nbr.resize(pairs);
     pair_row.resize(pairs);
     history.resize(pairs);
+    history_set.resize(pairs);  // set with the carried histories (fill_block) or by restore()
     wall_particle.resize(wall_entries);
     wall_index.resize(wall_entries);
     wall_history.resize(wall_entries);
@@ -309,7 +312,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
       for (std::size_t i = lo; i < hi; ++i) {
         const std::uint32_t a = row_start[i], b = a + p.len[i - lo];
         carry_row_histories(old_.nbr.data() + ors[i], old_.history.data() + ors[i], ors[i + 1] - ors[i],
-                            nbr.data() + a, hist + a, b - a);
+                            nbr.data() + a, hist + a, b - a, history_set.data() + a);
       }
       // Wall entries, ordered by (particle, wall) in both lists: one merge from the first old
       // entry of this block's particles.
@@ -347,8 +350,7 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
   lap(timings.carry);  // all of the above, less what it put under pairs and walls
   timings.carry -= t0_times.pairs + t0_times.walls;
 
-  if (!by_row) restore(std::move(old_pairs), std::move(old_walls));
-  else mark_histories();
+  if (!by_row) restore(std::move(old_pairs), std::move(old_walls));  // marks history_set too
   partition(threads);
   lap(timings.carry);
 }
@@ -369,6 +371,7 @@ void NeighbourList::partition(int nt) {
   }
   for (int t = 0; t < threads; ++t) {
     const std::uint32_t hi = row_block[t + 1];
+    if (hi == n_free) continue;  // nothing beyond the last block's rows can take a scatter
     std::uint32_t maxj = 0;
     bool any = false;
     for (std::uint32_t k = row_start[row_block[t]]; k < row_start[hi]; ++k)

@@ -139,7 +139,8 @@ class NeighbourList {
 // The histories of one rebuilt row from the same particle's previous row: history[k] is the old
 // entry of neighbour nbr[k], or zero if the old row did not hold it (both rows sorted by
 // neighbour index). A linear merge: no lookup structure.
+// history_set (may be null) gets 1 where a non-zero history was carried.
 void carry_row_histories(const std::uint32_t* old_nbr, const Vec3* old_history, std::size_t old_n,
-                         const std::uint32_t* nbr, Vec3* history, std::size_t n);
+                         const std::uint32_t* nbr, Vec3* history, std::size_t n, std::uint8_t* history_set = nullptr);
 
 }  // namespace vb::dem

@@ -36,26 +36,44 @@ void evaluate(Batch& b, const PairLoop& L) {
           P(c0.tangential_damping), P(c0.friction),         P(c0.rolling_friction)};
   }
   for (int base = 0; base < padded; base += W) {
-    // Each lane's records, then one load per field and lane.
-    // Offsets (in doubles) of each lane's records, then one gather per field.
-    alignas(32) std::int32_t oi[W], oj[W], vi_[W], vj_[W], oh[W];
-    for (int l = 0; l < W; ++l) {
-      oi[l] = std::int32_t(b.i[base + l] * (sizeof(PosRad) / 8)), oj[l] = std::int32_t(b.j[base + l] * (sizeof(PosRad) / 8));
-      vi_[l] = std::int32_t(b.i[base + l] * (sizeof(VelSpin) / 8)), vj_[l] = std::int32_t(b.j[base + l] * (sizeof(VelSpin) / 8));
-      oh[l] = std::int32_t(b.k[base + l] * 3);
+    P xi, yi, zi, ri, xj, yj, zj, rj, im;
+    Vec3T<P> vi, wi, vj, wj, h;
+    if constexpr (W == 8) {
+      // Each lane's records whole (a PosRad, a VelSpin, a history), transposed into fields.
+      P f[8];
+      load_quads<W>(&pos[0].x, b.i + base, f);
+      xi = f[0], yi = f[1], zi = f[2], ri = f[3];
+      load_quads<W>(&pos[0].x, b.j + base, f);
+      xj = f[0], yj = f[1], zj = f[2], rj = f[3];
+      load_octets<W>(&vel[0].vx, b.i + base, f);
+      vi = {f[0], f[1], f[2]}, wi = {f[3], f[4], f[5]};
+      const P im_i = f[6];
+      load_octets<W>(&vel[0].vx, b.j + base, f);
+      vj = {f[0], f[1], f[2]}, wj = {f[3], f[4], f[5]};
+      im = im_i + f[6];
+      load_triples<W>(&hist[0].x, b.k + base, f);
+      h = {f[0], f[1], f[2]};
+    } else {
+      // Offsets (in doubles) of each lane's records, then one load per field and lane.
+      alignas(32) std::int32_t oi[W], oj[W], vi_[W], vj_[W], oh[W];
+      for (int l = 0; l < W; ++l) {
+        oi[l] = std::int32_t(b.i[base + l] * (sizeof(PosRad) / 8)), oj[l] = std::int32_t(b.j[base + l] * (sizeof(PosRad) / 8));
+        vi_[l] = std::int32_t(b.i[base + l] * (sizeof(VelSpin) / 8)), vj_[l] = std::int32_t(b.j[base + l] * (sizeof(VelSpin) / 8));
+        oh[l] = std::int32_t(b.k[base + l] * 3);
+      }
+      const double* pb = &pos[0].x;
+      const double* vb = &vel[0].vx;
+      const double* hb = &hist[0].x;
+      auto G = [&](const double* field, const std::int32_t* off) { return gather<W>(field, off); };
+      xi = G(pb + 0, oi), yi = G(pb + 1, oi), zi = G(pb + 2, oi), ri = G(pb + 3, oi);
+      xj = G(pb + 0, oj), yj = G(pb + 1, oj), zj = G(pb + 2, oj), rj = G(pb + 3, oj);
+      vi = {G(vb + 0, vi_), G(vb + 1, vi_), G(vb + 2, vi_)};
+      wi = {G(vb + 3, vi_), G(vb + 4, vi_), G(vb + 5, vi_)};
+      vj = {G(vb + 0, vj_), G(vb + 1, vj_), G(vb + 2, vj_)};
+      wj = {G(vb + 3, vj_), G(vb + 4, vj_), G(vb + 5, vj_)};
+      im = G(vb + 6, vi_) + G(vb + 6, vj_);
+      h = {G(hb + 0, oh), G(hb + 1, oh), G(hb + 2, oh)};
     }
-    const double* pb = &pos[0].x;
-    const double* vb = &vel[0].vx;
-    const double* hb = &hist[0].x;
-    auto G = [&](const double* field, const std::int32_t* off) { return gather<W>(field, off); };
-    const P xi = G(pb + 0, oi), yi = G(pb + 1, oi), zi = G(pb + 2, oi), ri = G(pb + 3, oi);
-    const P xj = G(pb + 0, oj), yj = G(pb + 1, oj), zj = G(pb + 2, oj), rj = G(pb + 3, oj);
-    const Vec3T<P> vi{G(vb + 0, vi_), G(vb + 1, vi_), G(vb + 2, vi_)};
-    const Vec3T<P> wi{G(vb + 3, vi_), G(vb + 4, vi_), G(vb + 5, vi_)};
-    const Vec3T<P> vj{G(vb + 0, vj_), G(vb + 1, vj_), G(vb + 2, vj_)};
-    const Vec3T<P> wj{G(vb + 3, vj_), G(vb + 4, vj_), G(vb + 5, vj_)};
-    const P im = G(vb + 6, vi_) + G(vb + 6, vj_);
-    Vec3T<P> h{G(hb + 0, oh), G(hb + 1, oh), G(hb + 2, oh)};
 #define VB_GATHER(expr)                           \
   [&] {                                           \
     P r_;                                         \

@@ -17,8 +17,12 @@
 // machine and repeats bitwise. The step from s0 is limited to a factor max_change per rebuild, so
 // one unusual interval cannot swing the skin, and the result stays in [s_min, s_max] (from the
 // default skin, 0.1 d, up to 0.5 d).
-// rebuild_cost = 60: bench_dem_moving, shaken and bubbling beds, one rebuild costs 290-330 ns
-// per particle and a candidate in the pair loop 5-6 ns (2026-12-17, AVX-512, one thread).
+// rebuild_cost = 200 (bench_dem_moving's shaken bed, 0.1 s, AVX-512, 2026-12-22): one rebuild
+// costs about 280 ns per particle and a candidate in the eight-wide pair loop about 1.6 ns; fixed
+// skins of 1e-4, 1.5e-4 and 2e-4 m gave 2.94e7, 3.02e7 and 2.97e7 particle-steps/s on one thread
+// (4.15e7, 4.39e7, 3.45e7 on two), and with 200 the choice settles at 1.43e-4 m. The optimum is
+// flat, and the rebuild's serial parts weigh more on more threads, so the constant sits at the
+// upper end of the ratio. (60 before the eight-wide candidate test: 290-330 ns against 5-6 ns.)
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -35,7 +39,7 @@ struct SkinObservation {
 };
 
 struct SkinModel {
-  double rebuild_cost = 60.0;  // candidate tests per free particle per rebuild at s = d / 10
+  double rebuild_cost = 200.0;  // candidate tests per free particle per rebuild at s = d / 10
   // Bounds on s, as fractions of d. Never below the fixed default (0.1 d): in the settled peer
   // scene the model's thinner skin (0.05 d) rebuilt 1.7 times as often and ran 12 % slower on
   // one thread (bench_dem_peer), so thin shells save less than the model counts.
