@@ -133,6 +133,7 @@ std::uint32_t scan_candidates_avx512(const PosRad& pi, std::uint32_t i, double s
   // branch on the runs' lengths; longer runs go on in a second loop.
   for (int r = 0; r < runs.n; ++r) {
     const std::uint32_t m0 = runs.begin[r], len = runs.end[r] - m0;
+    if (len == 0) continue;  // the runs below the particle, once the store is sorted: a steady pattern
     chunk(m0, std::min<std::uint32_t>(len, 8));
     for (std::uint32_t m = m0 + 8; m < runs.end[r]; m += 8) chunk(m, std::min<std::uint32_t>(runs.end[r] - m, 8));
   }

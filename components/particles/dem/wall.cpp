@@ -44,15 +44,4 @@ double Wall::approach_bound(const WallState& from, const WallState& to, const Ei
   return bounded_ ? d.norm() : std::abs(d.dot(normal_));
 }
 
-double Wall::gap(const Eigen::Vector3d& x, double r, const WallState& s) const {
-  const Eigen::Vector3d d = x - s.point;
-  double g = std::abs(d.dot(normal_));
-  if (bounded_) {
-    const double u = d.dot(u_axis_), v = d.dot(v_axis_);
-    const double du = std::max({u_min_ - u, u - u_max_, 0.0}), dv = std::max({v_min_ - v, v - v_max_, 0.0});
-    g = std::max(g, std::sqrt(du * du + dv * dv));
-  }
-  return g - r;
-}
-
 }  // namespace vb::dem

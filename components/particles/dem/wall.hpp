@@ -6,6 +6,8 @@
 // The motion is evaluated at the exact time of each DEM step (docs/CASE.md, "coarse vibration
 // phase"), and every contact uses the wall's own surface velocity (docs/CASE.md, "plate velocity").
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -51,7 +53,17 @@ class Wall {
                         const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) const;
   // A lower bound of the gap between the sphere (x, r) and the wall: |distance| - r, or for a
   // bounded wall the larger of that and the sphere's distance outside the rectangle minus r.
-  double gap(const Eigen::Vector3d& x, double r, const WallState& s) const;
+  // (Inline: the rebuild calls it for every particle and wall it leaves out.)
+  double gap(const Eigen::Vector3d& x, double r, const WallState& s) const {
+    const Eigen::Vector3d d = x - s.point;
+    double g = std::abs(d.dot(normal_));
+    if (bounded_) {
+      const double u = d.dot(u_axis_), v = d.dot(v_axis_);
+      const double du = std::max({u_min_ - u, u - u_max_, 0.0}), dv = std::max({v_min_ - v, v - v_max_, 0.0});
+      g = std::max(g, std::sqrt(du * du + dv * dv));
+    }
+    return g - r;
+  }
 
   // Whether the sphere (x, r) is in contact with the wall at state s: it overlaps the plane and,
   // for a bounded wall, lies over the rectangle. The force loop's test (contact_forces.cpp), for

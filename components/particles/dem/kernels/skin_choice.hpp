@@ -17,12 +17,17 @@
 // machine and repeats bitwise. The step from s0 is limited to a factor max_change per rebuild, so
 // one unusual interval cannot swing the skin, and the result stays in [s_min, s_max] (from the
 // default skin, 0.1 d, up to 0.5 d).
-// rebuild_cost = 200 (bench_dem_moving's shaken bed, 0.1 s, AVX-512, 2026-12-22): one rebuild
-// costs about 280 ns per particle and a candidate in the eight-wide pair loop about 1.6 ns; fixed
-// skins of 1e-4, 1.5e-4 and 2e-4 m gave 2.94e7, 3.02e7 and 2.97e7 particle-steps/s on one thread
-// (4.15e7, 4.39e7, 3.45e7 on two), and with 200 the choice settles at 1.43e-4 m. The optimum is
-// flat, and the rebuild's serial parts weigh more on more threads, so the constant sits at the
-// upper end of the ratio. (60 before the eight-wide candidate test: 290-330 ns against 5-6 ns.)
+// rebuild_cost = 400, from bench_dem_moving and bench_dem_peer (2026-12-22, AVX-512): one
+// rebuild costs about 280 ns per particle and a candidate in the eight-wide pair loop about
+// 1.6 ns, a ratio of about 175, but the optimum is flat: on the shaken bed (0.2 s) fixed skins of
+// 1.5e-4, 1.8e-4 and 2.2e-4 m all gave 3.44-3.46e7 particle-steps/s on one thread, and the
+// constants 200, 300 and 400 gave 3.53e7, 3.52e7, 3.50e7 (one thread) and 5.13e7, 5.18e7, 5.18e7
+// (two), with the neighbour share 0.168, 0.150, 0.137 (one thread); on the bubbling bed 200 and
+// 400 gave the same rates (2.55e7 one thread, 3.98e7 and 4.09e7 two) at shares 0.126 and 0.099;
+// the settled peer scene ran 1-4 % slower with 400. The upper end is taken because a rebuild
+// costs more wherever the solver does more at it: over ranks every rebuild migrates particles and
+// rebuilds the ghost layers (issue 13). (60 before the eight-wide candidate test, 2026-12-17:
+// 290-330 ns against 5-6 ns.)
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -39,7 +44,7 @@ struct SkinObservation {
 };
 
 struct SkinModel {
-  double rebuild_cost = 200.0;  // candidate tests per free particle per rebuild at s = d / 10
+  double rebuild_cost = 400.0;  // candidate tests per free particle per rebuild at s = d / 10
   // Bounds on s, as fractions of d. Never below the fixed default (0.1 d): in the settled peer
   // scene the model's thinner skin (0.05 d) rebuilt 1.7 times as often and ran 12 % slower on
   // one thread (bench_dem_peer), so thin shells save less than the model counts.
