@@ -161,7 +161,11 @@ void DemSolver::load_state(const StateArchive& a) {
   // the lists built below are the saved run's for every particle this rank owns.
   if (distributed_) keep_own_slab();
   for (std::size_t w = 0; w < walls_.size(); ++w) wall_now_[w] = walls_[w].state(t_built);
-  list_ = NeighbourList{};
+  {
+    const auto scan = list_.scan;  // the CPU's candidate scan, chosen at construction
+    list_ = NeighbourList{};
+    list_.scan = scan;
+  }
   // rebuild() stamps t_built_ = time(); make time() read t_built for the moment.
   t0_ = t_built;
   steps_ = 0;
