@@ -34,30 +34,20 @@ constexpr ByteMasks kByteMasks;
 // its partial products share a bit, so nothing carries.
 inline unsigned mask_of_bytes(std::uint64_t b) { return unsigned((b * 0x0102040810204080ULL) >> 56); }
 
-// x, y, z and r of eight PosRad records held two to a register ([x0 y0 z0 r0 x1 y1 z1 r1], ...):
-// two rounds of two-source permutes.
+// x, y, z and r of the position records pos[idx[l]] of lanes l < n (lanes from n on repeat lane
+// 0's; simd.hpp's load_quads: one 32-byte load per record, then a transpose, which measured faster
+// than hardware gathers of the four fields).
 struct Fields {
   __m512d x, y, z, r;
 };
-inline Fields transpose(__m512d q0, __m512d q1, __m512d q2, __m512d q3) {
-  const __m512i first = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), second = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
-  const __m512i lower = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), upper = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-  const __m512d xy01 = _mm512_permutex2var_pd(q0, first, q1), zr01 = _mm512_permutex2var_pd(q0, second, q1);
-  const __m512d xy23 = _mm512_permutex2var_pd(q2, first, q3), zr23 = _mm512_permutex2var_pd(q2, second, q3);
-  return {_mm512_permutex2var_pd(xy01, lower, xy23), _mm512_permutex2var_pd(xy01, upper, xy23),
-          _mm512_permutex2var_pd(zr01, lower, zr23), _mm512_permutex2var_pd(zr01, upper, zr23)};
-}
-// The records pos[idx[l]] of lanes l < n (lanes from n on repeat lane 0's): one 32-byte load per
-// record (hardware gathers of the four fields measured slower).
 inline Fields load_records(const PosRad* pos, const std::uint32_t* idx, std::uint32_t n) {
   std::uint32_t id[8];
   if (n == 8) std::memcpy(id, idx, sizeof id);
   else
     for (std::uint32_t l = 0; l < 8; ++l) id[l] = idx[l < n ? l : 0];
-  auto two = [&](int l) {
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(&pos[id[l]].x)), _mm256_load_pd(&pos[id[l + 1]].x), 1);
-  };
-  return transpose(two(0), two(2), two(4), two(6));
+  Pack<8> f[4];
+  load_quads<8>(&pos[0].x, id, f);
+  return {__m512d(f[0].v), __m512d(f[1].v), __m512d(f[2].v), __m512d(f[3].v)};
 }
 }  // namespace
 
@@ -116,9 +106,10 @@ std::uint32_t scan_candidates_avx512(const PosRad& pi, std::uint32_t i, double s
     const int d = int(4 * n);
     const __m512d q0 = _mm512_maskz_loadu_pd(doubles(d), base), q1 = _mm512_maskz_loadu_pd(doubles(d - 8), base + 8);
     const __m512d q2 = _mm512_maskz_loadu_pd(doubles(d - 16), base + 16), q3 = _mm512_maskz_loadu_pd(doubles(d - 24), base + 24);
-    const Fields c = transpose(q0, q1, q2, q3);
-    const __m512d dx = _mm512_sub_pd(xi, c.x), dy = _mm512_sub_pd(yi, c.y), dz = _mm512_sub_pd(zi, c.z);
-    const __m512d rs = _mm512_add_pd(ri, c.r);
+    Pack<8> c[4];
+    transpose_quads<8>(q0, q1, q2, q3, c);
+    const __m512d dx = _mm512_sub_pd(xi, __m512d(c[0].v)), dy = _mm512_sub_pd(yi, __m512d(c[1].v));
+    const __m512d dz = _mm512_sub_pd(zi, __m512d(c[2].v)), rs = _mm512_add_pd(ri, __m512d(c[3].v));
     // (dx dx + dy dy) + dz dz against (r_i + r_j + skin)^2, ..., as the scalar scan rounds them.
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     const __m512d cut = _mm512_add_pd(rs, sk), cut_half = _mm512_add_pd(rs, half_sk);
