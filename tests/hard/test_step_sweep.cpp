@@ -146,14 +146,19 @@ void check(const Sweep& s, double lo1, double hi1, double lo5, double hi5, doubl
     }
     // allow_large_dt never lifts the limit of 2.5 steps per (shortest) contact.
     EXPECT_EQ(!o.refused_allowed.empty(), dt > 0.4 * s.t_c_check) << s.ratio[k];
-    if (!o.refused_allowed.empty())
+    if (!o.refused_allowed.empty()) {
       EXPECT_NE(o.refused_allowed.find("steps per contact"), std::string::npos) << o.refused_allowed;
+    }
     // Whatever is accepted keeps the restitution within 5 %.
-    if (o.refused_allowed.empty()) EXPECT_NEAR(o.accepted_restitution, kE, 0.05 * kE) << s.ratio[k];
+    if (o.refused_allowed.empty()) {
+      EXPECT_NEAR(o.accepted_restitution, kE, 0.05 * kE) << s.ratio[k];
+    }
     // Never NaN: the bare integration either ends its impact with a finite rebound or stops with
     // a report (here: the particle launched out of the domain).
     EXPECT_TRUE(!o.stopped.empty() || std::isfinite(o.restitution)) << s.ratio[k];
-    if (!o.stopped.empty()) EXPECT_NE(o.stopped.find("left the domain"), std::string::npos) << o.stopped;
+    if (!o.stopped.empty()) {
+      EXPECT_NE(o.stopped.find("left the domain"), std::string::npos) << o.stopped;
+    }
   }
   EXPECT_GE(s.above(0.01), lo1);
   EXPECT_LE(s.above(0.01), hi1);

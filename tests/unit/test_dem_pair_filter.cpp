@@ -1,12 +1,13 @@
-// The pair loop's two candidate tests (issue 15): the AVX-512 one, which tests eight list entries
-// at a time across row boundaries, and the scalar one must queue the same contacts in the same
-// order. Checked on a random cloud with stored histories, some of them on pairs that no longer
+// The pair loop's candidate tests (issue 15): the AVX-512 and AVX2 ones, which test eight or four
+// list entries at a time across row boundaries, and the scalar one must queue the same contacts
+// in the same order. Checked on a random cloud with stored histories, some of them on pairs that no longer
 // touch (contacts that have just ended), for 1, 2 and 3 thread blocks: forces, torques and
 // histories bitwise (signs of zero included), the touching flags, and the contact counts.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -44,14 +45,18 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 }  // namespace
 
-TEST(DemPairFilter, EightWideTestQueuesTheScalarTestsContacts) {
+TEST(DemPairFilter, WideTestsQueueTheScalarTestsContacts) {
+  int tested = 0;
+  for (const char* isa : {"avx2", "avx512"}) {
   BatchKernel wide;
   try {
-    wide = batch_kernel("avx512");
+    wide = batch_kernel(isa);
   } catch (const ConfigError&) {
-    GTEST_SKIP() << "this CPU has no AVX-512; the scalar test is the only one it runs";
+    std::printf("[ figures  ] %s: not supported by this CPU, skipped\n", isa);
+    continue;
   }
-  ASSERT_NE(wide.filter, nullptr);
+  ++tested;
+  ASSERT_NE(wide.filter, nullptr) << isa;
   MaterialTable materials;
   materials.add(Material{});
   materials.finalise();
@@ -106,6 +111,8 @@ TEST(DemPairFilter, EightWideTestQueuesTheScalarTestsContacts) {
     }
     EXPECT_GT(ended, 300u);
   }
+  }
+  if (tested == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512; the scalar test is the only one it runs";
 }
 
 // The rebuild's AVX-512 candidate scan (eight binned records at a time, one chunk per run of

@@ -70,6 +70,9 @@ inline void flush_row(Batch& b, ForceTorque* ft) {
 using PairFilter = std::size_t (*)(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
                                    std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
                                    bool uniform);
+std::size_t filter_pairs_avx2(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
+                              std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
+                              bool uniform);
 std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
                                 std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
                                 bool uniform);

@@ -3,6 +3,10 @@
 #pragma GCC target("avx512f")
 #endif
 #pragma GCC optimize("fp-contract=off")
+// GCC 12's 256-to-512-bit intrinsics pass _mm512_undefined_pd (a self-initialised variable) and
+// draw a may-be-uninitialised warning wherever they are inlined; the lanes in question are
+// overwritten by definition.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "components/particles/dem/pair_batch_impl.hpp"
 //
 #include <algorithm>
@@ -20,20 +24,6 @@ void evaluate_batch_avx512(Batch& b, const PairLoop& L, bool rolling, bool unifo
 
 #if defined(__GNUC__) && defined(__x86_64__)
 namespace {
-// The eight flag bytes (0 or 1) of an 8-bit mask, and back: bit l of m is byte l.
-struct ByteMasks {
-  std::uint64_t bytes[256];
-  constexpr ByteMasks() : bytes{} {
-    for (int m = 0; m < 256; ++m)
-      for (int l = 0; l < 8; ++l)
-        if (m >> l & 1) bytes[m] |= std::uint64_t(1) << (8 * l);
-  }
-};
-constexpr ByteMasks kByteMasks;
-// Bytes of 0 or 1 to their mask: the multiplier puts byte l's bit at bit 56 + l, and no two of
-// its partial products share a bit, so nothing carries.
-inline unsigned mask_of_bytes(std::uint64_t b) { return unsigned((b * 0x0102040810204080ULL) >> 56); }
-
 // x, y, z and r of the position records pos[idx[l]] of lanes l < n (lanes from n on repeat lane
 // 0's; simd.hpp's load_quads: one 32-byte load per record, then a transpose, which measured faster
 // than hardware gathers of the four fields).

@@ -13,6 +13,21 @@
 namespace vb::dem {
 namespace {
 
+// For the candidate tests (filter_pairs_*): the eight flag bytes (0 or 1) of an 8-bit mask, and
+// back: bit l of m is byte l.
+struct ByteMasks {
+  std::uint64_t bytes[256];
+  constexpr ByteMasks() : bytes{} {
+    for (int m = 0; m < 256; ++m)
+      for (int l = 0; l < 8; ++l)
+        if (m >> l & 1) bytes[m] |= std::uint64_t(1) << (8 * l);
+  }
+};
+constexpr ByteMasks kByteMasks;
+// Bytes of 0 or 1 to their mask: the multiplier puts byte l's bit at bit 56 + l, and no two of
+// its partial products share a bit, so nothing carries.
+inline unsigned mask_of_bytes(std::uint64_t b) { return unsigned((b * 0x0102040810204080ULL) >> 56); }
+
 VB_DEM_INLINE void add_to(ForceTorque& o, double fx, double fy, double fz, double tx, double ty, double tz) {
   o.fx += fx, o.fy += fy, o.fz += fz;
   o.tx += tx, o.ty += ty, o.tz += tz;

@@ -14,7 +14,7 @@ void evaluate_batch_sse2(Batch& b, const PairLoop& L, bool rolling, bool uniform
 BatchKernel batch_kernel(const std::string& request) {
   const BatchKernel sse2{evaluate_batch_sse2, nullptr, nullptr, "sse2", 2};
 #if defined(__GNUC__) && defined(__x86_64__)
-  const BatchKernel avx2{evaluate_batch_avx2, nullptr, nullptr, "avx2", 4},
+  const BatchKernel avx2{evaluate_batch_avx2, filter_pairs_avx2, nullptr, "avx2", 4},
       avx512{evaluate_batch_avx512, filter_pairs_avx512, scan_candidates_avx512, "avx512", 8};
   __builtin_cpu_init();
   const bool has_avx2 = __builtin_cpu_supports("avx2"), has_avx512 = __builtin_cpu_supports("avx512f");

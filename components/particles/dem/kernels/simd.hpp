@@ -101,11 +101,14 @@ template <int W> VB_DEM_INLINE void transpose_quads(__m512d q0, __m512d q1, __m5
   f[2] = Pack<W>(V(_mm512_permutex2var_pd(b01, lower, b23)));
   f[3] = Pack<W>(V(_mm512_permutex2var_pd(b01, upper, b23)));
 }
+// [a b] from two four-double records.
+template <int W> VB_DEM_INLINE __m512d two_quads(__m256d a, __m256d b) {
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(a), b, 1);
+}
 // Fields 0-3 of the 32-byte aligned records at base + 4 idx[l] (PosRad).
 template <int W> VB_DEM_INLINE void load_quads(const double* base, const std::uint32_t* idx, Pack<W>* f) {
   auto two = [&](int l) {
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(base + 4 * std::size_t(idx[l]))),
-                              _mm256_load_pd(base + 4 * std::size_t(idx[l + 1])), 1);
+    return two_quads<W>(_mm256_load_pd(base + 4 * std::size_t(idx[l])), _mm256_load_pd(base + 4 * std::size_t(idx[l + 1])));
   };
   transpose_quads<W>(two(0), two(2), two(4), two(6), f);
 }
@@ -113,7 +116,7 @@ template <int W> VB_DEM_INLINE void load_quads(const double* base, const std::ui
 // past a record is read).
 template <int W> VB_DEM_INLINE void load_triples(const double* base, const std::uint32_t* idx, Pack<W>* f) {
   auto one = [&](int l) { return _mm512_castpd512_pd256(_mm512_maskz_loadu_pd(0x07, base + 3 * std::size_t(idx[l]))); };
-  auto two = [&](int l) { return _mm512_insertf64x4(_mm512_castpd256_pd512(one(l)), one(l + 1), 1); };
+  auto two = [&](int l) { return two_quads<W>(one(l), one(l + 1)); };
   Pack<W> q[4];
   transpose_quads<W>(two(0), two(2), two(4), two(6), q);
   f[0] = q[0], f[1] = q[1], f[2] = q[2];
