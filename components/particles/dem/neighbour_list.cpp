@@ -186,7 +186,8 @@ void NeighbourList::rebuild(const ParticleStore& s, const CellGrid& grid, double
     };
     Part& p = parts_[t];
     const std::size_t lo = n_free * t / nt, hi = n_free * (t + 1) / nt;
-    p.nbr.clear();
+    // p.nbr keeps its size from the last build (the room grows from there, so a rebuild rarely
+    // value-initialises anything); `used` counts the entries of this build.
     p.len.clear();
     p.wall_particle.clear();
     p.wall_index.clear();
