@@ -43,7 +43,9 @@ TEST(DemNeighbourBuild, BinningPutsEachParticleInItsCellInIndexOrder) {
       EXPECT_EQ(kGrid.cell_of(s.pos[i].x, s.pos[i].y, s.pos[i].z), c) << "particle " << i;
       EXPECT_EQ(one.position[m].x, s.pos[i].x);
       EXPECT_EQ(one.position[m].r, s.pos[i].r);
-      if (m > one.cell_start[c]) EXPECT_LT(one.items[m - 1], i) << "cell " << c;
+      if (m > one.cell_start[c]) {
+        EXPECT_LT(one.items[m - 1], i) << "cell " << c;
+      }
     }
   }
   for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(seen[i], 1) << "particle " << i;

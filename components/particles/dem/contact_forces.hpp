@@ -6,6 +6,7 @@
 // fixed by the list and the thread count alone: results are bitwise reproducible for a fixed
 // thread count, without atomics.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "components/particles/dem/kernels/hertz_mindlin.hpp"
@@ -18,6 +19,11 @@ namespace vb::dem {
 struct Batch;
 struct PairLoop;
 
+// The pair loop's candidate test W entries at a time (its contract: pair_batch.hpp).
+using PairFilter = std::size_t (*)(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
+                                   std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
+                                   bool uniform);
+
 struct ContactContext {
   const PairCoefficients* table = nullptr;  // n_materials x n_materials
   int n_materials = 0;
@@ -25,10 +31,9 @@ struct ContactContext {
   bool rolling = false;
   // The SIMD pair-batch kernel (pair_batch.hpp).
   void (*kernel)(Batch&, const PairLoop&, bool rolling, bool uniform) = nullptr;
-  // Its candidate test W entries at a time (pair_batch.hpp's PairFilter), or nullptr for the
-  // scalar test; both queue the same contacts in the same order.
-  std::size_t (*filter)(Batch&, const PairLoop&, const std::uint32_t*, const std::uint32_t*, std::uint8_t*,
-                        std::uint32_t, std::uint32_t, bool, bool) = nullptr;
+  // Its candidate test W entries at a time (pair_batch.hpp), or nullptr for the scalar test;
+  // both queue the same contacts in the same order.
+  PairFilter filter = nullptr;
 };
 
 struct ContactCounts {

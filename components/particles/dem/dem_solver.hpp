@@ -309,8 +309,7 @@ class DemSolver {
   bool rolling_ = false;
   bool half_step_ = false;  // stored velocities are v(t - dt/2) (after a step), see integrator.hpp
   void (*kernel_)(Batch&, const PairLoop&, bool, bool) = nullptr;
-  std::size_t (*filter_)(Batch&, const PairLoop&, const std::uint32_t*, const std::uint32_t*, std::uint8_t*,
-                         std::uint32_t, std::uint32_t, bool, bool) = nullptr;
+  PairFilter filter_ = nullptr;
   std::string kernel_isa_;
   TimeStepReport dt_report_;
   DomainClearance clearance_{};  // of the free particles at the last rebuild

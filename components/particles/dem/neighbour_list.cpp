@@ -102,16 +102,6 @@ void sort_row(std::uint32_t* a, std::size_t n) {
 
 void carry_row_histories(const std::uint32_t* old_nbr, const Vec3* old_history, std::size_t old_n,
                          const std::uint32_t* nbr, Vec3* history, std::size_t n, std::uint8_t* history_set) {
-  // Between two rebuilds most rows keep their neighbours: then entry k takes old entry k, without
-  // the merge's data-dependent branches.
-  if (old_n == n && std::equal(nbr, nbr + n, old_nbr)) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const bool carried = !is_zero(old_history[k]);
-      history[k] = carried ? old_history[k] : Vec3{};
-      if (history_set) history_set[k] = carried;
-    }
-    return;
-  }
   std::size_t q = 0;
   for (std::size_t k = 0; k < n; ++k) {
     while (q < old_n && old_nbr[q] < nbr[k]) ++q;

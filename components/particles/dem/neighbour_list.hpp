@@ -27,6 +27,10 @@ struct CandidateRuns {
   std::uint32_t begin[9], end[9];
   int n = 0;
 };
+// The rebuild's candidate scan of one particle's runs (its contract: pair_batch.hpp).
+using CandidateScan = std::uint32_t (*)(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
+                                        const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
+                                        std::size_t& half, std::uint32_t& touching);
 
 struct PairHistory {
   std::uint32_t i, j;  // store indices, i < j
@@ -113,8 +117,7 @@ class NeighbourList {
   RebuildTimings timings;
   // The SIMD candidate scan of the pair rows (pair_batch.hpp), or nullptr for the scalar one;
   // both build the same lists.
-  std::uint32_t (*scan)(const PosRad&, std::uint32_t, double, const std::uint32_t*, const PosRad*,
-                        const CandidateRuns&, std::uint32_t*, std::size_t&, std::uint32_t&) = nullptr;
+  CandidateScan scan = nullptr;
 
  private:
   // Kept between rebuilds so that a rebuild allocates nothing in the common case: the previous

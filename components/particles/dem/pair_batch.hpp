@@ -66,10 +66,8 @@ inline void flush_row(Batch& b, ForceTorque* ft) {
 // has just ended, and sets history_set to the touching flags (NeighbourList::history_set).
 // Returns the contacts queued. The same contacts in the same order as the scalar loop
 // (contact_forces.cpp), so the sums are bitwise the same; batches are evaluated when fewer than W
-// places are left, and where a batch ends does not change a sum (Batch::row).
-using PairFilter = std::size_t (*)(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
-                                   std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
-                                   bool uniform);
+// places are left, and where a batch ends does not change a sum (Batch::row). (PairFilter:
+// contact_forces.hpp.)
 std::size_t filter_pairs_avx2(Batch& b, const PairLoop& L, const std::uint32_t* row_of, const std::uint32_t* nbr,
                               std::uint8_t* history_set, std::uint32_t k0, std::uint32_t k1, bool rolling,
                               bool uniform);
@@ -82,10 +80,7 @@ std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t
 // run order, every j > i closer than r_i + r_j + skin, and adds to `half` and `touching` how many
 // of those are closer than r_i + r_j + skin / 2 and r_i + r_j. Returns how many it appended; out
 // must have room for all the runs' particles and 8 more. The same lists and counts as the scalar
-// scan in neighbour_list.cpp.
-using CandidateScan = std::uint32_t (*)(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
-                                        const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
-                                        std::size_t& half, std::uint32_t& touching);
+// scan in neighbour_list.cpp. (CandidateScan: neighbour_list.hpp.)
 std::uint32_t scan_candidates_avx512(const PosRad& pi, std::uint32_t i, double skin, const std::uint32_t* items,
                                      const PosRad* binned, const CandidateRuns& runs, std::uint32_t* out,
                                      std::size_t& half, std::uint32_t& touching);

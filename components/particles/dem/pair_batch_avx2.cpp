@@ -54,16 +54,7 @@ std::size_t filter_pairs_avx2(Batch& b, const PairLoop& L, const std::uint32_t* 
     // (dx dx + dy dy) + dz dz < rs rs, as the scalar test rounds it.
     const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
     const unsigned touch = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(rs, rs), _CMP_LT_OQ))) & valid;
-    std::uint64_t flags = 0;
-    std::memcpy(&flags, history_set + k, n);
-    const unsigned ended = mask_of_bytes(flags) & ~touch & valid;
-    if (ended != 0)  // contacts that have just ended (rare): their history goes back to zero
-      for (unsigned e = ended; e != 0; e &= e - 1) {
-        const std::uint32_t q = k + unsigned(__builtin_ctz(e));
-        if (!is_zero(L.hist[q])) L.hist[q] = Vec3{};
-      }
-    const std::uint64_t now = kByteMasks.bytes[touch];
-    std::memcpy(history_set + k, &now, n);
+    end_contacts_and_flag(L, history_set, k, n, touch);
     for (std::uint32_t l = 0; l < 4; ++l) {
       b.i[b.count] = ii[l], b.j[b.count] = jj[l], b.k[b.count] = k + l;
       b.count += int(touch >> l & 1u);

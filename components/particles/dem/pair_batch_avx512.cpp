@@ -57,16 +57,7 @@ std::size_t filter_pairs_avx512(Batch& b, const PairLoop& L, const std::uint32_t
     // (dx dx + dy dy) + dz dz < rs rs, as the scalar test rounds it.
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     const unsigned touch = unsigned(_mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ)) & unsigned(valid);
-    std::uint64_t flags = 0;
-    std::memcpy(&flags, history_set + k, n);
-    const unsigned ended = mask_of_bytes(flags) & ~touch & unsigned(valid);
-    if (ended != 0)  // contacts that have just ended (rare): their history goes back to zero
-      for (unsigned e = ended; e != 0; e &= e - 1) {
-        const std::uint32_t q = k + unsigned(__builtin_ctz(e));
-        if (!is_zero(L.hist[q])) L.hist[q] = Vec3{};
-      }
-    const std::uint64_t now = kByteMasks.bytes[touch];
-    std::memcpy(history_set + k, &now, n);
+    end_contacts_and_flag(L, history_set, k, n, touch);
     if (touch == 0) continue;
     const __mmask16 t16 = __mmask16(touch);
     const __m512i vk = _mm512_add_epi32(_mm512_set1_epi32(int(k)), lane);

@@ -4,6 +4,8 @@
 // contraction off, so every variant computes bitwise the same numbers. Everything here has
 // internal linkage: no variant's code can be picked by the linker for another.
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #include "components/particles/dem/kernels/hertz_mindlin.hpp"
 #include "components/particles/dem/kernels/rolling_friction.hpp"
@@ -27,6 +29,20 @@ constexpr ByteMasks kByteMasks;
 // Bytes of 0 or 1 to their mask: the multiplier puts byte l's bit at bit 56 + l, and no two of
 // its partial products share a bit, so nothing carries.
 inline unsigned mask_of_bytes(std::uint64_t b) { return unsigned((b * 0x0102040810204080ULL) >> 56); }
+// The end of a chunk of a candidate test: entries [k, k + n) (n <= 8) touch where bit l of
+// `touch` is set (no bit at or above n). A flagged entry that no longer touches is a contact that
+// has just ended (rare): its history goes back to zero. The flags become the touching mask.
+VB_DEM_INLINE void end_contacts_and_flag(const PairLoop& L, std::uint8_t* history_set, std::uint32_t k,
+                                         std::uint32_t n, unsigned touch) {
+  std::uint64_t flags = 0;
+  std::memcpy(&flags, history_set + k, n);
+  for (unsigned e = mask_of_bytes(flags) & ~touch & ((1u << n) - 1); e != 0; e &= e - 1) {
+    const std::uint32_t q = k + unsigned(__builtin_ctz(e));
+    if (!is_zero(L.hist[q])) L.hist[q] = Vec3{};
+  }
+  const std::uint64_t now = kByteMasks.bytes[touch];
+  std::memcpy(history_set + k, &now, n);
+}
 
 VB_DEM_INLINE void add_to(ForceTorque& o, double fx, double fy, double fz, double tx, double ty, double tz) {
   o.fx += fx, o.fy += fy, o.fz += fz;
