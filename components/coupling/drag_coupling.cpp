@@ -37,26 +37,41 @@ CouplingTotals DragCoupling::apply(const GasFields& gas, const GasProperties& pr
                                    InterphaseExchange* exchange, double weight) const {
   const std::size_t n = particles.position.size();
   const int threads = coupling_threads(s.threads, n);
-  if (threads == 1) return apply_range(gas, props, wall_velocity_z, s, particles, force, exchange, weight, 0, n);
+  for (int c = 0; c < 3; ++c) interleave(gas.velocity[c].values, gas.pressure_gradient[c].values, gas_pairs_[std::size_t(c)]);
+  interleave(gas.void_fraction.values, gas.density.values, gas_pairs_[3]);
+  if (exchange && int(reaction_.size()) < threads) reaction_.resize(std::size_t(threads));
+  if (threads == 1) {
+    // The reaction is added to what the exchange holds, in the exchange's own order of
+    // operations (copied in as pairs, and back): bitwise the sums of the separate fields.
+    if (!exchange) return apply_range(gas, props, wall_velocity_z, s, particles, force, nullptr, weight, 0, n);
+    ReactionPairs& mine = reaction_[0];
+    for (int c = 0; c < 3; ++c) interleave(exchange->coefficient[c].values, exchange->source[c].values, mine[std::size_t(c)]);
+    const CouplingTotals tot = apply_range(gas, props, wall_velocity_z, s, particles, force, &mine, weight, 0, n);
+    for (int c = 0; c < 3; ++c) {
+      double* K = exchange->coefficient[c].values.data();
+      double* S = exchange->source[c].values.data();
+      const ValuePair* ks = mine[std::size_t(c)].data();
+      for (std::size_t q = 0; q < exchange->coefficient[c].values.size(); ++q) {
+        K[q] = ks[q][0];
+        S[q] = ks[q][1];
+      }
+    }
+    return tot;
+  }
   // Deterministic for a fixed thread count: thread t takes the contiguous particles
-  // [n t / T, n (t + 1) / T) into its own totals and, for the reaction, its own zeroed copy of the
-  // exchange fields; the copies are then added to `exchange` node by node in thread order, so no
-  // sum depends on scheduling. Forces need nothing: each particle writes only its own.
-  if (exchange && int(scratch_.size()) < threads) scratch_.resize(std::size_t(threads));
+  // [n t / T, n (t + 1) / T) into its own totals and, for the reaction, its own zeroed pairs; the
+  // pairs are then added to `exchange` node by node in thread order, so no sum depends on
+  // scheduling. Forces need nothing: each particle writes only its own.
   std::vector<CouplingTotals> part(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const std::size_t b = n * std::size_t(t) / std::size_t(threads);
     const std::size_t e = n * std::size_t(t + 1) / std::size_t(threads);
-    InterphaseExchange* mine = nullptr;
+    ReactionPairs* mine = nullptr;
     if (exchange) {
-      InterphaseExchange& buf = scratch_[std::size_t(t)];
-      if (buf.coefficient[0].values.size() != exchange->coefficient[0].values.size())
-        buf.allocate(layout_.grid());
-      else
-        buf.clear();
-      mine = &buf;
+      mine = &reaction_[std::size_t(t)];
+      for (int c = 0; c < 3; ++c) (*mine)[std::size_t(c)].assign(exchange->coefficient[c].values.size(), ValuePair{0.0, 0.0});
     }
     part[std::size_t(t)] = apply_range(gas, props, wall_velocity_z, s, particles, force, mine, weight, b, e);
 #pragma omp barrier
@@ -69,8 +84,9 @@ CouplingTotals DragCoupling::apply(const GasFields& gas, const GasProperties& pr
         for (std::size_t q = 0; q < m; ++q) {
           double k = K[q], src = S[q];
           for (int u = 0; u < threads; ++u) {
-            k += scratch_[std::size_t(u)].coefficient[c].values[q];
-            src += scratch_[std::size_t(u)].source[c].values[q];
+            const ValuePair ks = reaction_[std::size_t(u)][std::size_t(c)][q];
+            k += ks[0];
+            src += ks[1];
           }
           K[q] = k;
           S[q] = src;
@@ -91,7 +107,7 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
                                          double wall_velocity_z, const DragSettings& s,
                                          const ParticleView& particles,
                                          std::span<Eigen::Vector3d> force,
-                                         InterphaseExchange* exchange, double weight,
+                                         ReactionPairs* reaction, double weight,
                                          std::size_t begin, std::size_t end) const {
   // Tangential lattices stop at their interior nodes along no-slip axes (DragSettings::near_walls);
   // interpolation and reaction share the weights, so the exchange still balances to round-off.
@@ -100,19 +116,21 @@ CouplingTotals DragCoupling::apply_range(const GasFields& gas, const GasProperti
     for (int c = 0; c < 3; ++c)
       for (int d = 0; d < 2; ++d) interior_only[c][d] = d != c && layout_.kind(d) == AxisKind::no_slip;
   const StencilMaker make(layout_.grid(), interior_only, s.interpolation_filter_width);
-  // Square-filter stencils are sparse: their loop visits only the nodes of nonzero weight
-  // (apply_stencil_nonzero), bitwise the same as the dense loop.
-  if (make.sparse())
-    return particle_loop<true>(gas, props, wall_velocity_z, s, make, particles, force, exchange, weight, begin, end);
-  return particle_loop<false>(gas, props, wall_velocity_z, s, make, particles, force, exchange, weight, begin, end);
+  // Square-filter stencils hold 1 to 8 nodes of nonzero weight (about 2 on average), but the loops
+  // visit all eight: a zero weight adds +0, which changes no sum, and a loop over a random number
+  // of nodes mispredicts its exit (measured slower, 22 Dec). The template argument only picks
+  // the weights.
+  if (make.square_filter())
+    return particle_loop<true>(gas, props, wall_velocity_z, s, make, particles, force, reaction, weight, begin, end);
+  return particle_loop<false>(gas, props, wall_velocity_z, s, make, particles, force, reaction, weight, begin, end);
 }
 
-template <bool Sparse>
+template <bool SquareFilter>
 CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProperties& props,
                                            double wall_velocity_z, const DragSettings& s,
                                            const StencilMaker& make, const ParticleView& particles,
                                            std::span<Eigen::Vector3d> force,
-                                           InterphaseExchange* exchange, double weight,
+                                           ReactionPairs* reaction, double weight,
                                            std::size_t begin, std::size_t end) const {
   const StaggeredGrid& g = layout_.grid();
   const int H = g.halo();
@@ -125,20 +143,11 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
       lo[c][d] = layout_.active_lo(c, d);
       hi[c][d] = layout_.active_hi(c, d) - 1;
     }
-  const double* const u[3] = {gas.velocity[0].values.data(), gas.velocity[1].values.data(), gas.velocity[2].values.data()};
-  const double* const dp[3] = {gas.pressure_gradient[0].values.data(), gas.pressure_gradient[1].values.data(),
-                               gas.pressure_gradient[2].values.data()};
-  const double* const eps_v = gas.void_fraction.values.data();
-  const double* const rho_v = gas.density.values.data();
+  const ValuePair* const u_dp[3] = {gas_pairs_[0].data(), gas_pairs_[1].data(), gas_pairs_[2].data()};
+  const ValuePair* const eps_rho = gas_pairs_[3].data();
   const LatticeStrides stride[4] = {make.strides(0), make.strides(1), make.strides(2), make.strides(3)};
   const StencilOffsets offsets[4] = {StencilOffsets(stride[0]), StencilOffsets(stride[1]),
                                      StencilOffsets(stride[2]), StencilOffsets(stride[3])};
-  auto gather = [&](const double* v, const Stencil8& sten, int lattice) {
-    if constexpr (Sparse)
-      return apply_stencil_nonzero(v, sten, offsets[lattice]);
-    else
-      return apply_stencil(v, sten, stride[lattice]);
-  };
   CouplingTotals tot;
   ParticleStencils st;
   for (std::size_t p = begin; p < end; ++p) {
@@ -147,15 +156,16 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
     const double r = particles.radius[p];
     const double vp = four_thirds_pi * r * r * r;
 
-    make.make<Sparse>(x, st);
+    make.make<SquareFilter>(x, st);
     const Stencil8* const fst = st.face;
     Eigen::Vector3d ug, gp;
     for (int c = 0; c < 3; ++c) {
-      ug[c] = gather(u[c], fst[c], c);
-      gp[c] = gather(dp[c], fst[c], c);
+      const ValuePair v = apply_stencil(u_dp[c], fst[c], stride[c]);
+      ug[c] = v[0];
+      gp[c] = v[1];
     }
-    const double eps = gather(eps_v, st.cell, 3);
-    const double rho = gather(rho_v, st.cell, 3);
+    const ValuePair er = apply_stencil(eps_rho, st.cell, stride[3]);
+    const double eps = er[0], rho = er[1];
     const Eigen::Vector3d slip = ug - up;
     const double beta = drag_beta(s.law, eps, rho, 2.0 * r, slip.norm(), props.viscosity);
     const double bv = beta * vp;
@@ -165,38 +175,22 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
     force[p] = fd + fp;
     tot.drag += fd;
     tot.pressure += fp;
-    if (!exchange) continue;
+    if (!reaction) continue;
 
     // Reaction on the same stencil nodes, ghosts mapped to their images.
     for (int c = 0; c < 3; ++c) {
-      double* K = exchange->coefficient[c].values.data();
-      double* S = exchange->source[c].values.data();
+      ValuePair* const KS = (*reaction)[std::size_t(c)].data();
       const double kk = weight * bv * inv_vf;
       const double ss = kk * up[c];
       const auto& f0 = st.face_first[std::size_t(c)];
       if (f0[0] >= lo[c][0] && f0[0] <= hi[c][0] && f0[1] >= lo[c][1] && f0[1] <= hi[c][1] &&
           f0[2] >= lo[c][2] && f0[2] <= hi[c][2]) {
-        const std::ptrdiff_t* const off = offsets[c].q;
-        double* const k0 = K + fst[c].base;
-        double* const s0 = S + fst[c].base;
-        if constexpr (Sparse) {
-          for (unsigned m = fst[c].nonzero; m; m &= m - 1) {
-            const int q = __builtin_ctz(m);
-            k0[off[q]] += kk * fst[c].weight[q];
-            s0[off[q]] += ss * fst[c].weight[q];
-          }
-        } else {
-          for (int q = 0; q < 8; ++q) {
-            k0[off[q]] += kk * fst[c].weight[q];
-            s0[off[q]] += ss * fst[c].weight[q];
-          }
-        }
+        deposit_stencil(KS, fst[c], offsets[c], ValuePair{kk, ss});
         continue;
       }
       // Near a boundary: each axis's two stencil nodes and their images (separable), composed
       // per node in the order of the halo fill (z outermost).
-      GridField& Kf = exchange->coefficient[c];
-      GridField& Sf = exchange->source[c];
+      const GridField& lattice = gas.velocity[c];  // the reaction's layout
       const Image* im[3];
       for (int d = 0; d < 3; ++d) im[d] = &images_[c][d][std::size_t(f0[d] + H)];
       for (int kc = 0; kc < 2; ++kc)
@@ -213,8 +207,9 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
             const int m[3] = {node[0]->node, node[1]->node, node[2]->node};
             const double constant = wf * wall_velocity_z;
             if (node[0]->active && node[1]->active && node[2]->active) {
-              Kf(m[0], m[1], m[2]) += weight * ww * sign * bv * inv_vf;
-              Sf(m[0], m[1], m[2]) += weight * ww * bv * (up[c] - constant) * inv_vf;
+              ValuePair& ks = KS[lattice.index(m[0], m[1], m[2])];
+              ks[0] += weight * ww * sign * bv * inv_vf;
+              ks[1] += weight * ww * bv * (up[c] - constant) * inv_vf;
             } else {
               tot.to_boundaries[c] -=
                   ww * bv * (sign * gas.velocity[c](m[0], m[1], m[2]) + constant - up[c]);

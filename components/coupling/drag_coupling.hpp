@@ -97,20 +97,25 @@ class DragCoupling {
   const BoundaryLayout& layout() const { return layout_; }
 
  private:
+  // The reaction of lattice c as (K, S) pairs (interpolation.hpp ValuePair), in the layout of
+  // the exchange's fields.
+  using ReactionPairs = std::array<std::vector<ValuePair>, 3>;
   CouplingTotals apply_range(const GasFields& gas, const GasProperties& props,
                              double wall_velocity_z, const DragSettings& s,
                              const ParticleView& particles, std::span<Eigen::Vector3d> force,
-                             InterphaseExchange* exchange, double weight, std::size_t begin,
+                             ReactionPairs* reaction, double weight, std::size_t begin,
                              std::size_t end) const;
-  // apply_range's particles with `make`'s stencils (Sparse == make.sparse()).
-  template <bool Sparse>
+  // apply_range's particles with `make`'s stencils (SquareFilter == make.sparse()).
+  template <bool SquareFilter>
   CouplingTotals particle_loop(const GasFields& gas, const GasProperties& props,
                                double wall_velocity_z, const DragSettings& s,
                                const StencilMaker& make, const ParticleView& particles,
-                               std::span<Eigen::Vector3d> force,
-                               InterphaseExchange* exchange, double weight, std::size_t begin,
-                               std::size_t end) const;
-  mutable std::vector<InterphaseExchange> scratch_;  // per-thread reaction, see apply()
+                               std::span<Eigen::Vector3d> force, ReactionPairs* reaction,
+                               double weight, std::size_t begin, std::size_t end) const;
+  // What the particles read, as pairs: (u_c, dp/dx_c) on face lattice c = 0..2 and
+  // (eps, rho) on the cells (3); refilled from the gas at every apply().
+  mutable std::array<std::vector<ValuePair>, 4> gas_pairs_;
+  mutable std::vector<ReactionPairs> reaction_;  // per thread, see apply()
   struct Image {
     int node;
     double sign;

@@ -47,7 +47,7 @@ StencilMaker::StencilMaker(const StaggeredGrid& g, const std::array<std::array<b
   const GridSpec& cs = g.cells();
   origin_ = cs.origin;
   spacing_ = cs.spacing;
-  sparse_ = filter_width > 0.0;
+  square_filter_ = filter_width > 0.0;
   for (int d = 0; d < 3; ++d) {
     // The centre-aligned face lattices all stop at interior nodes along d, or none does.
     const bool centre_interior = interior_only[std::size_t((d + 1) % 3)][std::size_t(d)];
@@ -70,6 +70,12 @@ StencilMaker::StencilMaker(const StaggeredGrid& g, const std::array<std::array<b
     const GridSpec& spec = c < 3 ? g.faces(c) : cs;
     lattice_[c] = {spec.halo, spec.cells[0] + 2 * spec.halo, spec.cells[1] + 2 * spec.halo};
   }
+}
+
+void interleave(std::span<const double> a, std::span<const double> b, std::vector<ValuePair>& out) {
+  if (a.size() != b.size()) throw std::invalid_argument("interleave: the two fields differ in size");
+  out.resize(a.size());
+  for (std::size_t q = 0; q < a.size(); ++q) out[q] = ValuePair{a[q], b[q]};
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <span>
+#include <vector>
 
 #include "components/gas/fields.hpp"
 #include "components/coupling/kernels/interpolation.hpp"
@@ -73,7 +74,6 @@ inline double apply_stencil(const double* v, const FlatStencil& s) {
 struct Stencil8 {
   std::size_t base;
   double weight[8];  // (i, j, k) = (q & 1, q >> 1 & 1, q >> 2), the order of FlatStencil
-  unsigned nonzero;  // square filter: bit q set where weight[q] != 0; trilinear: 0xff
 };
 
 struct LatticeStrides {
@@ -108,18 +108,36 @@ struct StencilOffsets {
       : q{0, 1, d.y, d.y + 1, d.z, d.z + 1, d.z + d.y, d.z + d.y + 1} {}
 };
 
-// apply_stencil() over the nodes of nonzero weight only, in the same order: bitwise the same
-// for finite fields (adding w p = +0 changes no sum), and with the paper's 0.5 mm square filter
-// on 2 mm cells a stencil holds 1 to 8 such nodes, about 2 on average (each axis needs its second
-// node only within a quarter of a millimetre of a dual-cell face), instead of 8.
-inline double apply_stencil_nonzero(const double* v, const Stencil8& s, const StencilOffsets& o) {
-  const double* p = v + s.base;
-  double r = 0.0;
-  for (unsigned m = s.nonzero; m; m &= m - 1) {
-    const int q = __builtin_ctz(m);
-    r += s.weight[q] * p[o.q[q]];
-  }
+// Two fields of one lattice stored node by node as a pair (a, b), e.g. (u_c, dp/dx_c) or the
+// drag reaction's (K, S). A node's two values then share a cache line, and one two-lane multiply
+// and add gathers (or deposits) both: half the loads and half the lines of two separate fields.
+// Each lane does exactly the scalar operations, so the results are bitwise those of
+// apply_stencil() on the fields one at a time (GCC's vector extensions, SSE2 on x86-64).
+using ValuePair = double __attribute__((vector_size(16)));
+
+// The fields a and b of one layout, interleaved into pairs (out is resized).
+void interleave(std::span<const double> a, std::span<const double> b, std::vector<ValuePair>& out);
+
+// apply_stencil() of both fields of the pairs: lane 0 is apply_stencil(a), lane 1 apply_stencil(b).
+inline ValuePair apply_stencil(const ValuePair* v, const Stencil8& s, LatticeStrides d) {
+  const ValuePair* p = v + s.base;
+  ValuePair r = {0.0, 0.0};
+  r += s.weight[0] * p[0];
+  r += s.weight[1] * p[1];
+  r += s.weight[2] * p[d.y];
+  r += s.weight[3] * p[d.y + 1];
+  r += s.weight[4] * p[d.z];
+  r += s.weight[5] * p[d.z + 1];
+  r += s.weight[6] * p[d.z + d.y];
+  r += s.weight[7] * p[d.z + d.y + 1];
   return r;
+}
+
+// The transpose of the gather: node q of the stencil receives amount * weight[q] (both lanes),
+// in the order of the weights; all eight nodes (a zero weight adds +0, which changes no sum).
+inline void deposit_stencil(ValuePair* v, const Stencil8& s, const StencilOffsets& o, ValuePair amount) {
+  ValuePair* p = v + s.base;
+  for (int q = 0; q < 8; ++q) p[o.q[q]] += amount * s.weight[q];
 }
 
 class StencilMaker {
@@ -131,19 +149,19 @@ class StencilMaker {
   StencilMaker(const StaggeredGrid& g, const std::array<std::array<bool, 3>, 3>& interior_only,
                double filter_width);
 
-  // Square-filter weights: most stencil weights are zero (Stencil8::nonzero).
-  bool sparse() const { return sparse_; }
+  // Square-filter weights (filter_width > 0) rather than trilinear ones.
+  bool square_filter() const { return square_filter_; }
   // Strides of the face lattice c (0..2) or of the cells (3).
   LatticeStrides strides(int lattice) const { return {lattice_[lattice].sx, lattice_[lattice].sx * lattice_[lattice].sy}; }
 
   void operator()(const Eigen::Vector3d& x, ParticleStencils& out) const {
-    if (sparse_)
+    if (square_filter_)
       make<true>(x, out);
     else
       make<false>(x, out);
   }
-  // The same with the kind of weights known at compile time (Sparse == sparse()).
-  template <bool Sparse>
+  // The same with the kind of weights known at compile time (SquareFilter == square_filter()).
+  template <bool SquareFilter>
   void make(const Eigen::Vector3d& x, ParticleStencils& out) const {
     // Per axis: 0 node-aligned (face lattice d), 1 centre-aligned for the face lattices,
     // 2 centre-aligned for the cells (differs from 1 only where 1 stops at interior nodes).
@@ -151,9 +169,9 @@ class StencilMaker {
     for (int d = 0; d < 3; ++d) {
       const double s = (x[d] - origin_[d]) / spacing_[d];
       const Axis& a = axis_[d];
-      w[d][0] = axis_weights<Sparse>(s - 0.0, a.v[0]);
-      w[d][1] = axis_weights<Sparse>(s - 0.5, a.v[1]);
-      w[d][2] = a.same_centre ? w[d][1] : axis_weights<Sparse>(s - 0.5, a.v[2]);
+      w[d][0] = axis_weights<SquareFilter>(s - 0.0, a.v[0]);
+      w[d][1] = axis_weights<SquareFilter>(s - 0.5, a.v[1]);
+      w[d][2] = a.same_centre ? w[d][1] : axis_weights<SquareFilter>(s - 0.5, a.v[2]);
     }
     for (int c = 0; c < 3; ++c) {
       const Axis1& wx = w[0][c == 0 ? 0 : 1];
@@ -162,9 +180,9 @@ class StencilMaker {
       out.face_first[c][0] = wx.first;
       out.face_first[c][1] = wy.first;
       out.face_first[c][2] = wz.first;
-      fill<Sparse>(lattice_[c], wx, wy, wz, out.face[c]);
+      fill(lattice_[c], wx, wy, wz, out.face[c]);
     }
-    fill<Sparse>(lattice_[3], w[0][2], w[1][2], w[2][2], out.cell);
+    fill(lattice_[3], w[0][2], w[1][2], w[2][2], out.cell);
   }
 
  private:
@@ -184,10 +202,10 @@ class StencilMaker {
   struct Lattice {
     std::ptrdiff_t halo, sx, sy;  // field layout: index = ((k+h) sy + (j+h)) sx + (i+h)
   };
-  template <bool Sparse>
+  template <bool SquareFilter>
   static Axis1 axis_weights(double s, const Variant& v) {
     s = std::clamp(s, v.lo, v.hi);
-    if constexpr (!Sparse) {
+    if constexpr (!SquareFilter) {
       const LinearWeights l = linear_weights(s);
       return {l.first, l.w[0], l.w[1]};
     }
@@ -195,7 +213,6 @@ class StencilMaker {
     if (l.first > v.last_first) return {v.last_first, l.w[1], l.w[0]};  // all weight on the upper node
     return {l.first, l.w[0], l.w[1]};
   }
-  template <bool Sparse>
   static void fill(const Lattice& l, const Axis1& wx, const Axis1& wy, const Axis1& wz, Stencil8& s) {
     s.base = std::size_t(((wz.first + l.halo) * l.sy + (wy.first + l.halo)) * l.sx + wx.first + l.halo);
     const double xy[4] = {wx.w0 * wy.w0, wx.w1 * wy.w0, wx.w0 * wy.w1, wx.w1 * wy.w1};
@@ -203,26 +220,11 @@ class StencilMaker {
       s.weight[q] = xy[q] * wz.w0;
       s.weight[q + 4] = xy[q] * wz.w1;
     }
-    if constexpr (!Sparse) {
-      s.nonzero = 0xffu;
-      return;
-    }
-    // The nodes of nonzero weight, from the axes' (the weights are fractions of a cell, far from
-    // underflow, so a product is zero exactly where one of its factors is).
-    const unsigned mx = (wx.w0 != 0.0 ? 1u : 0u) | (wx.w1 != 0.0 ? 2u : 0u);
-    const unsigned my = (wy.w0 != 0.0 ? 1u : 0u) | (wy.w1 != 0.0 ? 2u : 0u);
-    const unsigned mz = (wz.w0 != 0.0 ? 1u : 0u) | (wz.w1 != 0.0 ? 2u : 0u);
-    unsigned mxy = 0;
-    for (int b = 0; b < 2; ++b)
-      if (my >> b & 1u) mxy |= mx << (2 * b);
-    s.nonzero = 0;
-    for (int c = 0; c < 2; ++c)
-      if (mz >> c & 1u) s.nonzero |= mxy << (4 * c);
   }
   Eigen::Vector3d origin_, spacing_;
   Axis axis_[3];
   Lattice lattice_[4];
-  bool sparse_ = false;
+  bool square_filter_ = false;
 };
 
 GasSample sample_gas(const StaggeredGrid& g, const GasFields& f, const Eigen::Vector3d& x);

@@ -83,6 +83,33 @@ void deposit_range(const BoundaryLayout& layout, VoidFractionMethod method, doub
   const std::ptrdiff_t h = solid_volume.grid.halo, sx = solid_volume.stride(0),
                        sxy = sx * std::ptrdiff_t(solid_volume.stride(1));
   double* const out = solid_volume.values.data();
+  if (maxc[0] <= 2 && maxc[1] <= 2 && maxc[2] <= 2 && width <= std::min({g.h(0), g.h(1), g.h(2)})) {
+    // A filter no wider than a cell (the paper's 0.5 mm on 2 mm, or centroid deposition): two
+    // cells per axis always, the second with fraction zero where the filter lies in one, so the
+    // eight adds run without a branch on the particle's place. Bitwise the general loop below:
+    // the same products in the same order, and adding +0 changes no (non-negative) volume.
+    for (std::size_t p = begin; p < end; ++p) {
+      const double r = radius[p];
+      const double vol = four_thirds_pi * r * r * r;
+      double f[3][2];
+      std::ptrdiff_t cell[3][2];
+      for (int a = 0; a < 3; ++a) {
+        int first;
+        box_filter_two_cells(position[p][a] - o[a], width, g.h(a), first, f[a][0], f[a][1]);
+        const std::ptrdiff_t step = a == 0 ? 1 : a == 1 ? sx : sxy;
+        cell[a][0] = (fold_cell(first, g.n(a), periodic[a]) + h) * step;
+        cell[a][1] = (fold_cell(first + 1, g.n(a), periodic[a]) + h) * step;
+      }
+      for (int c = 0; c < 2; ++c)
+        for (int b = 0; b < 2; ++b) {
+          const double wzy = vol * f[2][c] * f[1][b];
+          double* const row = out + cell[2][c] + cell[1][b];
+          row[cell[0][0]] += wzy * f[0][0];
+          row[cell[0][1]] += wzy * f[0][1];
+        }
+    }
+    return;
+  }
   double fr[3][16];
   int first[3], count[3];
   std::ptrdiff_t at[3][16];  // each axis's cells, folded, as index steps

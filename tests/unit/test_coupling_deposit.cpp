@@ -1,7 +1,9 @@
-// The void-fraction deposit's one-cell path (components/coupling/void_fraction.cpp deposit_range):
-// a particle whose filter lies inside one cell adds its volume to that cell alone, bitwise what
-// the general loop over the filter's cells adds, for particles on the edges of that region, on
-// cell faces, next to walls, across a periodic side and outside the domain.
+// The void-fraction deposit's paths (components/coupling/void_fraction.cpp deposit_range): for a
+// filter no wider than a cell, two cells per axis always (the second with fraction zero where the
+// filter lies in one cell); for a wider one, the general loop over the filter's cells with its
+// one-cell shortcut. Each adds bitwise what the plain loop over the filter's cells adds, for
+// particles on the edges of the one-cell region, on cell faces, next to walls, across a periodic
+// side and outside the domain.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -48,7 +50,7 @@ void reference_deposit(const BoundaryLayout& layout, double width, const std::ve
 
 }  // namespace
 
-TEST(CouplingDeposit, OneCellPathIsTheGeneralLoopBitwise) {
+TEST(CouplingDeposit, FastPathsAreThePlainLoopBitwise) {
   GasConfig c = vb::test_support::skewed_coupling_grid();
   c.boundaries.x_walls = SideWall::no_slip;
   c.boundaries.y_walls = SideWall::periodic;
@@ -57,7 +59,8 @@ TEST(CouplingDeposit, OneCellPathIsTheGeneralLoopBitwise) {
   const Eigen::Vector3d o = g.cells().origin, h = g.cells().spacing;
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (double width : {0.0, 0.5e-3, 1.2e-3}) {
+  // 0, 0.5 and 1.2 mm: the two-cell path (the cells are 2 x 1.5 x 2 mm); 1.8 mm: the general one.
+  for (double width : {0.0, 0.5e-3, 1.2e-3, 1.8e-3}) {
     std::vector<Eigen::Vector3d> x;
     std::vector<double> r;
     for (int p = 0; p < 6000; ++p) {

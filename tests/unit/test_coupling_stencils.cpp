@@ -61,10 +61,11 @@ TEST(CouplingStencils, StencilMakerIsLatticeWeightsBitwise) {
     }
 }
 
-// The square filter's sparse gather (apply_stencil_nonzero) visits exactly the nodes of nonzero
-// weight, and its sum is bitwise the dense one (apply_stencil): the drag coupling's sparse path
-// must give the same forces and reaction as the dense path it replaced.
-TEST(CouplingStencils, SparseGatherIsTheDenseSumBitwise) {
+// The paired kernels (interpolation.hpp ValuePair): the gather of two interleaved fields is, lane
+// by lane, apply_stencil() of each field, and the deposit of an amount pair adds to each node what
+// the scalar "v[n] += a w" adds, in the same order; with trilinear and square-filter stencils
+// (whose zero weights must add nothing). The drag coupling's forces and reaction rest on this.
+TEST(CouplingStencils, PairedGatherAndDepositAreTheScalarOnesBitwise) {
   GasConfig c = vb::test_support::skewed_coupling_grid();
   GasSolver gas(c);
   const StaggeredGrid& g = gas.grid();
@@ -72,39 +73,56 @@ TEST(CouplingStencils, SparseGatherIsTheDenseSumBitwise) {
   std::uniform_real_distribution<double> u(0.0, 1.0), value(-3.0, 3.0);
   const Eigen::Vector3d lo = g.cells().origin - 2.0 * g.cells().spacing;
   const Eigen::Vector3d span = g.extent() + 4.0 * g.cells().spacing;
-  for (double width : {0.5e-3, 1.2e-3}) {
+  for (double width : {0.0, 0.5e-3, 1.2e-3}) {
     const StencilMaker make(g, {}, width);
-    ASSERT_TRUE(make.sparse());
-    std::vector<std::vector<double>> field(4);
+    ASSERT_EQ(make.square_filter(), width > 0.0);
+    std::vector<std::vector<double>> a(4), b(4);
+    std::vector<std::vector<ValuePair>> pairs(4), deposit(4);
     for (int l = 0; l < 4; ++l) {
       const vb::GridSpec& spec = l < 3 ? g.faces(l) : g.cells();
       std::size_t n = 1;
       for (int d = 0; d < 3; ++d) n *= std::size_t(spec.cells[d] + 2 * spec.halo);
-      field[std::size_t(l)].resize(n);
-      for (double& v : field[std::size_t(l)]) v = value(rng);
+      for (auto* f : {&a[std::size_t(l)], &b[std::size_t(l)]}) {
+        f->resize(n);
+        for (double& v : *f) v = value(rng);
+      }
+      interleave(a[std::size_t(l)], b[std::size_t(l)], pairs[std::size_t(l)]);
+      deposit[std::size_t(l)] = pairs[std::size_t(l)];
     }
+    std::vector<std::vector<double>> da = a, db = b;  // the scalar deposits' fields
     ParticleStencils st;
-    int single_node = 0, stencils = 0;
+    int zero_weights = 0;
     for (int p = 0; p < 4000; ++p) {
       Eigen::Vector3d x = lo + span.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
       if (p % 10 == 0)  // on a node or a face
         for (int d = 0; d < 3; ++d)
           x[d] = g.cells().origin[d] + 0.5 * g.cells().spacing[d] * std::round(2.0 * (x[d] - g.cells().origin[d]) / g.cells().spacing[d]);
       make(x, st);
+      const double amount[2] = {value(rng), value(rng)};
       for (int l = 0; l < 4; ++l) {
         const Stencil8& s = l < 3 ? st.face[l] : st.cell;
-        for (int q = 0; q < 8; ++q) ASSERT_EQ((s.nonzero >> q & 1u) != 0, s.weight[q] != 0.0) << "node " << q;
         const LatticeStrides d = make.strides(l);
-        const double* v = field[std::size_t(l)].data();
-        ASSERT_EQ(apply_stencil_nonzero(v, s, StencilOffsets(d)), apply_stencil(v, s, d));
-        single_node += __builtin_popcount(s.nonzero) == 1;
-        ++stencils;
+        const ValuePair r = apply_stencil(pairs[std::size_t(l)].data(), s, d);
+        ASSERT_EQ(r[0], apply_stencil(a[std::size_t(l)].data(), s, d));
+        ASSERT_EQ(r[1], apply_stencil(b[std::size_t(l)].data(), s, d));
+        const StencilOffsets o(d);
+        deposit_stencil(deposit[std::size_t(l)].data(), s, o, ValuePair{amount[0], amount[1]});
+        for (int q = 0; q < 8; ++q) {
+          da[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + o.q[q])] += amount[0] * s.weight[q];
+          db[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + o.q[q])] += amount[1] * s.weight[q];
+          zero_weights += s.weight[q] == 0.0;
+        }
       }
     }
-    // The point of the sparse path: with a filter a quarter of a cell wide most stencils hold one
-    // node (0.75^3 = 42 % of them away from the clamps).
+    for (int l = 0; l < 4; ++l)
+      for (std::size_t q = 0; q < a[std::size_t(l)].size(); ++q) {
+        ASSERT_EQ(deposit[std::size_t(l)][q][0], da[std::size_t(l)][q]);
+        ASSERT_EQ(deposit[std::size_t(l)][q][1], db[std::size_t(l)][q]);
+      }
+    // The paper's square filter (0.5 mm) gives mostly zero weights: the case the dense loops must
+    // survive.
     if (width == 0.5e-3) {
-      EXPECT_GT(double(single_node) / stencils, 0.3);
+      EXPECT_GT(zero_weights, 4000 * 4 * 4);
     }
   }
 }

@@ -6,6 +6,8 @@
 // lattice); using one set for both is what makes the particle-gas momentum exchange balance to
 // round-off (coupling/drag_coupling.hpp).
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 
 namespace vb::gas {
@@ -15,6 +17,13 @@ namespace vb::gas {
 inline double floor_small(double x) {
   const double t = double(static_cast<long long>(x));  // truncation towards zero
   return t - double(t > x);
+}
+
+// c ? a : b by bit masks: GCC turns a plain select of doubles into a branch, which
+// mispredicts where c is random from one particle to the next.
+inline double select_bits(bool c, double a, double b) {
+  const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
 }
 
 // Linear weights along one axis: value = w[0] f(first) + w[1] f(first + 1).
@@ -81,6 +90,23 @@ inline int box_filter_fractions(double x, double width, double h, int& first, do
   return count;
 }
 
+// box_filter_fractions() for a filter no wider than a cell (width <= h), which covers one or
+// two cells: always two fractions, the second zero where the filter lies in one cell, without a
+// branch on which (random from particle to particle). Bitwise box_filter_fractions()'s
+// fractions (its remainder rule included); first as there.
+inline void box_filter_two_cells(double x, double width, double h, int& first, double& f0, double& f1) {
+  const double lo = (x - 0.5 * width) / h;
+  const double hi = (x + 0.5 * width) / h;
+  const double f = floor_small(lo);
+  const double last = floor_small(hi);
+  const bool two = last > f && last != hi;  // the right end on a face adds nothing
+  const double inv = h / width;             // unused (maybe inf) where !two
+  const double below = (f + 1.0 - lo) * inv;
+  first = int(f);
+  f0 = select_bits(two, below, 1.0);
+  f1 = select_bits(two, 1.0 - below, 0.0);
+}
+
 // Square-filter weights along one axis of a lattice (node n at s = n): the fraction of the
 // interval [s - half_width, s + half_width] that lies in each node's dual cell [n - 1/2, n + 1/2].
 // This is the reference case files' interpolation (MFiX SQUARE_DPVM, a 0.5 mm filter on 2 mm
@@ -91,8 +117,12 @@ inline LinearWeights square_filter_weights(double s, double half_width) {
   const double lo = s + 0.5 - half_width;  // in dual-cell units, dual cell n is [n, n + 1)
   const double hi = s + 0.5 + half_width;
   const double f = floor_small(lo);
-  if (floor_small(hi) == f || hi == f + 1.0) return {int(f), {1.0, 0.0}};
-  const double w0 = (f + 1.0 - lo) / (hi - lo);
+  // The interval reaches into dual cell f + 1 only if hi > f + 1 (hi < f + 2: the filter is
+  // narrower than a cell). A select, not a branch: where the interval straddles a face is
+  // random from particle to particle, and the mispredictions cost more than the division.
+  const bool straddles = hi > f + 1.0;
+  const double blend = (f + 1.0 - lo) / (hi - lo);  // unused (and maybe 0/0) where !straddles
+  const double w0 = select_bits(straddles, blend, 1.0);
   return {int(f), {w0, 1.0 - w0}};
 }
 
