@@ -166,13 +166,24 @@ class StencilMaker {
     // Per axis: 0 node-aligned (face lattice d), 1 centre-aligned for the face lattices,
     // 2 centre-aligned for the cells (differs from 1 only where 1 stops at interior nodes).
     Axis1 w[3][3];
+    double s[3];
+    for (int d = 0; d < 3; ++d) s[d] = (x[d] - origin_[d]) / spacing_[d];
+#if defined(__SSE2__) && defined(__x86_64__)
+    // Two variants at a time, each lane the scalar axis_weights() (bitwise: the same operations).
+    for (int d = 0; d < 3; ++d)
+      axis_weights2<SquareFilter>(_mm_set_pd(s[d] - 0.5, s[d] - 0.0), axis_[d].v[0], axis_[d].v[1], w[d][0], w[d][1]);
+    // The cells' variants of x and y together (where an axis has one centre variant, v[2] is v[1]'s
+    // settings and gives its weights).
+    axis_weights2<SquareFilter>(_mm_set_pd(s[1] - 0.5, s[0] - 0.5), axis_[0].v[2], axis_[1].v[2], w[0][2], w[1][2]);
+    w[2][2] = axis_[2].same_centre ? w[2][1] : axis_weights<SquareFilter>(s[2] - 0.5, axis_[2].v[2]);
+#else
     for (int d = 0; d < 3; ++d) {
-      const double s = (x[d] - origin_[d]) / spacing_[d];
       const Axis& a = axis_[d];
-      w[d][0] = axis_weights<SquareFilter>(s - 0.0, a.v[0]);
-      w[d][1] = axis_weights<SquareFilter>(s - 0.5, a.v[1]);
-      w[d][2] = a.same_centre ? w[d][1] : axis_weights<SquareFilter>(s - 0.5, a.v[2]);
+      w[d][0] = axis_weights<SquareFilter>(s[d] - 0.0, a.v[0]);
+      w[d][1] = axis_weights<SquareFilter>(s[d] - 0.5, a.v[1]);
+      w[d][2] = a.same_centre ? w[d][1] : axis_weights<SquareFilter>(s[d] - 0.5, a.v[2]);
     }
+#endif
     for (int c = 0; c < 3; ++c) {
       const Axis1& wx = w[0][c == 0 ? 0 : 1];
       const Axis1& wy = w[1][c == 1 ? 0 : 1];
@@ -213,6 +224,45 @@ class StencilMaker {
     if (l.first > v.last_first) return {v.last_first, l.w[1], l.w[0]};  // all weight on the upper node
     return {l.first, l.w[0], l.w[1]};
   }
+#if defined(__SSE2__) && defined(__x86_64__)
+  // axis_weights() of lane 0 of s with variant a into wa and of lane 1 with b into wb.
+  template <bool SquareFilter>
+  static void axis_weights2(__m128d s, const Variant& a, const Variant& b, Axis1& wa, Axis1& wb) {
+    const __m128d one = _mm_set1_pd(1.0);
+    // std::clamp(s, lo, hi): max(lo, s) is "s < lo ? lo : s" and min(hi, s) "hi < s ? hi : s",
+    // NaN and signed zeros included (SSE returns the second operand when the test fails).
+    s = _mm_min_pd(_mm_set_pd(b.hi, a.hi), _mm_max_pd(_mm_set_pd(b.lo, a.lo), s));
+    auto floor2 = [&](__m128d v) {  // floor_small() per lane (|v| < 2^31: clamped coordinates)
+      const __m128d t = _mm_cvtepi32_pd(_mm_cvttpd_epi32(v));
+      return _mm_sub_pd(t, _mm_and_pd(_mm_cmpgt_pd(t, v), one));
+    };
+    __m128d f, w0, w1;
+    if constexpr (!SquareFilter) {  // linear_weights(): w = {1 - t, t}, t = s - floor(s)
+      f = floor2(s);
+      w1 = _mm_sub_pd(s, f);
+      w0 = _mm_sub_pd(one, w1);
+    } else {  // square_filter_weights(): w = {w0, 1 - w0}
+      const __m128d hw = _mm_set_pd(b.half_width, a.half_width);
+      const __m128d centre = _mm_add_pd(s, _mm_set1_pd(0.5));
+      const __m128d lo = _mm_sub_pd(centre, hw), hi = _mm_add_pd(centre, hw);
+      f = floor2(lo);
+      const __m128d f1 = _mm_add_pd(f, one);
+      const __m128d blend = _mm_div_pd(_mm_sub_pd(f1, lo), _mm_sub_pd(hi, lo));
+      const __m128d straddles = _mm_cmpgt_pd(hi, f1);
+      w0 = _mm_or_pd(_mm_and_pd(straddles, blend), _mm_andnot_pd(straddles, one));
+      w1 = _mm_sub_pd(one, w0);
+    }
+    const __m128i first = _mm_cvttpd_epi32(f);
+    wa = {_mm_cvtsi128_si32(first), _mm_cvtsd_f64(w0), _mm_cvtsd_f64(w1)};
+    wb = {_mm_cvtsi128_si32(_mm_shuffle_epi32(first, 1)), _mm_cvtsd_f64(_mm_unpackhi_pd(w0, w0)),
+          _mm_cvtsd_f64(_mm_unpackhi_pd(w1, w1))};
+    if constexpr (SquareFilter) {
+      // All weight on the upper node past the last two-node stencil, as axis_weights().
+      if (wa.first > a.last_first) wa = {a.last_first, wa.w1, wa.w0};
+      if (wb.first > b.last_first) wb = {b.last_first, wb.w1, wb.w0};
+    }
+  }
+#endif
   static void fill(const Lattice& l, const Axis1& wx, const Axis1& wy, const Axis1& wz, Stencil8& s) {
     s.base = std::size_t(((wz.first + l.halo) * l.sy + (wy.first + l.halo)) * l.sx + wx.first + l.halo);
     const double xy[4] = {wx.w0 * wy.w0, wx.w1 * wy.w0, wx.w0 * wy.w1, wx.w1 * wy.w1};

@@ -9,21 +9,37 @@
 #include <bit>
 #include <cstdint>
 #include <cmath>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace vb::gas {
 
 // std::floor(x), exact, for |x| < 2^62 (lattice coordinates are far below): SSE2, the baseline
 // this builds for, has no rounding instruction, and GCC's inline std::floor is a long sequence.
+// Written with SSE2's compare masks where there are: GCC compiles the plain form's "t > x" to a
+// branch.
 inline double floor_small(double x) {
+#if defined(__SSE2__) && defined(__x86_64__)
+  const __m128d v = _mm_set_sd(x);
+  const __m128d t = _mm_cvtsi64_sd(_mm_setzero_pd(), _mm_cvttsd_si64(v));  // truncation towards zero
+  return _mm_cvtsd_f64(_mm_sub_sd(t, _mm_and_pd(_mm_cmpgt_sd(t, v), _mm_set_sd(1.0))));
+#else
   const double t = double(static_cast<long long>(x));  // truncation towards zero
   return t - double(t > x);
+#endif
 }
 
-// c ? a : b by bit masks: GCC turns a plain select of doubles into a branch, which
-// mispredicts where c is random from one particle to the next.
-inline double select_bits(bool c, double a, double b) {
-  const std::uint64_t m = std::uint64_t(0) - std::uint64_t(c);
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
+// a > b ? x : y without a branch (GCC turns a plain select of doubles into one, which mispredicts
+// where the comparison is random from one particle to the next). NaNs compare false, as in C++.
+inline double select_greater(double a, double b, double x, double y) {
+#if defined(__SSE2__) && defined(__x86_64__)
+  const __m128d m = _mm_cmpgt_sd(_mm_set_sd(a), _mm_set_sd(b));
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, _mm_set_sd(x)), _mm_andnot_pd(m, _mm_set_sd(y))));
+#else
+  const std::uint64_t m = std::uint64_t(0) - std::uint64_t(a > b);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(x) & m) | (std::bit_cast<std::uint64_t>(y) & ~m));
+#endif
 }
 
 // Linear weights along one axis: value = w[0] f(first) + w[1] f(first + 1).
@@ -98,13 +114,13 @@ inline void box_filter_two_cells(double x, double width, double h, int& first, d
   const double lo = (x - 0.5 * width) / h;
   const double hi = (x + 0.5 * width) / h;
   const double f = floor_small(lo);
-  const double last = floor_small(hi);
-  const bool two = last > f && last != hi;  // the right end on a face adds nothing
-  const double inv = h / width;             // unused (maybe inf) where !two
+  // Two cells where last > f and hi is not on last's lower face (the right end on a face adds
+  // nothing); last <= f + 1 for a filter no wider than a cell, so "two" is hi > f + 1.
+  const double inv = h / width;  // unused (maybe inf) where one cell holds the filter
   const double below = (f + 1.0 - lo) * inv;
   first = int(f);
-  f0 = select_bits(two, below, 1.0);
-  f1 = select_bits(two, 1.0 - below, 0.0);
+  f0 = select_greater(hi, f + 1.0, below, 1.0);
+  f1 = select_greater(hi, f + 1.0, 1.0 - below, 0.0);
 }
 
 // Square-filter weights along one axis of a lattice (node n at s = n): the fraction of the
@@ -120,9 +136,8 @@ inline LinearWeights square_filter_weights(double s, double half_width) {
   // The interval reaches into dual cell f + 1 only if hi > f + 1 (hi < f + 2: the filter is
   // narrower than a cell). A select, not a branch: where the interval straddles a face is
   // random from particle to particle, and the mispredictions cost more than the division.
-  const bool straddles = hi > f + 1.0;
-  const double blend = (f + 1.0 - lo) / (hi - lo);  // unused (and maybe 0/0) where !straddles
-  const double w0 = select_bits(straddles, blend, 1.0);
+  const double blend = (f + 1.0 - lo) / (hi - lo);  // unused (and maybe 0/0) where it does not
+  const double w0 = select_greater(hi, f + 1.0, blend, 1.0);
   return {int(f), {w0, 1.0 - w0}};
 }
 
