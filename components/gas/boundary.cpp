@@ -105,12 +105,21 @@ BoundaryValues evaluate_boundaries(const BoundaryConditions& bc, double t) {
 
 namespace {
 
+inline int image_index(const NodeImage& im) { return im.image; }
+struct CellImage {
+  int image = 0;
+  bool outlet = false;
+};
+inline int image_index(const CellImage& im) { return im.image; }
+
 // Visits every node of a lattice with extents lo..hi (inclusive, per axis) that lies outside
 // the core along axis d but inside it along the axes after d (the sequential x, y, z fill
-// composes corner ghosts).
-template <class F>
-void for_halo_along(int d, const int lo[3], const int hi[3], const int core_lo[3],
-                    const int core_hi[3], F&& f) {
+// composes corner ghosts). f(n_d, flat index, offset to the node's image) for each node, where
+// image(n_d) gives the image's index along d and whatever else the fill needs: it depends on
+// n_d only, so it is evaluated once per ghost plane rather than once per node.
+template <class Image, class F>
+void for_halo_along(const GridField& u, int d, const int lo[3], const int hi[3], const int core_lo[3],
+                    const int core_hi[3], Image&& image, F&& f) {
   int a0[3], a1[3];
   for (int e = 0; e < 3; ++e) {
     if (e < d) {
@@ -121,14 +130,27 @@ void for_halo_along(int d, const int lo[3], const int hi[3], const int core_lo[3
       a1[e] = core_hi[e];
     }
   }
+  // Flat strides of the three axes (component 0 of each node, as GridField::operator()).
+  const std::ptrdiff_t o = std::ptrdiff_t(u.index(0, 0, 0));
+  const std::ptrdiff_t st[3] = {std::ptrdiff_t(u.index(1, 0, 0)) - o, std::ptrdiff_t(u.index(0, 1, 0)) - o,
+                                std::ptrdiff_t(u.index(0, 0, 1)) - o};
+  const std::ptrdiff_t stride_d = st[d];
   // The two ghost slabs along d. A node's image lies in the core along d, so no node of this
   // pass reads another one of it and the order of the visits does not matter.
   for (int side = 0; side < 2; ++side) {
-    a0[d] = side == 0 ? lo[d] : core_hi[d] + 1;
-    a1[d] = side == 0 ? core_lo[d] - 1 : hi[d];
-    for (int k = a0[2]; k <= a1[2]; ++k)
-      for (int j = a0[1]; j <= a1[1]; ++j)
-        for (int i = a0[0]; i <= a1[0]; ++i) f(i, j, k);
+    const int n0 = side == 0 ? lo[d] : core_hi[d] + 1;
+    const int n1 = side == 0 ? core_lo[d] - 1 : hi[d];
+    for (int nd = n0; nd <= n1; ++nd) {
+      const auto im = image(nd);
+      const std::ptrdiff_t to_image = std::ptrdiff_t(image_index(im) - nd) * stride_d;
+      int b0[3] = {a0[0], a0[1], a0[2]}, b1[3] = {a1[0], a1[1], a1[2]};
+      b0[d] = b1[d] = nd;
+      for (int k = b0[2]; k <= b1[2]; ++k)
+        for (int j = b0[1]; j <= b1[1]; ++j) {
+          const std::size_t q = u.index(b0[0], j, k);
+          for (int i = 0; i <= b1[0] - b0[0]; ++i) f(im, q + std::size_t(i * st[0]), to_image);
+        }
+    }
   }
 }
 
@@ -144,13 +166,16 @@ void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double
     clo[d] = 0;
     chi[d] = g.n(d) - 1;
   }
+  double* v = f.values.data();
   for (int d = 0; d < 3; ++d) {
-    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
-      int n[3] = {i, j, k};
-      bool outlet = false;
-      n[d] = b.cell_image(d, n[d], outlet);
-      const double v = f(n[0], n[1], n[2]);
-      f(i, j, k) = (outlet && kind == CellHalo::pressure) ? 2.0 * outlet_pressure - v : v;
+    auto image = [&](int n) {
+      CellImage im;
+      im.image = b.cell_image(d, n, im.outlet);
+      return im;
+    };
+    for_halo_along(f, d, lo, hi, clo, chi, image, [&](const CellImage& im, std::size_t q, std::ptrdiff_t to) {
+      const double x = v[std::ptrdiff_t(q) + to];
+      v[q] = (im.outlet && kind == CellHalo::pressure) ? 2.0 * outlet_pressure - x : x;
     });
   }
 }
@@ -182,12 +207,11 @@ void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const Boun
     if (clo[c] == chi[c]) break;
   }
   (void)g;
+  double* x = u.values.data();
   for (int d = 0; d < 3; ++d) {
-    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
-      int n[3] = {i, j, k};
-      const NodeImage im = b.face_image(c, d, n[d]);
-      n[d] = im.image;
-      u(i, j, k) = im.sign * u(n[0], n[1], n[2]) + im.wall_factor * v.wall_velocity_z;
+    auto image = [&](int n) { return b.face_image(c, d, n); };
+    for_halo_along(u, d, lo, hi, clo, chi, image, [&](const NodeImage& im, std::size_t q, std::ptrdiff_t to) {
+      x[q] = im.sign * x[std::ptrdiff_t(q) + to] + im.wall_factor * v.wall_velocity_z;
     });
   }
 }
@@ -225,12 +249,11 @@ void fill_gradient_halo(const BoundaryLayout& b, int c, GridField& f) {
       if (clo[c] == chi[c]) break;
     }
   }
+  double* x = f.values.data();
   for (int d = 0; d < 3; ++d) {
-    for_halo_along(d, lo, hi, clo, chi, [&](int i, int j, int k) {
-      int n[3] = {i, j, k};
-      n[d] = b.face_image(c, d, n[d]).image;
-      f(i, j, k) = f(n[0], n[1], n[2]);
-    });
+    auto image = [&](int n) { return b.face_image(c, d, n); };
+    for_halo_along(f, d, lo, hi, clo, chi, image,
+                   [&](const NodeImage&, std::size_t q, std::ptrdiff_t to) { x[q] = x[std::ptrdiff_t(q) + to]; });
   }
 }
 

@@ -111,12 +111,16 @@ void stencil_multiply(const CellStencil& a, const std::vector<double>& x, std::v
 }
 
 void StructuredMultigrid::setup(const CellStencil& fine) {
-  levels_.clear();
-  levels_.emplace_back();
+  // The levels of the last set-up keep their storage: the gas solves one pattern many times,
+  // and fresh vectors every solve cost page faults and zeroing (the values are all rewritten).
+  // Enough levels are reserved that the references below stay valid.
+  levels_.reserve(64);
+  if (levels_.empty()) levels_.emplace_back();
   levels_[0].a = fine;
   fold_self_links(levels_[0].a);
+  std::size_t l = 0;
   while (true) {
-    Level& lv = levels_.back();
+    Level& lv = levels_[l];
     const CellStencil& a = lv.a;
     lv.inv_diag.resize(a.rows());
     for (std::size_t r = 0; r < a.rows(); ++r) lv.inv_diag[r] = 1.0 / a.diag[r];
@@ -133,9 +137,10 @@ void StructuredMultigrid::setup(const CellStencil& fine) {
       nc[d] = (a.dims[d] + lv.factor[d] - 1) / lv.factor[d];
       coarsens = coarsens || lv.factor[d] > 1;
     }
-    if (a.rows() <= o_.coarsest_rows || !coarsens) break;
+    if (a.rows() <= o_.coarsest_rows || !coarsens || l + 1 >= levels_.capacity()) break;
     // Galerkin product with piecewise-constant transfer, in the order of the fine rows.
-    Level next;
+    if (l + 1 == levels_.size()) levels_.emplace_back();
+    Level& next = levels_[l + 1];
     next.a.resize(nc, a.periodic);
     const std::array<int, 3> f = lv.factor;
     std::size_t r = 0;
@@ -161,8 +166,9 @@ void StructuredMultigrid::setup(const CellStencil& fine) {
           }
         }
     fold_self_links(next.a);
-    levels_.push_back(std::move(next));
+    ++l;
   }
+  levels_.resize(l + 1);
   // Exact solve on the coarsest level.
   const CellStencil& c = levels_.back().a;
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(Eigen::Index(c.rows()), Eigen::Index(c.rows()));
