@@ -133,6 +133,13 @@ GasSolver::GasSolver(GasConfig config)
     m.x[c] = Eigen::VectorXd::Zero(Eigen::Index(n));
   }
 
+  std::size_t lattice_nodes = 0;
+  for (int c = 0; c < 3; ++c) lattice_nodes = std::max(lattice_nodes, fields_.velocity[c].values.size());
+  for (int d = 0; d < 3; ++d) {
+    m.face_flux[d].assign(lattice_nodes, 0.0);
+    m.face_dc[d].assign(lattice_nodes, 0.0);
+  }
+
   // Pressure-correction system: one row per owned cell.
   const int nx = grid_.n(0), ny = grid_.n(1), nz = grid_.n(2);
   const std::size_t ncell = grid_.cells().owned_count();
@@ -587,7 +594,6 @@ class GasSolver::Step {
     const double* u0 = m_.u_old[c].values.data();
     const double* K = s_.exchange_.coefficient[c].values.data();
     const double* S = s_.exchange_.source[c].values.data();
-    const double* const F[3] = {m_.flux[0].values.data(), m_.flux[1].values.data(), m_.flux[2].values.data()};
     const double Ac = grid_.face_area(c);
     const std::ptrdiff_t csc = cs_[c];
     double* b = M.rhs().data();
@@ -603,21 +609,19 @@ class GasSolver::Step {
     const int* outer = A.outerIndexPtr();
     const std::size_t* entry_node = m_.entry_node[c].data();
     double* val = A.valuePtr();
-    // Node offsets of the six neighbours on lattice c; for each flux lattice d, its own stride
-    // along d and along c.
+    // Node offsets of the six neighbours on lattice c.
     std::ptrdiff_t nb[6];
     for (int l = 0; l < 6; ++l) nb[l] = kLinkSide[l] * fs_[c][kLinkAxis[l]];
-    std::ptrdiff_t fdd[3], fdc[3];
-    for (int d = 0; d < 3; ++d) {
-      fdd[d] = fs_[d][d];
-      fdc[d] = fs_[d][c];
-    }
     // The compressed-row position of each link of an interior row (-z, -y, -x, diagonal, +x,
     // +y, +z).
     constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
     // This rank's rows (all of them without a decomposition); the residual is the largest over ranks.
     const RowRange own = m_.own[c];
-    return m_.ranks.max(max_over_rows(nt_, own.size(), [&](std::size_t q) {
+    if (own.size() == 0) return m_.ranks.max(0.0);
+    high_faces<Scheme, c>(own);
+    const double* const Fh[3] = {m_.face_flux[0].data(), m_.face_flux[1].data(), m_.face_flux[2].data()};
+    const double* const Dh[3] = {m_.face_dc[0].data(), m_.face_dc[1].data(), m_.face_dc[2].data()};
+    return m_.ranks.max(max_over_rows(nt_, own.size(), [&](std::size_t q) __attribute__((always_inline)) {
       const std::size_t r = own.begin + q;
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
@@ -637,15 +641,10 @@ class GasSolver::Step {
       for (int l = 0; l < 6; ++l) {
         const int d = kLinkAxis[l];
         const int side = kLinkSide[l];
-        double Fout;
-        if (d == c) {
-          const double* Fc = F[c];
-          Fout = fv::outward_flux(side, Fc[mr.flux[c]], Fc[std::size_t(std::ptrdiff_t(mr.flux[c]) + nb[l])]);
-        } else {
-          const double* Fd = F[d];
-          const std::size_t a = mr.flux[d] + (side > 0 ? std::size_t(fdd[d]) : 0);
-          Fout = fv::outward_flux(side, Fd[a], Fd[a - std::size_t(fdc[d])]);
-        }
+        // The high face of this node along d, or the low one (the high face of the node below,
+        // seen from the other side: the flow and its correction change sign).
+        const std::size_t fnode = side > 0 ? mr.u : std::size_t(n0 + nb[l]);
+        const double Fout = side > 0 ? Fh[d][fnode] : -Fh[d][fnode];
         anb[l] = fv::momentum_link(dcoef[d], Fout);
         ap += anb[l];
         if (plain) {
@@ -662,15 +661,12 @@ class GasSolver::Step {
             rhs += anb[l] * (lk.sign * u[mr.fixed[l]] + lk.wall_factor * uwall);
           }
         }
-        // Deferred correction towards the limited higher-order face value; the upwind side
-        // chosen by selects, not a branch (the flow's direction changes from face to face).
-        if (Scheme != ConvectionScheme::upwind && Fout != 0.0) {
-          const std::ptrdiff_t sd = nb[l];
-          const bool inflow = Fout < 0.0;
-          const std::ptrdiff_t C = inflow ? n0 + sd : n0;
-          const std::ptrdiff_t D = inflow ? n0 : n0 + sd;
-          const std::ptrdiff_t U = inflow ? n0 + 2 * sd : n0 - sd;
-          rhs += fv::deferred_correction(Scheme, Fout, u[U], u[C], u[D]);
+        // Deferred correction towards the limited higher-order face value (high_faces). A face
+        // without flow adds nothing; -0.0 leaves every sum as it is, +0.0 would turn a -0.0 sum
+        // into +0.0.
+        if (Scheme != ConvectionScheme::upwind) {
+          const double dc = side > 0 ? Dh[d][fnode] : -Dh[d][fnode];
+          rhs += Fout != 0.0 ? dc : -0.0;
         }
       }
       ap -= diag_fold;
@@ -695,6 +691,52 @@ class GasSolver::Step {
       }
       return std::fabs(rhs - ax) / (ap * u_ref);
     }));
+  }
+
+  // The outward mass flow through the high face along d of every momentum control volume of
+  // lattice c that a row of `own` reads (its own high faces and, as the low faces of the rows
+  // above, those of the nodes one below the rows along d), and the face's deferred correction
+  // (fv::high_face_correction). Both rows of a face read the one value, with its sign turned
+  // for the row above: the same numbers the rows computed each for itself, at half the cost.
+  template <ConvectionScheme Scheme, int c>
+  void high_faces(RowRange own) {
+    const double* u = f_.velocity[c].values.data();
+    const double* const F[3] = {m_.flux[0].values.data(), m_.flux[1].values.data(), m_.flux[2].values.data()};
+    const GridField& lat = f_.velocity[c];
+    const BoundaryLayout& lay = s_.layout_;
+    // The rows' k range (rows are ordered by k and a rank owns whole planes of them).
+    const int k_first = m_.rows[c][own.begin][2], k_last = m_.rows[c][own.end - 1][2];
+    for (int d = 0; d < 3; ++d) {
+      double* Fh = m_.face_flux[d].data();
+      double* Dh = m_.face_dc[d].data();
+      int lo[3], hi[3];
+      for (int e = 0; e < 3; ++e) {
+        lo[e] = lay.active_lo(c, e) - (e == d ? 1 : 0);
+        hi[e] = lay.active_hi(c, e);
+      }
+      lo[2] = k_first - (d == 2 ? 1 : 0);
+      hi[2] = k_last;
+      const std::ptrdiff_t sd = fs_[c][d];
+      const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
+      // The two flux-lattice values that straddle the high face along d (outward_flux): along
+      // c, the fluxes of lattice c at the node and the next one; across it, the fluxes of
+      // lattice d at the node's high d-face on both sides along c.
+      const double* Fd = F[d];
+      const std::ptrdiff_t fa = d == c ? 0 : fs_[d][d], fb = d == c ? fs_[c][c] : fs_[d][d] - fs_[d][c];
+      const GridField& fl = m_.flux[d];
+      for_rows(kLightThreads, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
+        const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
+        const std::size_t n = lat.index(lo[0], j, k);
+        const std::size_t qf = fl.index(lo[0], j, k);
+        for (int i = 0; i <= hi[0] - lo[0]; ++i) {
+          const std::ptrdiff_t m = std::ptrdiff_t(n) + i, q = std::ptrdiff_t(qf) + i;
+          const double Fout = fv::outward_flux(+1, Fd[q + fa], Fd[q + fb]);
+          Fh[m] = Fout;
+          if (Scheme != ConvectionScheme::upwind)
+            Dh[m] = fv::high_face_correction(Scheme, Fout, u[m - sd], u[m], u[m + sd], u[m + 2 * sd]);
+        }
+      });
+    }
   }
 
   double cell_imbalance(std::size_t r) const {

@@ -62,6 +62,10 @@ struct GasSolver::Impl {
   std::array<std::vector<double>, 3> a_diag, d_coef;
   std::array<Eigen::VectorXd, 3> x;
   Eigen::VectorXd res;
+  // The high faces of the momentum control volumes of the lattice being assembled, per axis d
+  // and by the lattice's flat node index: the outward mass flow and the deferred correction
+  // (each face serves the two rows on its sides; gas_solver.cpp, assemble_momentum_rows).
+  std::array<std::vector<double>, 3> face_flux, face_dc;
 
   std::vector<std::array<int, 3>> cells;
   std::vector<std::array<detail::PressureLink, 6>> plinks;

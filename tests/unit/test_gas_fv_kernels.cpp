@@ -49,6 +49,27 @@ TEST(GasFvKernels, DeferredCorrectionIsZeroForUpwindAndExactForLinearData) {
   EXPECT_EQ(fv::deferred_correction(ConvectionScheme::smart, 2.0, 3.0, 2.0, 3.0), 0.0);
 }
 
+TEST(GasFvKernels, HighFaceCorrectionPicksTheUpwindSideAndServesBothRows) {
+  // Velocities at nodes -1, 0, +1, +2 along the axis; the face lies between nodes 0 and +1.
+  const double um1 = 1.0, u0 = 2.0, up1 = 3.0, up2 = 4.5;
+  for (auto s : {ConvectionScheme::smart, ConvectionScheme::van_leer, ConvectionScheme::minmod}) {
+    // Outflow from node 0: node 0 is upwind, -1 upstream of it, +1 downwind.
+    EXPECT_EQ(fv::high_face_correction(s, 2.0, um1, u0, up1, up2), fv::deferred_correction(s, 2.0, um1, u0, up1));
+    // Inflow: node +1 is upwind, +2 upstream of it, 0 downwind.
+    EXPECT_EQ(fv::high_face_correction(s, -2.0, um1, u0, up1, up2), fv::deferred_correction(s, -2.0, up2, up1, u0));
+    // The row above sees the face as its low face, with outward flow -F and the same three
+    // nodes along the flow: exactly the negated correction.
+    for (double F : {2.0, -2.0, 1e-7, -3.3}) {
+      const bool in = F < 0.0;  // inflow through the high face of node 0
+      const double above = fv::deferred_correction(s, -F, in ? up2 : um1, in ? up1 : u0, in ? u0 : up1);
+      EXPECT_EQ(fv::high_face_correction(s, F, um1, u0, up1, up2), -above);
+    }
+  }
+  // No flow, no correction; upwind never corrects.
+  EXPECT_EQ(fv::high_face_correction(ConvectionScheme::smart, 0.0, um1, u0, up1, up2), 0.0);
+  EXPECT_EQ(fv::high_face_correction(ConvectionScheme::upwind, 2.0, um1, u0, up1, up2), 0.0);
+}
+
 TEST(GasFvKernels, ExplicitMomentumSourcesAddPressureGravityAndViscousParts) {
   // -eps A dp + eps rho g V + mu/3 A d(div u), added to rhs = 1.
   const double eps = 0.5, rho = 1.2, A = 4e-6, V = 8e-9, mu = 1.8e-5;

@@ -61,6 +61,23 @@ inline double deferred_correction(ConvectionScheme s, double outward_mass_flux, 
   return -outward_mass_flux * (limited_face_value(s, u_up, u_c, u_down) - u_c);
 }
 
+// The deferred-correction source of the high face (along one axis) of a momentum control volume
+// centred on node 0, from the outward flow F through that face and the velocities at nodes -1,
+// 0, +1, +2 along the axis: the upwind side is chosen by the sign of F (by selects, not a
+// branch: the flow's direction changes from face to face). The control volume on the other side
+// of the face (node +1, for which it is the low face) sees the outward flow -F and the same
+// upwind, upwind-upwind and downwind nodes, so its source is exactly the negation: one
+// evaluation serves both rows. Zero flow gives no source.
+inline double high_face_correction(ConvectionScheme s, double outward_mass_flux, double u_m1, double u_0,
+                                   double u_p1, double u_p2) {
+  if (outward_mass_flux == 0.0) return 0.0;
+  const bool inflow = outward_mass_flux < 0.0;
+  const double c = inflow ? u_p1 : u_0;
+  const double d = inflow ? u_0 : u_p1;
+  const double up = inflow ? u_p2 : u_m1;
+  return deferred_correction(s, outward_mass_flux, up, c, d);
+}
+
 // The explicit momentum sources of a face row (N): pressure gradient -eps_f A (p_R - p_L),
 // gravity eps_f rho_f g V and the non-Laplacian part of the viscous stress, mu/3 A (div_R -
 // div_L) (constant mu), added in this order.
