@@ -204,21 +204,27 @@ GasSolver::GasSolver(GasConfig config)
   }
   m.pcell.resize(ncell);
   m.pfaces.assign(ncell, {});
+  m.pkind.assign(ncell, {});
+  std::size_t largest = fields_.pressure.values.size();
+  for (int d = 0; d < 3; ++d) largest = std::max({largest, m.flux[d].values.size(), layout_.unknowns(d)});
+  if (largest > std::numeric_limits<std::uint32_t>::max())
+    throw ConfigError("gas grid: too many nodes for the 32-bit indices of the pressure assembly");
   for (std::size_t r = 0; r < ncell; ++r) {
     const auto& n = m.cells[r];
     m.pcell[r] = fields_.pressure.index(n[0], n[1], n[2]);
     for (int l = 0; l < 6; ++l) {
       const PressureLink& pl = m.plinks[r][l];
+      m.pkind[r][l] = static_cast<unsigned char>(pl.kind);
       if (pl.kind == PressureLink::closed) continue;
       const int d = kLinkAxis[l];
       const auto& fc = pl.face;
       PressureFace pf;
-      pf.face = m.flux[d].index(fc[0], fc[1], fc[2]);
-      pf.cell_r = fields_.pressure.index(fc[0], fc[1], fc[2]);
+      pf.face = std::uint32_t(m.flux[d].index(fc[0], fc[1], fc[2]));
+      pf.cell_r = std::uint32_t(fields_.pressure.index(fc[0], fc[1], fc[2]));
       int L[3] = {fc[0], fc[1], fc[2]};
       L[d] -= 1;
-      pf.cell_l = fields_.pressure.index(L[0], L[1], L[2]);
-      pf.mrow = layout_.unknown_index(d, fc[0], fc[1], fc[2]);
+      pf.cell_l = std::uint32_t(fields_.pressure.index(L[0], L[1], L[2]));
+      pf.mrow = std::uint32_t(layout_.unknown_index(d, fc[0], fc[1], fc[2]));
       m.pfaces[r][l] = pf;
     }
   }
@@ -816,29 +822,37 @@ class GasSolver::Step {
     const double* eps = f_.void_fraction.values.data();
     const double* rho = f_.density.values.data();
     const RowRange own = m_.own_cells;
-    for_rows(nt_, own.size(), [&](std::size_t q) {
+    const double area[3] = {grid_.face_area(0), grid_.face_area(1), grid_.face_area(2)};
+    const double* const dcoef[3] = {m_.d_coef[0].data(), m_.d_coef[1].data(), m_.d_coef[2].data()};
+    const double* const vel[3] = {f_.velocity[0].values.data(), f_.velocity[1].values.data(),
+                                  f_.velocity[2].values.data()};
+    for_rows(nt_, own.size(), [&](std::size_t q) __attribute__((always_inline)) {
       const std::size_t r = own.begin + q;
       const std::size_t cell = m_.pcell[r];
       double diag = fv::pressure_time_coefficient(eps[cell], psi_, V_, inv_dt_);
       P.rhs[r] = -cell_imbalance(r);
+      const auto& kind = m_.pkind[r];
+      const auto& faces = m_.pfaces[r];
+#pragma GCC unroll 6
       for (int l = 0; l < 6; ++l) {
-        P.link[l][r] = 0.0;
-        const PressureLink& pl = m_.plinks[r][l];
-        if (pl.kind == PressureLink::closed) continue;
-        const int d = kLinkAxis[l];
-        const PressureFace& pf = m_.pfaces[r][l];
-        const double eps_f = fv::face_mean(eps[pf.cell_l], eps[pf.cell_r]);
-        const double rho_f = fv::face_mean(rho[pf.cell_l], rho[pf.cell_r]);
-        const double A = grid_.face_area(d);
-        const double dc = m_.d_coef[d][pf.mrow];
-        if (pl.kind == PressureLink::outlet) {
-          diag += fv::pressure_outlet(eps_f, rho_f, dc, A);
-          continue;
+        double link = 0.0;
+        if (kind[l] != PressureLink::closed) {
+          const int d = kLinkAxis[l];
+          const PressureFace& pf = faces[l];
+          const double eps_f = fv::face_mean(eps[pf.cell_l], eps[pf.cell_r]);
+          const double rho_f = fv::face_mean(rho[pf.cell_l], rho[pf.cell_r]);
+          const double A = area[d];
+          const double dc = dcoef[d][pf.mrow];
+          if (kind[l] == PressureLink::outlet) {
+            diag += fv::pressure_outlet(eps_f, rho_f, dc, A);
+          } else {
+            const double uout = kLinkSide[l] * vel[d][pf.face];
+            const fv::PressureFaceCoefficients pc = fv::pressure_face(eps_f, rho_f, dc, A, psi_, uout);
+            diag += pc.self;
+            link = pc.neighbour;
+          }
         }
-        const double uout = kLinkSide[l] * f_.velocity[d].values[pf.face];
-        const fv::PressureFaceCoefficients pc = fv::pressure_face(eps_f, rho_f, dc, A, psi_, uout);
-        diag += pc.self;
-        P.link[l][r] = pc.neighbour;
+        P.link[l][r] = link;
       }
       P.diag[r] = diag;
     });

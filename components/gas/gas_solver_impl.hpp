@@ -3,6 +3,7 @@
 // gas_state.cpp: checkpoints and input checks). Not part of the component's interface.
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -39,9 +40,11 @@ struct MomentumRow {
 };
 
 // Flat indices of a pressure row's face: the face node, the cells below (L) and above (R) it
-// along the face's axis, and the face's row in that momentum system.
+// along the face's axis, and the face's row in that momentum system. 32-bit: the assembly
+// streams six of them per cell, and half the bytes is a measurable part of its time (the
+// constructor checks that the fields fit).
 struct PressureFace {
-  std::size_t face = 0, cell_l = 0, cell_r = 0, mrow = 0;
+  std::uint32_t face = 0, cell_l = 0, cell_r = 0, mrow = 0;
 };
 
 }  // namespace detail
@@ -50,6 +53,7 @@ struct GasSolver::Impl {
   std::array<std::vector<detail::MomentumRow>, 3> mrows;
   std::vector<std::size_t> pcell;
   std::vector<std::array<detail::PressureFace, 6>> pfaces;
+  std::vector<std::array<unsigned char, 6>> pkind;  // PressureLink::Kind of each face of a cell
   GridField eps_old, rho_old, p_old, div, p_corr;
   std::array<GridField, 3> u_old, flux;
   double psi = 0.0;
