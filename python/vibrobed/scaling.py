@@ -33,9 +33,10 @@ DEFAULTS = {
     "steps": 800_000,
     # Cutoff: the largest diameter (0.6 mm) plus the skin (about 0.1 d).
     "cutoff": 0.00066,
-    # Seconds per particle-step on one core: the bubbling bed 1/1.17e7 (bench_dem_moving), a
-    # dense bed 1/6e6 (the slice's settled bed 5.1-6.3e6): the model gives both ends.
-    "t_particle": [1.0 / 1.17e7, 1.0 / 6.0e6],
+    # Seconds per particle-step on one core: the bubbling bed 1/2.67e7 (bench_dem_moving, 22 Dec,
+    # AVX-512), a dense bed 1/1.0e7 (the column's settled bed under a gentle flow, 22 Dec:
+    # 1.1e7, 1.04e7, 9.7e6 beside other work; README "What the full case costs"): both ends.
+    "t_particle": [1.0 / 2.67e7, 1.0 / 1.0e7],
     # Redistribution per particle at a rebuild: 0.071 s over 14 rebuilds of 10,600 particles a rank
     # (bench_dem_peer on 2 ranks, 17 Dec); rebuilds every 20 steps at 1e-5 s in a moving bed.
     "t_redistribute": 0.071 / 14 / 10_600,
@@ -44,15 +45,15 @@ DEFAULTS = {
     "latency": 5e-6,
     "bandwidth": 5e9,
     "bytes_per_ghost": 72,
-    # The gas, run whole on every rank for now, and the coupling, split as the DEM is (README,
-    # "What the full case costs", chosen settings: gas 0.5 h, coupling 2.4 h on one thread). At
+    # The gas and the coupling, split as the DEM is (README, "What the full case costs", chosen
+    # settings, 22 Dec: gas 0.44 h, coupling 1.09 h on one thread). At
     # each of the 40,000 coupling steps the particles and their forces pass as each rank's share,
     # in place (ParticleSet::share): nothing of them moves. The whole set (16 doubles a free
     # particle) goes to every rank only where its energy and height are read, every 25 coupling
     # steps in the paper's pipelines (monitors every 0.005 s); the grid sums go over ranks at every
     # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
     # allreduce moves about twice that).
-    "gas_hours": 0.5,
+    "gas_hours": 0.44,
     # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks, 18 Dec): the assembly and
     # the solves, 0.81 of a one-rank step (44.6 + 31.2 of 93.6 ms), split over at most one rank
     # per cell layer (80); the light stages (0.19) whole on every rank. Per gas step, 2 outer
@@ -63,7 +64,7 @@ DEFAULTS = {
     "gas_layers": 80,
     "gas_gathered_bytes_per_step": 2 * 7 * 40_000 * 8,
     "gas_collectives_per_step": 110,
-    "coupling_hours": 2.4,
+    "coupling_hours": 1.09,
     "coupling_steps": 40_000,
     "whole_set_every": 25,
     "bytes_per_gathered": 128,
