@@ -86,10 +86,12 @@ struct ParticleStencils {
   Stencil8 cell;
 };
 
-// sum_q w_q v[base + offset_q] in the order of apply_stencil(), so bitwise the same.
-inline double apply_stencil(const double* v, const Stencil8& s, LatticeStrides d) {
-  const double* p = v + s.base;
-  double r = 0.0;
+// sum_q w_q v[base + offset_q] in the order of apply_stencil(), so bitwise the same. V is double,
+// or a ValuePair (below) of two fields, each lane the double sum.
+template <class V>
+inline V apply_stencil(const V* v, const Stencil8& s, LatticeStrides d) {
+  const V* p = v + s.base;
+  V r{};  // +0 (in each lane)
   r += s.weight[0] * p[0];
   r += s.weight[1] * p[1];
   r += s.weight[2] * p[d.y];
@@ -115,23 +117,11 @@ struct StencilOffsets {
 // apply_stencil() on the fields one at a time (GCC's vector extensions, SSE2 on x86-64).
 using ValuePair = double __attribute__((vector_size(16)));
 
+// apply_stencil() above gathers both fields of the pairs: lane 0 is apply_stencil(a), lane 1
+// apply_stencil(b).
+
 // The fields a and b of one layout, interleaved into pairs (out is resized).
 void interleave(std::span<const double> a, std::span<const double> b, std::vector<ValuePair>& out);
-
-// apply_stencil() of both fields of the pairs: lane 0 is apply_stencil(a), lane 1 apply_stencil(b).
-inline ValuePair apply_stencil(const ValuePair* v, const Stencil8& s, LatticeStrides d) {
-  const ValuePair* p = v + s.base;
-  ValuePair r = {0.0, 0.0};
-  r += s.weight[0] * p[0];
-  r += s.weight[1] * p[1];
-  r += s.weight[2] * p[d.y];
-  r += s.weight[3] * p[d.y + 1];
-  r += s.weight[4] * p[d.z];
-  r += s.weight[5] * p[d.z + 1];
-  r += s.weight[6] * p[d.z + d.y];
-  r += s.weight[7] * p[d.z + d.y + 1];
-  return r;
-}
 
 // The transpose of the gather: node q of the stencil receives amount * weight[q] (both lanes),
 // in the order of the weights; all eight nodes (a zero weight adds +0, which changes no sum).
