@@ -105,7 +105,7 @@ class DragCoupling {
                              const ParticleView& particles, std::span<Eigen::Vector3d> force,
                              ReactionPairs* reaction, double weight, std::size_t begin,
                              std::size_t end) const;
-  // apply_range's particles with `make`'s stencils (SquareFilter == make.sparse()).
+  // apply_range's particles with `make`'s stencils (SquareFilter == make.square_filter()).
   template <bool SquareFilter>
   CouplingTotals particle_loop(const GasFields& gas, const GasProperties& props,
                                double wall_velocity_z, const DragSettings& s,
