@@ -237,16 +237,16 @@ void StructuredMultigrid::residual(const Level& lv, const std::vector<double>& x
   for (std::size_t q = 0; q < r.size(); ++q) r[q] = b[q] - r[q];
 }
 
-void StructuredMultigrid::cycle(std::size_t l) const {
+void StructuredMultigrid::cycle(std::size_t l, const std::vector<double>& b, std::vector<double>& x) const {
   const Level& lv = levels_[l];
   if (l + 1 == levels_.size()) {
-    const Eigen::Map<const Eigen::VectorXd> b(lv.b.data(), Eigen::Index(lv.b.size()));
-    Eigen::Map<Eigen::VectorXd>(lv.x.data(), Eigen::Index(lv.x.size())) = coarse_.solve(b);
+    const Eigen::Map<const Eigen::VectorXd> bv(b.data(), Eigen::Index(b.size()));
+    Eigen::Map<Eigen::VectorXd>(x.data(), Eigen::Index(x.size())) = coarse_.solve(bv);
     return;
   }
-  std::fill(lv.x.begin(), lv.x.end(), 0.0);
-  smooth(lv, lv.x, lv.b, o_.pre_sweeps, false);
-  residual(lv, lv.x, lv.b, lv.r);
+  std::fill(x.begin(), x.end(), 0.0);
+  smooth(lv, x, b, o_.pre_sweeps, false);
+  residual(lv, x, b, lv.r);
   const Level& cv = levels_[l + 1];
   std::fill(cv.b.begin(), cv.b.end(), 0.0);
   const CellStencil& a = lv.a;
@@ -259,24 +259,23 @@ void StructuredMultigrid::cycle(std::size_t l) const {
                               std::size_t(nc[0]);
       for (int i = 0; i < a.dims[0]; ++i, ++r) cv.b[row + std::size_t(i / f[0])] += lv.r[r];
     }
-  cycle(l + 1);
+  cycle(l + 1, cv.b, cv.x);
   r = 0;
   const double scale = o_.correction_scale;
   for (int k = 0; k < a.dims[2]; ++k)
     for (int j = 0; j < a.dims[1]; ++j) {
       const std::size_t row = (std::size_t(k / f[2]) * std::size_t(nc[1]) + std::size_t(j / f[1])) *
                               std::size_t(nc[0]);
-      for (int i = 0; i < a.dims[0]; ++i, ++r) lv.x[r] += scale * cv.x[row + std::size_t(i / f[0])];
+      for (int i = 0; i < a.dims[0]; ++i, ++r) x[r] += scale * cv.x[row + std::size_t(i / f[0])];
     }
   // The reverse colour order after the correction keeps the cycle symmetric for symmetric A.
-  smooth(lv, lv.x, lv.b, o_.post_sweeps, true);
+  smooth(lv, x, b, o_.post_sweeps, true);
 }
 
 void StructuredMultigrid::apply(const std::vector<double>& r, std::vector<double>& z) const {
-  Level& top = const_cast<Level&>(levels_[0]);
-  top.b = r;
-  cycle(0);
-  z = top.x;
+  // The finest level works on r and z themselves (a copy of each per cycle saved).
+  z.resize(r.size());
+  cycle(0, r, z);
 }
 
 StructuredMultigridSolver::StructuredMultigridSolver(const PressureSolverSettings& s,

@@ -50,13 +50,14 @@ class StructuredMultigrid {
     std::vector<double> inv_diag;
     std::array<int, 3> factor{1, 1, 1};  // coarsening factor to the next level, per axis
     bool colourable = true;              // red-black ordering is a true colouring
-    mutable std::vector<double> x, b, r;
+    mutable std::vector<double> x, b, r;  // x and b: unused on the finest level
   };
   void smooth(const Level& lv, std::vector<double>& x, const std::vector<double>& b, int sweeps,
               bool reverse) const;
   void residual(const Level& lv, const std::vector<double>& x, const std::vector<double>& b,
                 std::vector<double>& r) const;
-  void cycle(std::size_t l) const;
+  // x = one V-cycle from level l on A_l x = b (b and x: the level's own vectors below the top).
+  void cycle(std::size_t l, const std::vector<double>& b, std::vector<double>& x) const;
   Options o_;
   std::vector<Level> levels_;
   Eigen::PartialPivLU<Eigen::MatrixXd> coarse_;
