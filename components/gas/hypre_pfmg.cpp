@@ -98,7 +98,13 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructPFMGSetTol(pfmg, 0.0);
     HYPRE_StructPFMGSetMaxIter(pfmg, 1);
     HYPRE_StructPFMGSetZeroGuess(pfmg);
-    HYPRE_StructPFMGSetRelaxType(pfmg, 2);  // symmetric red-black Gauss-Seidel
+    // Red-black Gauss-Seidel, red then black both before and after the coarse correction (type
+    // 3; BiCGSTAB needs no symmetric preconditioner): on the paper's grid (walls on every side)
+    // 2.4 iterations per solve instead of 3 with the symmetric order (type 2), at the same cost
+    // per cycle. With a periodic axis it can stall (a 2 x 2 x 12 system periodic in x and y did
+    // not converge), so there the symmetric order.
+    const bool any_periodic = periodic_[0] || periodic_[1] || periodic_[2];
+    HYPRE_StructPFMGSetRelaxType(pfmg, any_periodic ? 2 : 3);
     HYPRE_StructPFMGSetNumPreRelax(pfmg, 1);
     HYPRE_StructPFMGSetNumPostRelax(pfmg, 1);
     HYPRE_StructBiCGSTABSetPrecond(krylov, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg);
