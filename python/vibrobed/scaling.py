@@ -46,14 +46,15 @@ DEFAULTS = {
     "bandwidth": 5e9,
     "bytes_per_ghost": 72,
     # The gas and the coupling, split as the DEM is (README, "What the full case costs", chosen
-    # settings, 22 Dec: gas 0.44 h, coupling 1.09 h on one thread). At
+    # settings, 22 Dec: gas 1.0 h at a bubbling bed's 3.6 outer iterations per step, coupling
+    # 1.09 h on one thread). At
     # each of the 40,000 coupling steps the particles and their forces pass as each rank's share,
     # in place (ParticleSet::share): nothing of them moves. The whole set (16 doubles a free
     # particle) goes to every rank only where its energy and height are read, every 25 coupling
     # steps in the paper's pipelines (monitors every 0.005 s); the grid sums go over ranks at every
     # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
     # allreduce moves about twice that).
-    "gas_hours": 0.44,
+    "gas_hours": 1.0,
     # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks, 18 Dec): the assembly and
     # the solves, 0.81 of a one-rank step (44.6 + 31.2 of 93.6 ms), split over at most one rank
     # per cell layer (80); the light stages (0.19) whole on every rank. Per gas step, 2 outer
