@@ -36,6 +36,7 @@ CouplingTotals DragCoupling::apply(const GasFields& gas, const GasProperties& pr
                                    const ParticleView& particles, std::span<Eigen::Vector3d> force,
                                    InterphaseExchange* exchange, double weight) const {
   const std::size_t n = particles.position.size();
+  if (n == 0) return {};  // no forces to write, nothing to add (a rank without particles)
   const int threads = coupling_threads(s.threads, n);
   for (int c = 0; c < 3; ++c) interleave(gas.velocity[c].values, gas.pressure_gradient[c].values, gas_pairs_[std::size_t(c)]);
   interleave(gas.void_fraction.values, gas.density.values, gas_pairs_[3]);
