@@ -730,7 +730,9 @@ class GasSolver::Step {
       const double* Fd = F[d];
       const std::ptrdiff_t fa = d == c ? 0 : fs_[d][d], fb = d == c ? fs_[c][c] : fs_[d][d] - fs_[d][c];
       const GridField& fl = m_.flux[d];
-      for_rows(kLightThreads, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
+      // The step's threads, as the assembly loops: the limiter is most of the arithmetic here,
+      // and each face is written by one line alone (the same values for any thread count).
+      for_rows(nt_, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
         const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
         const std::size_t n = lat.index(lo[0], j, k);
         const std::size_t qf = fl.index(lo[0], j, k);
