@@ -736,7 +736,24 @@ class GasSolver::Step {
         const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
         const std::size_t n = lat.index(lo[0], j, k);
         const std::size_t qf = fl.index(lo[0], j, k);
-        for (int i = 0; i <= hi[0] - lo[0]; ++i) {
+        int i = 0;
+#if defined(__SSE2__) && defined(__x86_64__)
+        if constexpr (Scheme == ConvectionScheme::smart) {
+          // Two faces per step (fv::smart_high_face_correction2, bitwise the scalar kernel).
+          const __m128d half = _mm_set1_pd(0.5);
+          for (; i + 1 <= hi[0] - lo[0]; i += 2) {
+            const double* um = u + std::ptrdiff_t(n) + i;
+            const double* fq = Fd + std::ptrdiff_t(qf) + i;
+            // outward_flux(+1, a, b) = (1 * 0.5) (a + b)
+            const __m128d Fout = _mm_mul_pd(half, _mm_add_pd(_mm_loadu_pd(fq + fa), _mm_loadu_pd(fq + fb)));
+            _mm_storeu_pd(Fh + std::ptrdiff_t(n) + i, Fout);
+            _mm_storeu_pd(Dh + std::ptrdiff_t(n) + i,
+                          fv::smart_high_face_correction2(Fout, _mm_loadu_pd(um - sd), _mm_loadu_pd(um),
+                                                          _mm_loadu_pd(um + sd), _mm_loadu_pd(um + 2 * sd)));
+          }
+        }
+#endif
+        for (; i <= hi[0] - lo[0]; ++i) {
           const std::ptrdiff_t m = std::ptrdiff_t(n) + i, q = std::ptrdiff_t(qf) + i;
           const double Fout = fv::outward_flux(+1, Fd[q + fa], Fd[q + fb]);
           Fh[m] = Fout;

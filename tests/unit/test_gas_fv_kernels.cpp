@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
 
 #include "components/gas/gas_solver.hpp"
@@ -69,6 +71,43 @@ TEST(GasFvKernels, HighFaceCorrectionPicksTheUpwindSideAndServesBothRows) {
   EXPECT_EQ(fv::high_face_correction(ConvectionScheme::smart, 0.0, um1, u0, up1, up2), 0.0);
   EXPECT_EQ(fv::high_face_correction(ConvectionScheme::upwind, 2.0, um1, u0, up1, up2), 0.0);
 }
+
+#if defined(__SSE2__) && defined(__x86_64__)
+// The two-lane SMART face correction of the face pass (gas_solver.cpp high_faces) is the scalar
+// high_face_correction() bitwise in each lane (signs of zero included), for random velocities and
+// flows and the special cases: no flow (+0 and -0), a flat downstream difference (r = inf or NaN
+// computed and dropped), equal upstream and upwind values (r = 0), every branch of the limiter.
+TEST(GasFvKernels, TwoLaneSmartCorrectionIsTheScalarOneBitwise) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int flat = 0, cases = 0;
+  auto bits = [](double x) { std::uint64_t b; std::memcpy(&b, &x, 8); return b; };
+  for (int n = 0; n < 20000; ++n) {
+    double F[2], v[4][2];
+    for (int l = 0; l < 2; ++l) {
+      F[l] = n % 17 == 0 ? (l ? -0.0 : 0.0) : u(rng) * 1e-4;
+      for (auto& w : v) w[l] = u(rng);
+      const int kind = (n + l) % 5;
+      if (kind == 1) v[2][l] = v[1][l];  // flat downstream difference (outflow)
+      if (kind == 2) v[0][l] = v[1][l];  // upstream equals upwind (outflow: r = 0)
+      if (kind == 3) v[1][l] = v[2][l];  // flat for inflow as well
+      if (kind == 4) v[3][l] = v[2][l];  // inflow: r = 0
+    }
+    const __m128d r = fv::smart_high_face_correction2(_mm_set_pd(F[1], F[0]), _mm_set_pd(v[0][1], v[0][0]),
+                                                      _mm_set_pd(v[1][1], v[1][0]), _mm_set_pd(v[2][1], v[2][0]),
+                                                      _mm_set_pd(v[3][1], v[3][0]));
+    double out[2];
+    _mm_storeu_pd(out, r);
+    for (int l = 0; l < 2; ++l) {
+      const double ref = fv::high_face_correction(ConvectionScheme::smart, F[l], v[0][l], v[1][l], v[2][l], v[3][l]);
+      ASSERT_EQ(bits(out[l]), bits(ref)) << n << " lane " << l << ": " << out[l] << " vs " << ref;
+      flat += v[1][l] == v[2][l];
+      ++cases;
+    }
+  }
+  EXPECT_GT(flat, cases / 4);  // the flat cases are there
+}
+#endif
 
 TEST(GasFvKernels, ExplicitMomentumSourcesAddPressureGravityAndViscousParts) {
   // -eps A dp + eps rho g V + mu/3 A d(div u), added to rhs = 1.

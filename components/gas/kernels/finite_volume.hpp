@@ -11,6 +11,10 @@
 
 #include "components/gas/kernels/tvd.hpp"
 
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
+
 namespace vb::gas::fv {
 
 inline double face_mean(double left, double right) { return 0.5 * (left + right); }
@@ -77,6 +81,31 @@ inline double high_face_correction(ConvectionScheme s, double outward_mass_flux,
   const double up = inflow ? u_p2 : u_m1;
   return deferred_correction(s, outward_mass_flux, up, c, d);
 }
+
+#if defined(__SSE2__) && defined(__x86_64__)
+// high_face_correction() with SMART for two faces at once, one per SSE2 lane, each lane bitwise
+// the scalar function: the same operations on the path it takes, the other path computed and
+// dropped by masks (a flat difference gives r = inf or NaN, unused). GCC does not vectorise the
+// scalar loop (the selects become branches), and the limiter is most of the face pass's time.
+inline __m128d smart_high_face_correction2(__m128d F, __m128d u_m1, __m128d u_0, __m128d u_p1, __m128d u_p2) {
+  const __m128d zero = _mm_setzero_pd();
+  auto select = [](__m128d m, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); };
+  const __m128d inflow = _mm_cmplt_pd(F, zero);
+  const __m128d c = select(inflow, u_p1, u_0), d = select(inflow, u_0, u_p1), up = select(inflow, u_p2, u_m1);
+  const __m128d dd = _mm_sub_pd(d, c);
+  const __m128d r = _mm_div_pd(_mm_sub_pd(c, up), dd);
+  // limiter(smart, r) = max(0, min(min(4 r, 3/4 + r/4), 2)) in std::min's and std::max's
+  // operand order: std::min(a, b) is "b < a ? b : a", _mm_min_pd(b, a); std::max(0, m) is
+  // "0 < m ? m : 0", _mm_max_pd(m, 0).
+  const __m128d four_r = _mm_mul_pd(_mm_set1_pd(4.0), r);
+  const __m128d quick = _mm_add_pd(_mm_set1_pd(0.75), _mm_mul_pd(_mm_set1_pd(0.25), r));
+  const __m128d psi = _mm_max_pd(_mm_min_pd(_mm_set1_pd(2.0), _mm_min_pd(quick, four_r)), zero);
+  const __m128d higher = _mm_add_pd(c, _mm_mul_pd(_mm_mul_pd(_mm_set1_pd(0.5), psi), dd));
+  const __m128d face = select(_mm_cmpeq_pd(dd, zero), c, higher);
+  const __m128d dc = _mm_mul_pd(_mm_xor_pd(F, _mm_set1_pd(-0.0)), _mm_sub_pd(face, c));
+  return _mm_andnot_pd(_mm_cmpeq_pd(F, zero), dc);  // no flow: +0, as the scalar function
+}
+#endif
 
 // The explicit momentum sources of a face row (N): pressure gradient -eps_f A (p_R - p_L),
 // gravity eps_f rho_f g V and the non-Laplacian part of the viscous stress, mu/3 A (div_R -
