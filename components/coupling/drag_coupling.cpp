@@ -147,8 +147,6 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
   const ValuePair* const u_dp[3] = {gas_pairs_[0].data(), gas_pairs_[1].data(), gas_pairs_[2].data()};
   const ValuePair* const eps_rho = gas_pairs_[3].data();
   const LatticeStrides stride[4] = {make.strides(0), make.strides(1), make.strides(2), make.strides(3)};
-  const StencilOffsets offsets[4] = {StencilOffsets(stride[0]), StencilOffsets(stride[1]),
-                                     StencilOffsets(stride[2]), StencilOffsets(stride[3])};
   CouplingTotals tot;
   ParticleStencils st;
   for (std::size_t p = begin; p < end; ++p) {
@@ -186,7 +184,7 @@ CouplingTotals DragCoupling::particle_loop(const GasFields& gas, const GasProper
       const auto& f0 = st.face_first[std::size_t(c)];
       if (f0[0] >= lo[c][0] && f0[0] <= hi[c][0] && f0[1] >= lo[c][1] && f0[1] <= hi[c][1] &&
           f0[2] >= lo[c][2] && f0[2] <= hi[c][2]) {
-        deposit_stencil(KS, fst[c], offsets[c], ValuePair{kk, ss});
+        deposit_stencil(KS, fst[c], stride[c], ValuePair{kk, ss});
         continue;
       }
       // Near a boundary: each axis's two stencil nodes and their images (separable), composed

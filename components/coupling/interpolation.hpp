@@ -103,13 +103,6 @@ inline V apply_stencil(const V* v, const Stencil8& s, LatticeStrides d) {
   return r;
 }
 
-// The eight node offsets of a lattice's stencil, in the order of Stencil8::weight.
-struct StencilOffsets {
-  std::ptrdiff_t q[8];
-  explicit StencilOffsets(LatticeStrides d)
-      : q{0, 1, d.y, d.y + 1, d.z, d.z + 1, d.z + d.y, d.z + d.y + 1} {}
-};
-
 // Two fields of one lattice stored node by node as a pair (a, b), e.g. (u_c, dp/dx_c) or the
 // drag reaction's (K, S). A node's two values then share a cache line, and one two-lane multiply
 // and add gathers (or deposits) both: half the loads and half the lines of two separate fields.
@@ -124,10 +117,17 @@ using ValuePair = double __attribute__((vector_size(16)));
 void interleave(std::span<const double> a, std::span<const double> b, std::vector<ValuePair>& out);
 
 // The transpose of the gather: node q of the stencil receives amount * weight[q] (both lanes),
-// in the order of the weights; all eight nodes (a zero weight adds +0, which changes no sum).
-inline void deposit_stencil(ValuePair* v, const Stencil8& s, const StencilOffsets& o, ValuePair amount) {
+// in the order of apply_stencil(); all eight nodes (a zero weight adds +0, which changes no sum).
+inline void deposit_stencil(ValuePair* v, const Stencil8& s, LatticeStrides d, ValuePair amount) {
   ValuePair* p = v + s.base;
-  for (int q = 0; q < 8; ++q) p[o.q[q]] += amount * s.weight[q];
+  p[0] += amount * s.weight[0];
+  p[1] += amount * s.weight[1];
+  p[d.y] += amount * s.weight[2];
+  p[d.y + 1] += amount * s.weight[3];
+  p[d.z] += amount * s.weight[4];
+  p[d.z + 1] += amount * s.weight[5];
+  p[d.z + d.y] += amount * s.weight[6];
+  p[d.z + d.y + 1] += amount * s.weight[7];
 }
 
 class StencilMaker {
@@ -238,8 +238,7 @@ class StencilMaker {
       f = floor2(lo);
       const __m128d f1 = _mm_add_pd(f, one);
       const __m128d blend = _mm_div_pd(_mm_sub_pd(f1, lo), _mm_sub_pd(hi, lo));
-      const __m128d straddles = _mm_cmpgt_pd(hi, f1);
-      w0 = _mm_or_pd(_mm_and_pd(straddles, blend), _mm_andnot_pd(straddles, one));
+      w0 = select_mask(_mm_cmpgt_pd(hi, f1), blend, one);
       w1 = _mm_sub_pd(one, w0);
     }
     const __m128i first = _mm_cvttpd_epi32(f);

@@ -105,11 +105,11 @@ TEST(CouplingStencils, PairedGatherAndDepositAreTheScalarOnesBitwise) {
         const ValuePair r = apply_stencil(pairs[std::size_t(l)].data(), s, d);
         ASSERT_EQ(r[0], apply_stencil(a[std::size_t(l)].data(), s, d));
         ASSERT_EQ(r[1], apply_stencil(b[std::size_t(l)].data(), s, d));
-        const StencilOffsets o(d);
-        deposit_stencil(deposit[std::size_t(l)].data(), s, o, ValuePair{amount[0], amount[1]});
+        deposit_stencil(deposit[std::size_t(l)].data(), s, d, ValuePair{amount[0], amount[1]});
+        const std::ptrdiff_t offset[8] = {0, 1, d.y, d.y + 1, d.z, d.z + 1, d.z + d.y, d.z + d.y + 1};
         for (int q = 0; q < 8; ++q) {
-          da[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + o.q[q])] += amount[0] * s.weight[q];
-          db[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + o.q[q])] += amount[1] * s.weight[q];
+          da[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + offset[q])] += amount[0] * s.weight[q];
+          db[std::size_t(l)][std::size_t(std::ptrdiff_t(s.base) + offset[q])] += amount[1] * s.weight[q];
           zero_weights += s.weight[q] == 0.0;
         }
       }

@@ -30,12 +30,16 @@ inline double floor_small(double x) {
 #endif
 }
 
+#if defined(__SSE2__) && defined(__x86_64__)
+// Per lane m ? a : b, m a compare mask (all ones or all zeros).
+inline __m128d select_mask(__m128d m, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
+#endif
+
 // a > b ? x : y without a branch (GCC turns a plain select of doubles into one, which mispredicts
 // where the comparison is random from one particle to the next). NaNs compare false, as in C++.
 inline double select_greater(double a, double b, double x, double y) {
 #if defined(__SSE2__) && defined(__x86_64__)
-  const __m128d m = _mm_cmpgt_sd(_mm_set_sd(a), _mm_set_sd(b));
-  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(m, _mm_set_sd(x)), _mm_andnot_pd(m, _mm_set_sd(y))));
+  return _mm_cvtsd_f64(select_mask(_mm_cmpgt_sd(_mm_set_sd(a), _mm_set_sd(b)), _mm_set_sd(x), _mm_set_sd(y)));
 #else
   const std::uint64_t m = std::uint64_t(0) - std::uint64_t(a > b);
   return std::bit_cast<double>((std::bit_cast<std::uint64_t>(x) & m) | (std::bit_cast<std::uint64_t>(y) & ~m));
