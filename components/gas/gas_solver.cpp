@@ -48,6 +48,12 @@ class EigenThreadScope {
 
 constexpr int kLinkAxis[6] = {0, 0, 1, 1, 2, 2};
 constexpr int kLinkSide[6] = {-1, 1, -1, 1, -1, 1};
+// The cell layers of the neighbouring slabs in a rank's window (Impl::windows). A momentum row at
+// node k reads the velocity at k +- 2 (the TVD scheme's far upwind node) and the face fluxes at
+// k +- 1, which read the cells at k - 1 .. k + 1; a pressure row reads d and the velocity on its
+// own faces. Three layers of current values cover that (tests/cli/mpi_gas_slabs.sh: the window
+// one layer narrower changes the fields).
+constexpr int kWindowLayers = 3;
 
 // Threads of the row loops: the request (0: omp_get_max_threads()), at most one per 8192 cells.
 int row_threads(int requested, std::size_t cells) {
@@ -264,6 +270,31 @@ GasSolver::GasSolver(GasConfig config)
     m.own[c] = m.ranges[c][std::size_t(me)];
     if (nranks > 1) m.halo[c].build(m.momentum[c].matrix(), m.ranges[c], me);
   }
+  // Each rank's window: its slab and kWindowLayers cell layers on either side. The light
+  // stages (fluxes, divergence, corrections) run over the window only, and after each solve the
+  // neighbours' rows of the window come from their owners (GasRanks::exchange_windows); the
+  // fields are made whole on every rank once, at the end of the step (Step::finish).
+  m.windows = {};
+  m.cell_windows.assign(std::size_t(nranks), {0, 0});
+  for (int c = 0; c < 3; ++c) m.windows[c].assign(std::size_t(nranks), {0, 0});
+  for (int r = 0; r < slabs; ++r) {
+    const ZSlab sl = z_slab(nz, r, slabs);
+    const int wk0 = r == 0 ? -(1 << 28) : sl.k0 - kWindowLayers;
+    const int wk1 = r + 1 == slabs ? (1 << 28) : sl.k1 + kWindowLayers;
+    if (r == me) m.win_k0 = wk0, m.win_k1 = wk1;
+    m.cell_windows[std::size_t(r)] = {std::size_t(std::clamp(wk0, 0, nz)) * layer, std::size_t(std::clamp(wk1, 0, nz)) * layer};
+    for (int c = 0; c < 3; ++c) {
+      const auto& rows = m.rows[c];
+      auto first_at = [&](int k) {
+        return std::size_t(std::partition_point(rows.begin(), rows.end(), [&](const auto& n) { return n[2] < k; }) -
+                           rows.begin());
+      };
+      m.windows[c][std::size_t(r)] = {first_at(wk0), first_at(wk1)};
+    }
+  }
+  if (me >= slabs) m.win_k0 = m.win_k1 = 0;
+  m.win_cells = m.cell_windows[std::size_t(me)];
+  for (int c = 0; c < 3; ++c) m.win[c] = m.windows[c][std::size_t(me)];
 
   m.threads = row_threads(config_.solver.threads, ncell);
   PressureSolverSettings ps = config_.solver.pressure_solver;
@@ -404,6 +435,7 @@ AdvanceReport GasSolver::advance(double t0, double t1) {
     a.timings.assemble_s += r.timings.assemble_s;
     a.timings.solve_s += r.timings.solve_s;
     a.timings.other_s += r.timings.other_s;
+    a.timings.whole_s += r.timings.whole_s;
     a.iterations += r.iterations;
     a.pressure_iterations += r.pressure_iterations;
     a.pressure_solves += r.pressure_solves;
@@ -473,6 +505,7 @@ class GasSolver::Step {
     bv_ = evaluate_boundaries(s.config_.boundaries, t1_);
     pout_ = bv_.outlet_pressure;
     uwall_ = bv_.wall_velocity_z;
+    zw_ = {m_.win_k0, m_.win_k1};
     cs_ = strides(f_.pressure);
     for (int c = 0; c < 3; ++c) fs_[c] = strides(f_.velocity[c]);
     for (int d = 0; d < 3; ++d) dcoef_[d] = mu_ * grid_.face_area(d) / grid_.h(d);
@@ -485,12 +518,12 @@ class GasSolver::Step {
   // boundary values of the new time (the inlet velocity depends on the new void fraction).
   void start() {
     const BoundaryLayout& lay = s_.layout_;
-    fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0);
+    fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0, zw_);
     m_.rho_old.values = f_.density.values;
     m_.p_old.values = f_.pressure.values;
     for (int c = 0; c < 3; ++c) m_.u_old[c].values = f_.velocity[c].values;
-    for (int c = 0; c < 3; ++c) fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction);
-    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_);
+    for (int c = 0; c < 3; ++c) fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, zw_);
     update_density();
   }
   void restore() {
@@ -502,7 +535,7 @@ class GasSolver::Step {
 
   // Mass flow through the faces of the three lattices that the assembly reads: the owned
   // nodes and one ghost layer on each side.
-  void fluxes() {
+  void fluxes(bool window = true) {
     const double* eps = f_.void_fraction.values.data();
     const double* rho = f_.density.values.data();
     for (int c = 0; c < 3; ++c) {
@@ -514,7 +547,12 @@ class GasSolver::Step {
         lo[d] = -1;
         hi[d] = grid_.n(d) + (d == c ? 1 : 0);
       }
+      if (window) {
+        lo[2] = std::max(lo[2], m_.win_k0);
+        hi[2] = std::min(hi[2], m_.win_k1 - 1);
+      }
       const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
+      if (nk <= 0) continue;
       const GridField& flux = m_.flux[c];
       const GridField& p = f_.pressure;
       const std::size_t csc = std::size_t(cs_[c]);
@@ -537,7 +575,9 @@ class GasSolver::Step {
     const double* uz = f_.velocity[2].values.data();
     const double ih[3] = {1.0 / grid_.h(0), 1.0 / grid_.h(1), 1.0 / grid_.h(2)};
     const std::size_t sy = std::size_t(fs_[1][1]), sz = std::size_t(fs_[2][2]);
-    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) {
+    const RowRange win = m_.win_cells;
+    for_rows(kLightThreads, win.size(), [&](std::size_t q) {
+      const std::size_t r = win.begin + q;
       const auto& n = m_.cells[r];
       const std::size_t a = f_.velocity[0].index(n[0], n[1], n[2]),
                         b = f_.velocity[1].index(n[0], n[1], n[2]),
@@ -545,17 +585,17 @@ class GasSolver::Step {
       m_.div.values[m_.pcell[r]] =
           (ux[a + 1] - ux[a]) * ih[0] + (uy[b + sy] - uy[b]) * ih[1] + (uz[c + sz] - uz[c]) * ih[2];
     });
-    fill_cell_halo(s_.layout_, m_.div, CellHalo::zero_gradient, 0.0);
+    fill_cell_halo(s_.layout_, m_.div, CellHalo::zero_gradient, 0.0, zw_);
   }
 
   double max_abs_velocity() const {
     double v = 0.0;
     for (int c = 0; c < 3; ++c) {
       const double* u = f_.velocity[c].values.data();
-      const auto& rows = m_.mrows[c];
-      v = std::max(v, max_over_rows(kLightThreads, rows.size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
+      const MomentumRow* rows = m_.mrows[c].data() + m_.own[c].begin;
+      v = std::max(v, max_over_rows(kLightThreads, m_.own[c].size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
     }
-    return v;
+    return m_.ranks.max(v);
   }
 
   // The momentum system of lattice c at the current iterate (matrix, right-hand side, a_P, the
@@ -777,7 +817,10 @@ class GasSolver::Step {
   }
   // max |mass imbalance| / (rho_ref u_ref A_z) over the cells.
   double mass_residual(double u_ref) const {
-    const double v = max_over_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { return std::fabs(cell_imbalance(r)); });
+    const RowRange own = m_.own_cells;
+    const double v = m_.ranks.max(max_over_rows(kLightThreads, own.size(), [&](std::size_t q) {
+      return std::fabs(cell_imbalance(own.begin + q));
+    }));
     return v / (reference_density() * u_ref * grid_.face_area(2));
   }
 
@@ -817,11 +860,11 @@ class GasSolver::Step {
     if (m_.slabs) {
       // The pressure equation reads d on the faces of the slab's cells, the top ones owned by
       // the rank above; the correction reads all of it.
-      m_.ranks.gather_rows(m_.d_coef[c].data(), m_.ranges[c]);
+      m_.ranks.exchange_windows(m_.d_coef[c].data(), m_.ranges[c], m_.windows[c]);
       const LinearSolverSettings& ms = st_.momentum_solver;
       const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks,
                                                  ms.tolerance, ms.max_iterations, m_.krylov);
-      m_.ranks.gather_rows(m_.x[c].data(), m_.ranges[c]);
+      m_.ranks.exchange_windows(m_.x[c].data(), m_.ranges[c], m_.windows[c]);
       rep_.momentum_iterations += lr.iterations;
     } else {
       const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
@@ -830,8 +873,12 @@ class GasSolver::Step {
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();
-    for_rows(kLightThreads, nrow, [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
-    fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction);
+    const RowRange win = m_.win[c];
+    for_rows(kLightThreads, win.size(), [&](std::size_t q) {
+      const std::size_t r = win.begin + q;
+      u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)];
+    });
+    fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
     rep_.timings.other_s += seconds_since(t_other);
   }
 
@@ -881,7 +928,7 @@ class GasSolver::Step {
   bool solve_pressure() {
     std::fill(m_.pc.begin(), m_.pc.end(), 0.0);
     const LinearSolveResult lr = m_.p_solver->solve(m_.pressure, m_.pc);
-    if (m_.slabs) m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
+    if (m_.slabs) m_.ranks.exchange_windows(m_.pc.data(), m_.cell_ranges, m_.cell_windows);
     rep_.pressure_iterations += lr.iterations;
     ++rep_.pressure_solves;
     if (st_.log_iterations)
@@ -899,36 +946,68 @@ class GasSolver::Step {
   void correct() {
     const BoundaryLayout& lay = s_.layout_;
     double* pcorr = m_.p_corr.values.data();
-    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
-    fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0);
+    const RowRange wc = m_.win_cells;
+    for_rows(kLightThreads, wc.size(), [&](std::size_t q) { pcorr[m_.pcell[wc.begin + q]] = m_.pc[wc.begin + q]; });
+    fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0, zw_);
     for (int c = 0; c < 3; ++c) {
       double* u = f_.velocity[c].values.data();
       const std::size_t csc = std::size_t(cs_[c]);
       const auto& rows = m_.mrows[c];
       const auto& dc = m_.d_coef[c];
-      for_rows(kLightThreads, rows.size(), [&](std::size_t r) {
+      const RowRange win = m_.win[c];
+      for_rows(kLightThreads, win.size(), [&](std::size_t q) {
+        const std::size_t r = win.begin + q;
         const MomentumRow& mr = rows[r];
         u[mr.u] -= dc[r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
       });
-      fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction);
+      fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
     }
     const double ap = st_.pressure_relaxation;
     double* pp = f_.pressure.values.data();
-    for_rows(kLightThreads, m_.cells.size(), [&](std::size_t r) { pp[m_.pcell[r]] += ap * pcorr[m_.pcell[r]]; });
-    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_);
+    for_rows(kLightThreads, wc.size(), [&](std::size_t q) {
+      const std::size_t cell = m_.pcell[wc.begin + q];
+      pp[cell] += ap * pcorr[cell];
+    });
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, zw_);
     update_density();
   }
 
   void finish() {
+    if (m_.ranks.distributed()) gather_whole();
     s_.refresh(t1_);
+    if (m_.ranks.distributed()) fluxes(false);  // whole, as the checkpoint stores them
     m_.eps_old.values = f_.void_fraction.values;
   }
 
+  // The step's velocities and pressure from the ranks that own them onto every rank (the
+  // coupling, the probes and the checkpoints read the whole gas). The converged iteration's
+  // assembly left the velocity of each owned row in x (assemble_momentum_rows), so x carries
+  // them; the pressure goes through p' 's work vector, which the next solve clears.
+  void gather_whole() {
+    for (int c = 0; c < 3; ++c) {
+      m_.ranks.gather_rows(m_.x[c].data(), m_.ranges[c]);
+      double* u = f_.velocity[c].values.data();
+      const auto& rows = m_.mrows[c];
+      for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = m_.x[c][Eigen::Index(r)];
+    }
+    double* p = f_.pressure.values.data();
+    const RowRange own = m_.own_cells;
+    for (std::size_t r = own.begin; r < own.end; ++r) m_.pc[r] = p[m_.pcell[r]];
+    m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
+    for (std::size_t r = 0; r < m_.pc.size(); ++r) p[m_.pcell[r]] = m_.pc[r];
+  }
+
  private:
+  // rho = psi p over the window's layers (halos included; every layer without a decomposition).
   void update_density() {
-    double* rho = f_.density.values.data();
-    const double* pp = f_.pressure.values.data();
-    for_rows(kLightThreads, f_.pressure.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
+    const GridField& p = f_.pressure;
+    const int h = p.grid.halo, nz = p.grid.cells[2];
+    const int k0 = std::clamp(zw_.k0, -h, nz + h), k1 = std::clamp(zw_.k1, -h, nz + h);
+    if (k1 <= k0) return;
+    const std::size_t q0 = p.index(-h, -h, k0), q1 = k1 == nz + h ? p.values.size() : p.index(-h, -h, k1);
+    double* rho = f_.density.values.data() + q0;
+    const double* pp = p.values.data() + q0;
+    for_rows(kLightThreads, q1 - q0, [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
   }
 
   GasSolver& s_;
@@ -941,6 +1020,7 @@ class GasSolver::Step {
   int nt_;
   Eigen::Vector3d g_;
   BoundaryValues bv_;
+  ZLayers zw_;  // this rank's window (Impl::win_k0, win_k1): the layers the light stages fill
   std::array<std::ptrdiff_t, 3> cs_;
   std::array<std::array<std::ptrdiff_t, 3>, 3> fs_;  // strides of lattice c (velocity and flux)
   double dcoef_[3];
@@ -956,6 +1036,7 @@ StepReport GasSolver::try_step(double t, double dt) {
   Step step(*this, t, dt, rep);
   step.start();
   rep.timings.other_s += seconds_since(t_other);
+  rep.timings.whole_s += seconds_since(t_other);
 
   bool ok = false, finite = true;
   for (int it = 0; it <= st.max_iterations; ++it) {
@@ -1014,6 +1095,7 @@ StepReport GasSolver::try_step(double t, double dt) {
   t_other = Clock::now();
   step.finish();
   rep.timings.other_s += seconds_since(t_other);
+  rep.timings.whole_s += seconds_since(t_other);
   return rep;
 }
 

@@ -86,6 +86,14 @@ struct GasSolver::Impl {
   std::array<std::vector<RowRange>, 3> ranges;
   std::vector<RowRange> cell_ranges;
   std::array<RowHalo, 3> halo;
+  // Every rank's window of each system (the rows whose values its light stages keep current:
+  // its own and the neighbours' within kWindowLayers cell layers, gas_solver.cpp) and this
+  // rank's window in cell layers along z, [win_k0, win_k1) (unbounded without a decomposition).
+  std::array<std::vector<RowRange>, 3> windows;
+  std::vector<RowRange> cell_windows;
+  std::array<RowRange, 3> win;
+  RowRange win_cells;
+  int win_k0 = -(1 << 28), win_k1 = 1 << 28;
   RowKrylovWork krylov;
 
   std::unique_ptr<PressureSolver> p_solver;

@@ -41,6 +41,33 @@ void GasRanks::gather_rows(double* values, const std::vector<RowRange>& ranges) 
   MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts.data(), displs.data(), MPI_DOUBLE, comm_);
 }
 
+void GasRanks::exchange_windows(double* values, const std::vector<RowRange>& owned,
+                                const std::vector<RowRange>& windows) const {
+  if (!distributed()) return;
+  auto overlap = [](RowRange a, RowRange b) {
+    RowRange o{std::max(a.begin, b.begin), std::min(a.end, b.end)};
+    return o.end > o.begin ? o : RowRange{0, 0};
+  };
+  const RowRange mine = owned[std::size_t(rank_)], seen = windows[std::size_t(rank_)];
+  std::vector<MPI_Request> req;
+  req.reserve(2 * std::size_t(size_));
+  for (int q = 0; q < size_; ++q) {
+    if (q == rank_) continue;
+    const RowRange in = overlap(owned[std::size_t(q)], seen);
+    if (in.size() == 0) continue;
+    req.emplace_back();
+    MPI_Irecv(values + in.begin, int(in.size()), MPI_DOUBLE, q, 719, comm_, &req.back());
+  }
+  for (int q = 0; q < size_; ++q) {
+    if (q == rank_) continue;
+    const RowRange out = overlap(mine, windows[std::size_t(q)]);
+    if (out.size() == 0) continue;
+    req.emplace_back();
+    MPI_Isend(values + out.begin, int(out.size()), MPI_DOUBLE, q, 719, comm_, &req.back());
+  }
+  MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+}
+
 void RowHalo::build(const SparseMatrix& a, const std::vector<RowRange>& ranges, int rank) {
   links_.clear();
   const int* outer = a.outerIndexPtr();

@@ -10,10 +10,11 @@
 // What is decomposed and what is not. The assembly of the momentum and pressure-correction
 // systems (most of the step's arithmetic) and both linear solves run on each rank's rows only;
 // the momentum Krylov products exchange one layer of halo rows with the neighbouring slabs
-// (RowHalo), the pressure solve is hypre's over the communicator. The fields are stored whole
-// on every rank: after each solve the owned rows are gathered to all (gather_rows), and the
-// light stages (fluxes, corrections, boundary fills) run on the whole arrays, the same on every
-// rank. So the coupling, the probes and the checkpoints read the gas as before.
+// (RowHalo), the pressure solve is hypre's over the communicator. The light stages (fluxes,
+// divergence, corrections, halo fills, density) run on the rank's window: its slab and three cell
+// layers of each neighbour, which after each solve come from their owners (exchange_windows).
+// The fields are made whole on every rank once per step, at its end (gather_rows), so the
+// coupling, the probes and the checkpoints read the gas as before.
 #include <mpi.h>
 
 #include <cstddef>
@@ -52,6 +53,12 @@ class GasRanks {
   // values[ranges[r]] of every rank r onto every rank (each rank's own rows are current on
   // entry, the others' are overwritten).
   void gather_rows(double* values, const std::vector<RowRange>& ranges) const;
+  // values[owned[q] ∩ windows[me]] from every other rank q, and values[owned[me] ∩ windows[q]]
+  // to it: each rank's window (the rows its light stages read, its own and a few layers of its
+  // neighbours') made current from their owners, one contiguous block per pair of ranks that
+  // overlap (the neighbouring slabs, or more where a window is wider than a slab).
+  void exchange_windows(double* values, const std::vector<RowRange>& owned,
+                        const std::vector<RowRange>& windows) const;
 
  private:
   MPI_Comm comm_ = MPI_COMM_SELF;

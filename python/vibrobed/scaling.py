@@ -55,16 +55,20 @@ DEFAULTS = {
     # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
     # allreduce moves about twice that).
     "gas_hours": 1.0,
-    # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks, 18 Dec): the assembly and
-    # the solves, 0.81 of a one-rank step (44.6 + 31.2 of 93.6 ms), split over at most one rank
-    # per cell layer (80); the light stages (0.19) whole on every rank. Per gas step, 2 outer
-    # iterations each gather 7 row fields (d and the velocity of 3 lattices, p') of 40,000 cells
-    # to every rank, and the Krylov iterations (about 12 momentum and 6 pressure per step) take
-    # about 110 reductions or halo exchanges, each log2(P) latencies.
-    "gas_split_fraction": 0.81,
+    # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks 10 z_slabs, 22 Dec): each
+    # rank assembles and solves its slab's rows and runs the light stages on its window (the slab
+    # and 3 cell layers of each neighbour); what it does on the whole grid whatever its share (the
+    # start-of-step copies, the end-of-step gather and halos: whole_ms) is 1.04 of a one-rank step's
+    # 42.3 ms, so 0.975 of the step splits, over at most one rank per cell layer (80). Per gas step
+    # the end gathers 4 fields (3 velocities, p) of 40,000 cells to every rank, each outer iteration
+    # (2) exchanges 7 window vectors with both neighbours (3 layers of 500 cells), and the Krylov
+    # iterations (about 12 momentum and 6 pressure per step) with the residuals take about 115
+    # reductions or halo exchanges, each log2(P) latencies. (18 Dec, before the windows: 0.81 split,
+    # 7 row fields gathered whole twice a step.)
+    "gas_split_fraction": 0.975,
     "gas_layers": 80,
-    "gas_gathered_bytes_per_step": 2 * 7 * 40_000 * 8,
-    "gas_collectives_per_step": 110,
+    "gas_gathered_bytes_per_step": 4 * 40_000 * 8 + 2 * 7 * 2 * 3 * 500 * 8,
+    "gas_collectives_per_step": 115,
     "coupling_hours": 1.09,
     "coupling_steps": 40_000,
     "whole_set_every": 25,

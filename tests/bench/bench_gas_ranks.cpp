@@ -11,8 +11,9 @@
 // before every step (untimed: every rank computes them whole here). Both use hypre's PFMG for the
 // pressure, so the two lines differ only in the decomposition. Prints one line per decomposition:
 //   bench=gas_ranks ranks=... decomposition=... cells=40000 steps=... step_ms=... assemble_ms=...
-//   solve_ms=... other_ms=... outer_iterations=... momentum_iterations=... pressure_iterations=...
-// step_ms is the slowest rank's wall time per step; the stage times are rank 0's.
+//   solve_ms=... other_ms=... whole_ms=... outer_iterations=... momentum_iterations=... pressure_iterations=...
+// step_ms is the slowest rank's wall time per step; the stage times are rank 0's. whole_ms (part of
+// other_ms, StepTimings::whole_s) is what each rank does on the whole grid whatever its share.
 #include <mpi.h>
 
 #include <chrono>
@@ -60,7 +61,7 @@ static void run(GasDecomposition d, int steps) {
   DragCoupling coupling(gas.layout());
   const ParticleView pv{x, v, r};
   const int warm = 2;
-  double t = 0.0, wall = 0.0, asm_s = 0.0, sol_s = 0.0, oth_s = 0.0;
+  double t = 0.0, wall = 0.0, asm_s = 0.0, sol_s = 0.0, oth_s = 0.0, whole_s = 0.0;
   long outer = 0, miters = 0, piters = 0;
   const double dt = 1e-4;
   for (int s = 0; s < warm + steps; ++s, t += dt) {
@@ -76,6 +77,7 @@ static void run(GasDecomposition d, int steps) {
     asm_s += rep.timings.assemble_s;
     sol_s += rep.timings.solve_s;
     oth_s += rep.timings.other_s;
+    whole_s += rep.timings.whole_s;
     outer += rep.iterations;
     miters += rep.momentum_iterations;
     piters += rep.pressure_iterations;
@@ -86,9 +88,9 @@ static void run(GasDecomposition d, int steps) {
   const double ms = 1e3 / steps;
   std::printf(
       "bench=gas_ranks ranks=%d decomposition=%s cells=%zu steps=%d step_ms=%.2f assemble_ms=%.2f solve_ms=%.2f "
-      "other_ms=%.2f outer_iterations=%.2f momentum_iterations=%.1f pressure_iterations=%.1f\n",
+      "other_ms=%.2f whole_ms=%.2f outer_iterations=%.2f momentum_iterations=%.1f pressure_iterations=%.1f\n",
       vb::parallel::size(), d == GasDecomposition::z_slabs ? "z_slabs" : "none", gas.grid().cells().owned_count(),
-      steps, slowest * ms, asm_s * ms, sol_s * ms, oth_s * ms, double(outer) / steps, double(miters) / steps,
+      steps, slowest * ms, asm_s * ms, sol_s * ms, oth_s * ms, whole_s * ms, double(outer) / steps, double(miters) / steps,
       double(piters) / steps);
   std::fflush(stdout);
 }

@@ -32,13 +32,14 @@ class ScalingModel(unittest.TestCase):
         self.assertEqual(scaling.grid_shape(24, 0.2, 0.06, 0.00066), (8, 3))
         self.assertEqual(scaling.grid_shape(7, 0.2, 0.06, 0.00066), (7, 1))
 
-    def test_the_gas_splits_over_its_layers_and_keeps_its_light_stages(self):
+    def test_the_gas_splits_over_its_layers_and_keeps_its_whole_part(self):
         # Without messages the gas on P ranks is the split part over min(P, 80) plus the rest whole:
-        # on 2 ranks 0.81 / 2 + 0.19 of one rank's (bench_gas_ranks measured 62 of 90 ms, 0.69,
-        # against the model's 0.595 without its messages); past 80 ranks it gains nothing more.
+        # on 2 ranks 0.975 / 2 + 0.025 of one rank's (bench_gas_ranks, 22 Dec: 24.5 and 26.7 ms on
+        # 2 ranks against 42.3 on one, 0.58 to 0.63, the messages and the wait for the slower slab
+        # included); past 80 ranks it gains nothing more.
         p = dict(scaling.DEFAULTS, latency=0.0, gas_gathered_bytes_per_step=0.0)
         one = scaling.gas_hours(1, p)
-        self.assertAlmostEqual(scaling.gas_hours(2, p) / one, 0.81 / 2 + 0.19)
+        self.assertAlmostEqual(scaling.gas_hours(2, p) / one, 0.975 / 2 + 0.025)
         self.assertAlmostEqual(scaling.gas_hours(384, p), scaling.gas_hours(80, p))
         self.assertGreater(scaling.gas_hours(384, dict(scaling.DEFAULTS)), scaling.gas_hours(384, p))
 
