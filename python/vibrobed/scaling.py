@@ -37,9 +37,11 @@ DEFAULTS = {
     # AVX-512), a dense bed 1/1.0e7 (the column's settled bed under a gentle flow, 22 Dec:
     # 1.1e7, 1.04e7, 9.7e6 beside other work; README "What the full case costs"): both ends.
     "t_particle": [1.0 / 2.67e7, 1.0 / 1.0e7],
-    # Redistribution per particle at a rebuild: 0.071 s over 14 rebuilds of 10,600 particles a rank
-    # (bench_dem_peer on 2 ranks, 17 Dec); rebuilds every 20 steps at 1e-5 s in a moving bed.
-    "t_redistribute": 0.071 / 14 / 10_600,
+    # Redistribution per particle at a rebuild: 0.033-0.037 s over 11 rebuilds of 10,600 particles
+    # a rank (bench_dem_peer on 2 ranks, 22 Dec, after the staying particles were no longer copied
+    # as records: 0.076-0.083 s before; 0.071 s over 14 rebuilds on 17 Dec); rebuilds every 20
+    # steps at 1e-5 s in a moving bed.
+    "t_redistribute": 0.035 / 11 / 10_600,
     "rebuild_interval": 20,
     # Network (assumed, typical of a cluster's InfiniBand): latency per message, bandwidth.
     "latency": 5e-6,

@@ -206,18 +206,22 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   }
   auto owner = [&](std::size_t k) { return cuts_.owner_of(s.pos[k].x, s.pos[k].z); };
 
-  // 3. Particles to their owners, histories to the owners of either particle.
+  // 3. Particles to their owners, histories to the owners of either particle. The owned
+  //    particles that stay are read from the store where they are (a record of every one, some
+  //    200 bytes, cost two copies of the whole set and the page faults of fresh memory: most of
+  //    a rebuild's time); only those that leave travel as records.
   std::vector<std::vector<ParticleRecord>> send(static_cast<std::size_t>(P));
-  std::vector<ParticleRecord> own;
+  std::vector<std::uint32_t> stay;  // store indices, in store order
+  stay.reserve(owned_free_);
   for (std::size_t k = 0; k < nf; ++k) {
     if (!is_owned(k)) continue;
     const int r = owner(k);
-    (r == me ? own : send[std::size_t(r)]).push_back(record_of(s, k));
+    if (r == me) stay.push_back(std::uint32_t(k));
+    else send[std::size_t(r)].push_back(record_of(s, k));
   }
-  {
-    std::vector<ParticleRecord> got = exchange_all(send);
-    own.insert(own.end(), got.begin(), got.end());
-  }
+  const std::vector<ParticleRecord> arrived = exchange_all(send);
+  // The owned particles o = 0 .. n_own - 1: those that stay, then those that arrived.
+  const std::size_t n_stay = stay.size(), n_own = n_stay + arrived.size();
   std::vector<std::vector<IdPairHistory>> psend(static_cast<std::size_t>(P));
   pairs_out.clear();
   for (const LocalPair& p : pairs) {
@@ -245,52 +249,66 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   const double reach = 2.0 * r_max_ + skin_;
   std::vector<std::vector<ParticleRecord>> gsend(static_cast<std::size_t>(P));
   std::vector<int> near;
-  for (const ParticleRecord& r : own) {
+  auto owned_pos = [&](std::size_t o) -> const PosRad& { return o < n_stay ? s.pos[stay[o]] : arrived[o - n_stay].pos; };
+  for (std::size_t o = 0; o < n_own; ++o) {
     near.clear();
-    cuts_.ranks_within(r.pos.x, r.pos.z, reach, me, near);
+    const PosRad& p = owned_pos(o);
+    cuts_.ranks_within(p.x, p.z, reach, me, near);
+    if (near.empty()) continue;
+    const ParticleRecord r = o < n_stay ? record_of(s, stay[o]) : arrived[o - n_stay];
     for (int q : near) gsend[std::size_t(q)].push_back(r);
   }
   std::vector<int> ghost_from;
   const std::vector<ParticleRecord> ghosts = exchange_all(gsend, &ghost_from);
 
   // 5. The new store: owned and ghosts in (sort_cell, id) order, then the prescribed block.
-  std::vector<ParticleRecord> all = own;
-  all.insert(all.end(), ghosts.begin(), ghosts.end());
-  if (sort)
-    for (ParticleRecord& r : all) r.sort_cell = grid_.cell_of(r.pos.x, r.pos.y, r.pos.z);
+  //    Entry o of the new particles: owned (o < n_own, as above), then the ghosts.
+  const std::size_t n_all = n_own + ghosts.size();
+  auto record_at = [&](std::size_t o) {
+    return o < n_stay ? record_of(s, stay[o]) : o < n_own ? arrived[o - n_stay] : ghosts[o - n_own];
+  };
   // Sorted by compact keys, not through the records (a record is some 200 bytes: comparing
-  // through them misses the cache at every step of the sort).
+  // through them misses the cache at every step of the sort). A sort gives every particle the
+  // cell it is in now.
   struct Key {
     std::uint32_t cell, at;
     std::uint64_t id;
   };
-  std::vector<Key> keys(all.size());
-  for (std::size_t k = 0; k < all.size(); ++k) keys[k] = {all[k].sort_cell, std::uint32_t(k), all[k].id};
+  std::vector<Key> keys(n_all);
+  for (std::size_t o = 0; o < n_all; ++o) {
+    const PosRad& p = o < n_own ? owned_pos(o) : ghosts[o - n_own].pos;
+    const std::uint32_t cell = sort ? grid_.cell_of(p.x, p.y, p.z)
+                               : o < n_stay ? s.sort_cell[stay[o]]
+                               : o < n_own  ? arrived[o - n_stay].sort_cell
+                                            : ghosts[o - n_own].sort_cell;
+    const std::uint64_t id = o < n_stay ? s.id[stay[o]] : o < n_own ? arrived[o - n_stay].id : ghosts[o - n_own].id;
+    keys[o] = {cell, std::uint32_t(o), id};
+  }
   std::sort(keys.begin(), keys.end(),
             [](const Key& a, const Key& b) { return a.cell != b.cell ? a.cell < b.cell : a.id < b.id; });
-  std::vector<std::uint32_t> order(all.size());
-  for (std::size_t k = 0; k < all.size(); ++k) order[k] = keys[k].at;
 
   // The new store in the memory of the one before last (kept in spare_store_): a rebuild then
   // touches no fresh pages, which cost the kernel a page fault and a zeroing each.
   ParticleStore ns = std::move(spare_store_);
   const std::size_t n_presc = s.size() - nf;
-  ns.resize(all.size() + n_presc);
+  ns.resize(n_all + n_presc);
   ns.ghost.assign(ns.size(), 0);
-  ns.n_free = all.size();
+  ns.n_free = n_all;
   ns.has_external = s.has_external;
   ghost_recv_.assign(std::size_t(P), {});
   ghost_send_.assign(std::size_t(P), {});
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    const std::uint32_t o = order[k];
-    put_record(ns, k, all[o]);
-    const bool is_ghost = o >= own.size();
+  for (std::size_t k = 0; k < n_all; ++k) {
+    const std::uint32_t o = keys[k].at;
+    ParticleRecord r = record_at(o);
+    r.sort_cell = keys[k].cell;
+    put_record(ns, k, r);
+    const bool is_ghost = o >= n_own;
     ns.ghost[k] = is_ghost ? 1 : 0;
     if (is_ghost) {
-      ghost_recv_[std::size_t(ghost_from[o - own.size()])].push_back(std::uint32_t(k));
+      ghost_recv_[std::size_t(ghost_from[o - n_own])].push_back(std::uint32_t(k));
     } else {
       near.clear();
-      cuts_.ranks_within(all[o].pos.x, all[o].pos.z, reach, me, near);
+      cuts_.ranks_within(r.pos.x, r.pos.z, reach, me, near);
       for (int q : near) ghost_send_[std::size_t(q)].push_back(std::uint32_t(k));
     }
   }
@@ -309,7 +327,7 @@ void DemSolver::redistribute(bool sort, std::vector<IdPairHistory>& pairs_out, s
   }
   spare_store_ = std::move(store_);
   store_ = std::move(ns);
-  owned_free_ = own.size();
+  owned_free_ = n_own;
   send_buffer_.assign(std::size_t(P), {});
   recv_buffer_.assign(std::size_t(P), {});
 }
