@@ -103,19 +103,21 @@ BoundaryValues evaluate_boundaries(const BoundaryConditions& bc, double t);
 // outlet either zero gradient (scalars) or odd reflection about the outlet pressure.
 enum class CellHalo { zero_gradient, pressure };
 
-// The layers along z a fill touches, [k0, k1) (ghost layers included: k may be negative or past
-// the last cell): a rank of the gas's z-slabs fills only its window, whose nodes are current
-// (gas_solver.cpp). A ghost's image lies in the same layer for the x and y ghosts and in the
-// core next to the ghost layer along z, so the window's ghosts read only the window.
-struct ZLayers {
+// The layers along one axis a fill touches, [k0, k1) (ghost layers included: k may be negative
+// or past the last cell): a rank of the gas's slabs fills only its window, whose nodes are
+// current (gas_solver.cpp). A ghost's image lies in the same layer for the ghosts across the
+// other axes and in the core next to the ghost layer along this one, so the window's ghosts read
+// only the window (x_slabs refuse a periodic x, whose images would lie across the box).
+struct Layers {
+  int axis = 2;
   int k0 = -(1 << 28), k1 = 1 << 28;
 };
-void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, ZLayers z = {});
+void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, Layers z = {});
 
 // Ghost and fixed nodes of the face lattice of velocity component c. `void_fraction` (halo
 // filled) gives the inlet's interstitial velocity U / eps.
 void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const BoundaryValues& v,
-                        const GridField& void_fraction, ZLayers z = {});
+                        const GridField& void_fraction, Layers z = {});
 
 // Ghost and boundary nodes of a face-lattice gradient field (the pressure gradient read by the
 // particles): boundary faces copy their active neighbour, ghosts are even images, periodic wraps.

@@ -89,15 +89,40 @@ GasSolver::GasSolver(GasConfig config)
     m.flux[c].allocate(grid_.faces(c), 1, 0.0);
   }
 
-  // Momentum systems: rows are the active face nodes, i fastest.
+  // The row order. Rows run i fastest, then j, then k; with x_slabs over several ranks, block by
+  // block of the slabs along x (each block i fastest within its slab), so that a rank's rows are
+  // one block in every system, as a z-slab's are without reordering (rank_slabs.hpp).
+  const int x_blocks = config_.solver.decomposition == GasDecomposition::x_slabs && parallel::active()
+                           ? std::min(parallel::size(), grid_.n(0))
+                           : 1;
+  auto block_of = [&](int i) {  // the slab along x of a node (the last face to the last slab)
+    int b = 0;
+    while (b + 1 < x_blocks && i >= z_slab(grid_.n(0), b + 1, x_blocks).k0) ++b;
+    return b;
+  };
+  auto block_span = [&](int b, int lo, int hi) {  // [lo, hi] (inclusive) cut to block b
+    if (x_blocks == 1) return std::array<int, 2>{lo, hi};
+    const ZSlab sl = z_slab(grid_.n(0), b, x_blocks);
+    return std::array<int, 2>{std::max(lo, sl.k0), b + 1 == x_blocks ? hi : std::min(hi, sl.k1 - 1)};
+  };
+  // Momentum systems: rows are the active face nodes.
+  std::array<std::vector<int>, 3> row_at;  // lattice node (GridField index) -> row, or -1
   for (int c = 0; c < 3; ++c) {
     const std::size_t n = layout_.unknowns(c);
     m.rows[c].clear();
     m.rows[c].reserve(n);
-    for (int k = layout_.active_lo(c, 2); k <= layout_.active_hi(c, 2); ++k)
-      for (int j = layout_.active_lo(c, 1); j <= layout_.active_hi(c, 1); ++j)
-        for (int i = layout_.active_lo(c, 0); i <= layout_.active_hi(c, 0); ++i)
-          m.rows[c].push_back({i, j, k});
+    for (int b = 0; b < x_blocks; ++b) {
+      const auto is = block_span(b, layout_.active_lo(c, 0), layout_.active_hi(c, 0));
+      for (int k = layout_.active_lo(c, 2); k <= layout_.active_hi(c, 2); ++k)
+        for (int j = layout_.active_lo(c, 1); j <= layout_.active_hi(c, 1); ++j)
+          for (int i = is[0]; i <= is[1]; ++i) m.rows[c].push_back({i, j, k});
+    }
+    if (m.rows[c].size() != n) throw std::logic_error("gas: the row order misses active nodes");
+    row_at[c].assign(fields_.velocity[c].values.size(), -1);
+    for (std::size_t r = 0; r < n; ++r) {
+      const auto& nd = m.rows[c][r];
+      row_at[c][fields_.velocity[c].index(nd[0], nd[1], nd[2])] = int(r);
+    }
     m.links[c].assign(n, {});
     std::vector<std::array<int, 6>> cols(n);
     for (std::size_t r = 0; r < n; ++r) {
@@ -114,23 +139,26 @@ GasSolver::GasSolver(GasConfig config)
         }
         lk.node = node;
         if (layout_.is_active(c, node[0], node[1], node[2]))
-          lk.column = int(layout_.unknown_index(c, node[0], node[1], node[2]));
+          lk.column = row_at[c][fields_.velocity[c].index(node[0], node[1], node[2])];
         m.links[c][r][l] = lk;
         cols[r][l] = lk.column;
       }
     }
     m.momentum[c].build(n, cols);
-    // Rows whose six links are plain unknowns one step away (no wall, image or periodic wrap):
-    // their compressed row is, in column order, -z, -y, -x, the diagonal, +x, +y, +z.
-    const std::ptrdiff_t n0 = layout_.count(c, 0), n01 = n0 * layout_.count(c, 1);
-    const std::ptrdiff_t off[6] = {-1, 1, -n0, n0, -n01, n01};
+    // Rows whose six links are plain unknowns one step away (no wall, image or periodic wrap)
+    // in the row's own block: their compressed row is, in column order, -z, -y, -x, the
+    // diagonal, +x, +y, +z (within a block the rows run i fastest).
     m.interior[c].assign(n, 0);
     const int* outer = m.momentum[c].matrix().outerIndexPtr();
     for (std::size_t r = 0; r < n; ++r) {
+      const std::array<int, 3>& nd = m.rows[c][r];
       bool plain = outer[r + 1] - outer[r] == 7;
       for (int l = 0; l < 6; ++l) {
         const MomentumLink& lk = m.links[c][r][l];
-        plain = plain && lk.column == std::ptrdiff_t(r) + off[l] && lk.sign == 1.0 && lk.wall_factor == 0.0;
+        std::array<int, 3> next = nd;
+        next[std::size_t(kLinkAxis[l])] += kLinkSide[l];
+        plain = plain && lk.column >= 0 && lk.node == next && block_of(next[0]) == block_of(nd[0]) &&
+                lk.sign == 1.0 && lk.wall_factor == 0.0;
       }
       m.interior[c][r] = plain ? 1 : 0;
     }
@@ -150,11 +178,18 @@ GasSolver::GasSolver(GasConfig config)
   const int nx = grid_.n(0), ny = grid_.n(1), nz = grid_.n(2);
   const std::size_t ncell = grid_.cells().owned_count();
   m.cells.reserve(ncell);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) m.cells.push_back({i, j, k});
+  for (int b = 0; b < x_blocks; ++b) {
+    const auto is = block_span(b, 0, nx - 1);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = is[0]; i <= is[1]; ++i) m.cells.push_back({i, j, k});
+  }
+  std::vector<int> cell_at(std::size_t(nx) * std::size_t(ny) * std::size_t(nz), -1);
+  for (std::size_t r = 0; r < m.cells.size(); ++r)
+    cell_at[(std::size_t(m.cells[r][2]) * std::size_t(ny) + std::size_t(m.cells[r][1])) * std::size_t(nx) +
+            std::size_t(m.cells[r][0])] = int(r);
   auto cell_row = [&](std::array<int, 3> n) {
-    return int((std::size_t(n[2]) * ny + n[1]) * nx + n[0]);
+    return cell_at[(std::size_t(n[2]) * std::size_t(ny) + std::size_t(n[1])) * std::size_t(nx) + std::size_t(n[0])];
   };
   m.plinks.assign(ncell, {});
   for (std::size_t r = 0; r < ncell; ++r) {
@@ -230,80 +265,89 @@ GasSolver::GasSolver(GasConfig config)
       int L[3] = {fc[0], fc[1], fc[2]};
       L[d] -= 1;
       pf.cell_l = std::uint32_t(fields_.pressure.index(L[0], L[1], L[2]));
-      pf.mrow = std::uint32_t(layout_.unknown_index(d, fc[0], fc[1], fc[2]));
+      const int mrow = row_at[d][fields_.velocity[d].index(fc[0], fc[1], fc[2])];
+      if (mrow < 0) throw std::logic_error("gas: a pressure face without a momentum row");
+      pf.mrow = std::uint32_t(mrow);
       m.pfaces[r][l] = pf;
     }
   }
   m.pc.assign(ncell, 0.0);
 
-  // Over ranks: this rank's slab of cells along z and the rows it owns in each system (rank_slabs.hpp).
-  m.slabs = config_.solver.decomposition == GasDecomposition::z_slabs;
+  // Over ranks: this rank's slab of cells (along z, or along x as the DEM cuts its box) and the
+  // rows it owns in each system (rank_slabs.hpp).
+  const GasDecomposition dec = config_.solver.decomposition;
+  m.slabs = dec != GasDecomposition::none;
+  m.split_axis = dec == GasDecomposition::x_slabs ? 0 : 2;
+  const int a = m.split_axis;
+  if (dec == GasDecomposition::x_slabs && m.pressure.periodic[0])
+    throw ConfigError("the gas's x-slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
   const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
   const int me = nranks > 1 ? parallel::rank() : 0;
   if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
-  // At most one slab per cell layer: past nz ranks the others hold no rows (they wait for the
+  // At most one slab per cell layer: past n_a ranks the others hold no rows (they wait for the
   // gas's reductions and gathers, as for its whole step on every rank before).
-  const int slabs = std::min(nranks, nz);
-  const std::size_t layer = std::size_t(nx) * std::size_t(ny);
-  m.cell_ranges.assign(std::size_t(nranks), {ncell, ncell});
+  const int na = grid_.n(a);
+  const int slabs = std::min(nranks, na);
+  constexpr int kUnbounded = 1 << 28;
+  // Rank r's nodes along a: [lo, hi) in cell layers (a lattice's last face to the last slab);
+  // its window kWindowLayers further on either side (unbounded at the ends of the row of slabs).
+  struct Span {
+    int lo, hi;
+  };
+  std::vector<Span> owned_span(std::size_t(nranks), Span{0, 0}), window_span(std::size_t(nranks), Span{0, 0});
   for (int r = 0; r < slabs; ++r) {
-    const ZSlab sl = z_slab(nz, r, slabs);
-    m.cell_ranges[std::size_t(r)] = {std::size_t(sl.k0) * layer, std::size_t(sl.k1) * layer};
+    const ZSlab sl = z_slab(na, r, slabs);
+    owned_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0, r + 1 == slabs ? kUnbounded : sl.k1};
+    window_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0 - kWindowLayers,
+                                   r + 1 == slabs ? kUnbounded : sl.k1 + kWindowLayers};
   }
-  m.own_cells = m.cell_ranges[std::size_t(me)];
-  for (int c = 0; c < 3; ++c) {
-    // A row belongs to the rank whose slab holds its node's k (the top faces to the top rank).
-    const auto& rows = m.rows[c];
-    m.ranges[c].assign(std::size_t(nranks), {});
-    std::size_t b = 0;
-    for (int r = 0; r < nranks; ++r) {
-      const int k1 = r + 1 < slabs ? z_slab(nz, r, slabs).k1 : std::numeric_limits<int>::max();
-      if (r >= slabs) {
-        m.ranges[c][std::size_t(r)] = {rows.size(), rows.size()};
-        continue;
+  // Every rank's rows and window of a system whose row q sits at node[q] (ascending rows).
+  auto split = [&](const std::vector<std::array<int, 3>>& nodes, std::vector<RowSet>& owned,
+                   std::vector<RowSet>& windows) {
+    owned.assign(std::size_t(nranks), {});
+    windows.assign(std::size_t(nranks), {});
+    for (int r = 0; r < slabs; ++r) {
+      const Span o = owned_span[std::size_t(r)], w = window_span[std::size_t(r)];
+      for (std::size_t q = 0; q < nodes.size(); ++q) {
+        const int n = nodes[q][std::size_t(a)];
+        if (n >= o.lo && n < o.hi) owned[std::size_t(r)].add(q, q + 1);
+        if (n >= w.lo && n < w.hi) windows[std::size_t(r)].add(q, q + 1);
       }
-      std::size_t e = b;
-      while (e < rows.size() && rows[e][2] < k1) ++e;
-      m.ranges[c][std::size_t(r)] = {b, e};
-      b = e;
     }
-    m.own[c] = m.ranges[c][std::size_t(me)];
-    if (nranks > 1) m.halo[c].build(m.momentum[c].matrix(), m.ranges[c], me);
-  }
-  // Each rank's window: its slab and kWindowLayers cell layers on either side. The light
-  // stages (fluxes, divergence, corrections) run over the window only, and after each solve the
-  // neighbours' rows of the window come from their owners (GasRanks::exchange_windows); the
-  // fields are made whole on every rank once, at the end of the step (Step::finish).
-  m.windows = {};
-  m.cell_windows.assign(std::size_t(nranks), {0, 0});
-  for (int c = 0; c < 3; ++c) m.windows[c].assign(std::size_t(nranks), {0, 0});
-  for (int r = 0; r < slabs; ++r) {
-    const ZSlab sl = z_slab(nz, r, slabs);
-    const int wk0 = r == 0 ? -(1 << 28) : sl.k0 - kWindowLayers;
-    const int wk1 = r + 1 == slabs ? (1 << 28) : sl.k1 + kWindowLayers;
-    if (r == me) m.win_k0 = wk0, m.win_k1 = wk1;
-    m.cell_windows[std::size_t(r)] = {std::size_t(std::clamp(wk0, 0, nz)) * layer, std::size_t(std::clamp(wk1, 0, nz)) * layer};
-    for (int c = 0; c < 3; ++c) {
-      const auto& rows = m.rows[c];
-      auto first_at = [&](int k) {
-        return std::size_t(std::partition_point(rows.begin(), rows.end(), [&](const auto& n) { return n[2] < k; }) -
-                           rows.begin());
-      };
-      m.windows[c][std::size_t(r)] = {first_at(wk0), first_at(wk1)};
-    }
-  }
-  if (me >= slabs) m.win_k0 = m.win_k1 = 0;
+  };
+  split(m.cells, m.cell_ranges, m.cell_windows);
+  m.own_cells = m.cell_ranges[std::size_t(me)];
   m.win_cells = m.cell_windows[std::size_t(me)];
-  for (int c = 0; c < 3; ++c) m.win[c] = m.windows[c][std::size_t(me)];
+  if (nranks > 1) m.cell_exchange.build(m.cell_ranges, m.cell_windows, me);
+  for (int c = 0; c < 3; ++c) {
+    split(m.rows[c], m.ranges[c], m.windows[c]);
+    m.own[c] = m.ranges[c][std::size_t(me)];
+    m.win[c] = m.windows[c][std::size_t(me)];
+    // The owned rows' first and last node along a (the face pass of the assembly reads from them).
+    m.own_first[c] = kUnbounded, m.own_last[c] = -kUnbounded;
+    m.own[c].for_each([&](std::size_t q) {
+      m.own_first[c] = std::min(m.own_first[c], m.rows[c][q][std::size_t(a)]);
+      m.own_last[c] = std::max(m.own_last[c], m.rows[c][q][std::size_t(a)]);
+    });
+    if (nranks > 1) {
+      m.halo[c].build(m.momentum[c].matrix(), m.ranges[c], me);
+      m.window_exchange[c].build(m.ranges[c], m.windows[c], me);
+    }
+  }
+  // The light stages (fluxes, divergence, corrections) run over the window only, and after each
+  // solve the neighbours' rows of the window come from their owners (WindowExchange); the fields
+  // are made whole on every rank once, at the end of the step (Step::finish).
+  m.win_lo = window_span[std::size_t(me)].lo, m.win_hi = window_span[std::size_t(me)].hi;
 
   m.threads = row_threads(config_.solver.threads, ncell);
   PressureSolverSettings ps = config_.solver.pressure_solver;
   ps.threads = m.threads;
   if (m.slabs) {
     if (ps.kind != PressureSolverKind::pfmg)
-      throw ConfigError("the gas's z-slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
-    const ZSlab sl = me < slabs ? z_slab(nz, me, slabs) : ZSlab{nz, nz};
+      throw ConfigError("the gas's slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
+    const ZSlab sl = me < slabs ? z_slab(na, me, slabs) : ZSlab{na, na};
     ps.ranks = m.ranks;
+    ps.slab_axis = a;
     ps.slab_k0 = sl.k0;
     ps.slab_k1 = sl.k1;
   }
@@ -487,6 +531,38 @@ double max_over_rows(int nt, std::size_t n, F&& f) {
   return v;
 }
 
+// f(r) for the rows r of a set: one range (the whole system, a z-slab) split among the threads as
+// for_rows, the short ranges of an x-slab (one per lattice line) shared out whole. The loops call
+// f directly (no wrapping lambda), so that it is inlined into them as into for_rows's.
+template <class F>
+void for_set(int nt, const RowSet& set, F&& f) {
+  if (set.parts.size() == 1) {
+    const std::size_t b = set.parts[0].begin, n = set.parts[0].size();
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+    for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(n); ++q) f(b + std::size_t(q));
+    return;
+  }
+  const RowRange* parts = set.parts.data();
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+  for (std::ptrdiff_t p = 0; p < std::ptrdiff_t(set.parts.size()); ++p)
+    for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) f(r);
+}
+// max(0, f(r) over the set's rows), as max_over_rows (the result does not depend on the split).
+template <class F>
+double max_over_set(int nt, const RowSet& set, F&& f) {
+  if (set.parts.size() == 1) {
+    const std::size_t b = set.parts[0].begin;
+    return max_over_rows(nt, set.parts[0].size(), [&](std::size_t q) __attribute__((always_inline)) { return f(b + q); });
+  }
+  const RowRange* parts = set.parts.data();
+  const std::ptrdiff_t np = std::ptrdiff_t(set.parts.size());
+  double v = 0.0;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1) reduction(max : v)
+  for (std::ptrdiff_t p = 0; p < np; ++p)
+    for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) v = std::max(v, f(r));
+  return v;
+}
+
 }  // namespace
 
 // Threads of the light, memory-bound row loops (fluxes, divergence, corrections, copies): one.
@@ -505,7 +581,7 @@ class GasSolver::Step {
     bv_ = evaluate_boundaries(s.config_.boundaries, t1_);
     pout_ = bv_.outlet_pressure;
     uwall_ = bv_.wall_velocity_z;
-    zw_ = {m_.win_k0, m_.win_k1};
+    zw_ = {m_.split_axis, m_.win_lo, m_.win_hi};
     cs_ = strides(f_.pressure);
     for (int c = 0; c < 3; ++c) fs_[c] = strides(f_.velocity[c]);
     for (int d = 0; d < 3; ++d) dcoef_[d] = mu_ * grid_.face_area(d) / grid_.h(d);
@@ -548,11 +624,12 @@ class GasSolver::Step {
         hi[d] = grid_.n(d) + (d == c ? 1 : 0);
       }
       if (window) {
-        lo[2] = std::max(lo[2], m_.win_k0);
-        hi[2] = std::min(hi[2], m_.win_k1 - 1);
+        const int a = m_.split_axis;
+        lo[a] = std::max(lo[a], m_.win_lo);
+        hi[a] = std::min(hi[a], m_.win_hi - 1);
+        if (hi[a] < lo[a]) continue;
       }
       const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
-      if (nk <= 0) continue;
       const GridField& flux = m_.flux[c];
       const GridField& p = f_.pressure;
       const std::size_t csc = std::size_t(cs_[c]);
@@ -575,9 +652,7 @@ class GasSolver::Step {
     const double* uz = f_.velocity[2].values.data();
     const double ih[3] = {1.0 / grid_.h(0), 1.0 / grid_.h(1), 1.0 / grid_.h(2)};
     const std::size_t sy = std::size_t(fs_[1][1]), sz = std::size_t(fs_[2][2]);
-    const RowRange win = m_.win_cells;
-    for_rows(kLightThreads, win.size(), [&](std::size_t q) {
-      const std::size_t r = win.begin + q;
+    for_set(kLightThreads, m_.win_cells, [&](std::size_t r) {
       const auto& n = m_.cells[r];
       const std::size_t a = f_.velocity[0].index(n[0], n[1], n[2]),
                         b = f_.velocity[1].index(n[0], n[1], n[2]),
@@ -592,8 +667,8 @@ class GasSolver::Step {
     double v = 0.0;
     for (int c = 0; c < 3; ++c) {
       const double* u = f_.velocity[c].values.data();
-      const MomentumRow* rows = m_.mrows[c].data() + m_.own[c].begin;
-      v = std::max(v, max_over_rows(kLightThreads, m_.own[c].size(), [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
+      const MomentumRow* rows = m_.mrows[c].data();
+      v = std::max(v, max_over_set(kLightThreads, m_.own[c], [&](std::size_t r) { return std::fabs(u[rows[r].u]); }));
     }
     return m_.ranks.max(v);
   }
@@ -662,13 +737,12 @@ class GasSolver::Step {
     // +y, +z).
     constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
     // This rank's rows (all of them without a decomposition); the residual is the largest over ranks.
-    const RowRange own = m_.own[c];
-    if (own.size() == 0) return m_.ranks.max(0.0);
-    high_faces<Scheme, c>(own);
+    const RowSet& own = m_.own[c];
+    if (own.empty()) return m_.ranks.max(0.0);
+    high_faces<Scheme, c>();
     const double* const Fh[3] = {m_.face_flux[0].data(), m_.face_flux[1].data(), m_.face_flux[2].data()};
     const double* const Dh[3] = {m_.face_dc[0].data(), m_.face_dc[1].data(), m_.face_dc[2].data()};
-    return m_.ranks.max(max_over_rows(nt_, own.size(), [&](std::size_t q) __attribute__((always_inline)) {
-      const std::size_t r = own.begin + q;
+    return m_.ranks.max(max_over_set(nt_, own, [&](std::size_t r) __attribute__((always_inline)) {
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
       const double eps_f = fv::face_mean(eps[L], eps[R]);
@@ -745,13 +819,13 @@ class GasSolver::Step {
   // (fv::high_face_correction). Both rows of a face read the one value, with its sign turned
   // for the row above: the same numbers the rows computed each for itself, at half the cost.
   template <ConvectionScheme Scheme, int c>
-  void high_faces(RowRange own) {
+  void high_faces() {
     const double* u = f_.velocity[c].values.data();
     const double* const F[3] = {m_.flux[0].values.data(), m_.flux[1].values.data(), m_.flux[2].values.data()};
     const GridField& lat = f_.velocity[c];
     const BoundaryLayout& lay = s_.layout_;
-    // The rows' k range (rows are ordered by k and a rank owns whole planes of them).
-    const int k_first = m_.rows[c][own.begin][2], k_last = m_.rows[c][own.end - 1][2];
+    // The owned rows' nodes along the slabs' axis (a rank owns whole planes of them).
+    const int a = m_.split_axis, first = m_.own_first[c], last = m_.own_last[c];
     for (int d = 0; d < 3; ++d) {
       double* Fh = m_.face_flux[d].data();
       double* Dh = m_.face_dc[d].data();
@@ -760,8 +834,8 @@ class GasSolver::Step {
         lo[e] = lay.active_lo(c, e) - (e == d ? 1 : 0);
         hi[e] = lay.active_hi(c, e);
       }
-      lo[2] = k_first - (d == 2 ? 1 : 0);
-      hi[2] = k_last;
+      lo[a] = first - (d == a ? 1 : 0);
+      hi[a] = last;
       const std::ptrdiff_t sd = fs_[c][d];
       const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
       // The two flux-lattice values that straddle the high face along d (outward_flux): along
@@ -817,9 +891,8 @@ class GasSolver::Step {
   }
   // max |mass imbalance| / (rho_ref u_ref A_z) over the cells.
   double mass_residual(double u_ref) const {
-    const RowRange own = m_.own_cells;
-    const double v = m_.ranks.max(max_over_rows(kLightThreads, own.size(), [&](std::size_t q) {
-      return std::fabs(cell_imbalance(own.begin + q));
+    const double v = m_.ranks.max(max_over_set(kLightThreads, m_.own_cells, [&](std::size_t r) {
+      return std::fabs(cell_imbalance(r));
     }));
     return v / (reference_density() * u_ref * grid_.face_area(2));
   }
@@ -837,9 +910,8 @@ class GasSolver::Step {
     const double* val = A.valuePtr();
     const double* eps = f_.void_fraction.values.data();
     const std::size_t csc = std::size_t(cs_[c]);
-    const RowRange own = m_.own[c];
-    for_rows(kLightThreads, own.size(), [&](std::size_t q) {
-      const std::size_t r = own.begin + q;
+    const RowSet& own = m_.own[c];
+    for_set(kLightThreads, own, [&](std::size_t r) {
       const double ap = m_.a_diag[c][r];
       if (alpha != 1.0) {
         M.add_diagonal(r, ap / alpha - ap);
@@ -860,11 +932,11 @@ class GasSolver::Step {
     if (m_.slabs) {
       // The pressure equation reads d on the faces of the slab's cells, the top ones owned by
       // the rank above; the correction reads all of it.
-      m_.ranks.exchange_windows(m_.d_coef[c].data(), m_.ranges[c], m_.windows[c]);
+      m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
       const LinearSolverSettings& ms = st_.momentum_solver;
       const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks,
                                                  ms.tolerance, ms.max_iterations, m_.krylov);
-      m_.ranks.exchange_windows(m_.x[c].data(), m_.ranges[c], m_.windows[c]);
+      m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
       rep_.momentum_iterations += lr.iterations;
     } else {
       const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
@@ -873,11 +945,7 @@ class GasSolver::Step {
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();
-    const RowRange win = m_.win[c];
-    for_rows(kLightThreads, win.size(), [&](std::size_t q) {
-      const std::size_t r = win.begin + q;
-      u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)];
-    });
+    for_set(kLightThreads, m_.win[c], [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
     fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
     rep_.timings.other_s += seconds_since(t_other);
   }
@@ -887,13 +955,12 @@ class GasSolver::Step {
     CellStencil& P = m_.pressure;
     const double* eps = f_.void_fraction.values.data();
     const double* rho = f_.density.values.data();
-    const RowRange own = m_.own_cells;
+    const RowSet& own = m_.own_cells;
     const double area[3] = {grid_.face_area(0), grid_.face_area(1), grid_.face_area(2)};
     const double* const dcoef[3] = {m_.d_coef[0].data(), m_.d_coef[1].data(), m_.d_coef[2].data()};
     const double* const vel[3] = {f_.velocity[0].values.data(), f_.velocity[1].values.data(),
                                   f_.velocity[2].values.data()};
-    for_rows(nt_, own.size(), [&](std::size_t q) __attribute__((always_inline)) {
-      const std::size_t r = own.begin + q;
+    for_set(nt_, own, [&](std::size_t r) __attribute__((always_inline)) {
       const std::size_t cell = m_.pcell[r];
       double diag = fv::pressure_time_coefficient(eps[cell], psi_, V_, inv_dt_);
       P.rhs[r] = -cell_imbalance(r);
@@ -928,7 +995,7 @@ class GasSolver::Step {
   bool solve_pressure() {
     std::fill(m_.pc.begin(), m_.pc.end(), 0.0);
     const LinearSolveResult lr = m_.p_solver->solve(m_.pressure, m_.pc);
-    if (m_.slabs) m_.ranks.exchange_windows(m_.pc.data(), m_.cell_ranges, m_.cell_windows);
+    if (m_.slabs) m_.cell_exchange.exchange(m_.pc.data(), m_.ranks);
     rep_.pressure_iterations += lr.iterations;
     ++rep_.pressure_solves;
     if (st_.log_iterations)
@@ -946,17 +1013,15 @@ class GasSolver::Step {
   void correct() {
     const BoundaryLayout& lay = s_.layout_;
     double* pcorr = m_.p_corr.values.data();
-    const RowRange wc = m_.win_cells;
-    for_rows(kLightThreads, wc.size(), [&](std::size_t q) { pcorr[m_.pcell[wc.begin + q]] = m_.pc[wc.begin + q]; });
+    const RowSet& wc = m_.win_cells;
+    for_set(kLightThreads, wc, [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
     fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0, zw_);
     for (int c = 0; c < 3; ++c) {
       double* u = f_.velocity[c].values.data();
       const std::size_t csc = std::size_t(cs_[c]);
       const auto& rows = m_.mrows[c];
       const auto& dc = m_.d_coef[c];
-      const RowRange win = m_.win[c];
-      for_rows(kLightThreads, win.size(), [&](std::size_t q) {
-        const std::size_t r = win.begin + q;
+      for_set(kLightThreads, m_.win[c], [&](std::size_t r) {
         const MomentumRow& mr = rows[r];
         u[mr.u] -= dc[r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
       });
@@ -964,8 +1029,8 @@ class GasSolver::Step {
     }
     const double ap = st_.pressure_relaxation;
     double* pp = f_.pressure.values.data();
-    for_rows(kLightThreads, wc.size(), [&](std::size_t q) {
-      const std::size_t cell = m_.pcell[wc.begin + q];
+    for_set(kLightThreads, wc, [&](std::size_t r) {
+      const std::size_t cell = m_.pcell[r];
       pp[cell] += ap * pcorr[cell];
     });
     fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, zw_);
@@ -991,8 +1056,7 @@ class GasSolver::Step {
       for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = m_.x[c][Eigen::Index(r)];
     }
     double* p = f_.pressure.values.data();
-    const RowRange own = m_.own_cells;
-    for (std::size_t r = own.begin; r < own.end; ++r) m_.pc[r] = p[m_.pcell[r]];
+    m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = p[m_.pcell[r]]; });
     m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
     for (std::size_t r = 0; r < m_.pc.size(); ++r) p[m_.pcell[r]] = m_.pc[r];
   }
@@ -1001,6 +1065,12 @@ class GasSolver::Step {
   // rho = psi p over the window's layers (halos included; every layer without a decomposition).
   void update_density() {
     const GridField& p = f_.pressure;
+    if (zw_.axis != 2) {  // an x-slab's layers are not one block: the whole array
+      double* rho = f_.density.values.data();
+      const double* pp = p.values.data();
+      for_rows(kLightThreads, p.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
+      return;
+    }
     const int h = p.grid.halo, nz = p.grid.cells[2];
     const int k0 = std::clamp(zw_.k0, -h, nz + h), k1 = std::clamp(zw_.k1, -h, nz + h);
     if (k1 <= k0) return;
@@ -1020,7 +1090,7 @@ class GasSolver::Step {
   int nt_;
   Eigen::Vector3d g_;
   BoundaryValues bv_;
-  ZLayers zw_;  // this rank's window (Impl::win_k0, win_k1): the layers the light stages fill
+  Layers zw_;  // this rank's window (Impl::win_lo, win_hi along split_axis): the layers the light stages fill
   std::array<std::ptrdiff_t, 3> cs_;
   std::array<std::array<std::ptrdiff_t, 3>, 3> fs_;  // strides of lattice c (velocity and flux)
   double dcoef_[3];

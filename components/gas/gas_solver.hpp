@@ -64,6 +64,7 @@ enum class GasDecomposition {
   none,     // whole on every rank (each rank solves the same gas, bitwise)
   z_slabs,  // one slab of cells along z per rank; the momentum solve is the row-split Jacobi
             // BiCGSTAB and the pressure solve hypre's PFMG over the ranks, on one rank too
+  x_slabs,  // the same with slabs along x, as the DEM cuts its box (no periodic x)
 };
 
 struct SolverSettings {

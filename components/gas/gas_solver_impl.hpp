@@ -81,19 +81,24 @@ struct GasSolver::Impl {
   // decomposition `own` is every row and `ranks` one process.
   GasRanks ranks;
   bool slabs = false;
-  std::array<RowRange, 3> own;
-  RowRange own_cells;
-  std::array<std::vector<RowRange>, 3> ranges;
-  std::vector<RowRange> cell_ranges;
+  int split_axis = 2;  // the axis the slabs cut (z_slabs: 2, x_slabs: 0)
+  std::array<RowSet, 3> own;
+  RowSet own_cells;
+  std::array<int, 3> own_first{0, 0, 0}, own_last{0, 0, 0};  // the owned rows' nodes along split_axis
+  std::array<std::vector<RowSet>, 3> ranges;
+  std::vector<RowSet> cell_ranges;
   std::array<RowHalo, 3> halo;
   // Every rank's window of each system (the rows whose values its light stages keep current:
   // its own and the neighbours' within kWindowLayers cell layers, gas_solver.cpp) and this
-  // rank's window in cell layers along z, [win_k0, win_k1) (unbounded without a decomposition).
-  std::array<std::vector<RowRange>, 3> windows;
-  std::vector<RowRange> cell_windows;
-  std::array<RowRange, 3> win;
-  RowRange win_cells;
-  int win_k0 = -(1 << 28), win_k1 = 1 << 28;
+  // rank's window in cell layers along split_axis, [win_lo, win_hi) (unbounded without a
+  // decomposition); the exchanges that keep them current.
+  std::array<std::vector<RowSet>, 3> windows;
+  std::vector<RowSet> cell_windows;
+  std::array<RowSet, 3> win;
+  RowSet win_cells;
+  int win_lo = -(1 << 28), win_hi = 1 << 28;
+  std::array<WindowExchange, 3> window_exchange;
+  WindowExchange cell_exchange;
   RowKrylovWork krylov;
 
   std::unique_ptr<PressureSolver> p_solver;

@@ -74,8 +74,16 @@ void GasSolver::save_state(StateArchive& a, const std::string& pre) const {
   a.put_int(pre + "format", kGasStateFormat);
   a.put(pre + "cells", std::vector<std::int64_t>{grid_.n(0), grid_.n(1), grid_.n(2)});
   for (const auto& [key, field] : state_fields(*this)) a.put(pre + key, field->values);
-  for (int c = 0; c < 3; ++c)
-    a.put(pre + "momentum_guess_" + std::string(1, "xyz"[c]), std::vector<double>(m.x[c].data(), m.x[c].data() + m.x[c].size()));
+  // The momentum unknowns in the layout's order (i fastest), whatever order this run's rows are
+  // in (x_slabs over ranks number them block by block), so the file does not depend on the split.
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> guess(std::size_t(m.x[c].size()));
+    for (std::size_t r = 0; r < guess.size(); ++r) {
+      const auto& n = m.rows[c][r];
+      guess[layout_.unknown_index(c, n[0], n[1], n[2])] = m.x[c][Eigen::Index(r)];
+    }
+    a.put(pre + "momentum_guess_" + std::string(1, "xyz"[c]), guess);
+  }
   a.put_real(pre + "dt_next", m.dt_next);
 }
 
@@ -91,7 +99,10 @@ void GasSolver::load_state(const StateArchive& a, const std::string& pre) {
     const std::string ax(1, "xyz"[c]);
     const std::vector<double>& x = a.reals(pre + "momentum_guess_" + ax);
     if (x.size() != std::size_t(m.x[c].size())) throw RunError("gas checkpoint: momentum unknowns differ along " + ax);
-    m.x[c] = Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(x.size()));
+    for (std::size_t r = 0; r < x.size(); ++r) {
+      const auto& n = m.rows[c][r];
+      m.x[c][Eigen::Index(r)] = x[layout_.unknown_index(c, n[0], n[1], n[2])];
+    }
   }
   m.dt_next = a.real(pre + "dt_next");
 }

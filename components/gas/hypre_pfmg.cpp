@@ -1,6 +1,6 @@
 // The pressure solve through hypre's Struct interface: BiCGSTAB preconditioned by one PFMG
 // V-cycle per application, on MPI_COMM_SELF (one box: this process's whole grid) or over the
-// gas's ranks, each rank's z-slab its box (rank_slabs.hpp).
+// gas's ranks, each rank's slab its box (rank_slabs.hpp).
 #include <HYPRE_struct_ls.h>
 #include <HYPRE_utilities.h>
 #include <mpi.h>
@@ -34,7 +34,16 @@ class HyprePfmg final : public PressureSolver {
  public:
   HyprePfmg(const PressureSolverSettings& s, std::array<int, 3> dims, std::array<bool, 3> periodic)
       : s_(s), dims_(dims), periodic_(periodic), comm_(s.ranks.distributed() ? s.ranks.comm() : MPI_COMM_SELF),
-        k0_(s.slab_k0), k1_(s.slab_k1 < 0 ? dims[2] : s.slab_k1) {}
+        axis_(s.slab_axis), k0_(s.slab_k0), k1_(s.slab_k1 < 0 ? dims[std::size_t(s.slab_axis)] : s.slab_k1) {
+    // This rank's box and its rows in box order (i fastest): one block of rows, layers k0 to k1
+    // of the other two axes' cells each (the gas numbers an x-slab's rows block by block,
+    // gas_solver.cpp).
+    for (int d = 0; d < 3; ++d) lo_[d] = 0, hi_[d] = dims_[std::size_t(d)] - 1;
+    lo_[axis_] = k0_, hi_[axis_] = k1_ - 1;
+    const std::size_t layer = std::size_t(dims_[0]) * std::size_t(dims_[1]) * std::size_t(dims_[2]) /
+                              std::size_t(dims_[std::size_t(axis_)]);
+    for (std::size_t q = std::size_t(k0_) * layer; q < std::size_t(std::max(k0_, k1_)) * layer; ++q) rows_.push_back(q);
+  }
   ~HyprePfmg() override {
     if (!ready_) return;
     HYPRE_StructVectorDestroy(x_);
@@ -51,23 +60,25 @@ class HyprePfmg final : public PressureSolver {
     const std::size_t n = a.rows();
     if (x.size() != n) x.assign(n, 0.0);
     // This rank's rows: the cells of its slab (all of them on one process).
-    const std::size_t layer = std::size_t(dims_[0]) * std::size_t(dims_[1]);
-    const std::size_t r0 = std::size_t(k0_) * layer, r1 = std::size_t(k1_) * layer;
+    const std::size_t nb = rows_.size();
     double bb = 0.0;
-    for (std::size_t q = r0; q < r1; ++q) bb += a.rhs[q] * a.rhs[q];
+    for (std::size_t q : rows_) bb += a.rhs[q] * a.rhs[q];
     bb = s_.ranks.sum(bb);  // every rank takes the same branch
     if (bb == 0.0) {
-      std::fill(x.begin() + std::ptrdiff_t(r0), x.begin() + std::ptrdiff_t(r1), 0.0);
+      for (std::size_t q : rows_) x[q] = 0.0;
       return r;
     }
     auto t0 = std::chrono::steady_clock::now();
     create();  // MPI and the grid on the first solve, so that `vibrobed check` never starts MPI
     // Interleaved values, point by point: centre, then the six links. A periodic axis of one
     // cell links a row to itself: that link belongs to the centre.
-    vals_.resize(7 * (r1 - r0));
-    for (std::size_t q = r0; q < r1; ++q) {
+    vals_.resize(7 * nb);
+    rhs_.resize(nb), guess_.resize(nb);
+    for (std::size_t n = 0; n < nb; ++n) {
+      const std::size_t q = rows_[n];
+      rhs_[n] = a.rhs[q], guess_[n] = x[q];
       double c = a.diag[q];
-      double* v = &vals_[7 * (q - r0)];
+      double* v = &vals_[7 * n];
       for (int l = 0; l < 6; ++l) {
         const double w = a.link[l][q];
         if (self_link_[l / 2]) {
@@ -79,14 +90,13 @@ class HyprePfmg final : public PressureSolver {
       }
       v[0] = c;
     }
-    HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
     HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
-    const bool mine = r1 > r0;  // a rank past the slabs holds no box
-    if (mine) HYPRE_StructMatrixSetBoxValues(a_, lo, hi, 7, entries, vals_.data());
+    const bool mine = nb > 0;  // a rank past the slabs holds no box
+    if (mine) HYPRE_StructMatrixSetBoxValues(a_, lo_, hi_, 7, entries, vals_.data());
     HYPRE_StructMatrixAssemble(a_);
-    if (mine) HYPRE_StructVectorSetBoxValues(b_, lo, hi, const_cast<double*>(a.rhs.data() + r0));
+    if (mine) HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, rhs_.data());
     HYPRE_StructVectorAssemble(b_);
-    if (mine) HYPRE_StructVectorSetBoxValues(x_, lo, hi, x.data() + r0);
+    if (mine) HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, guess_.data());
     HYPRE_StructVectorAssemble(x_);
 
     HYPRE_StructSolver krylov, pfmg;
@@ -117,7 +127,10 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
     HYPRE_StructBiCGSTABDestroy(krylov);
     HYPRE_StructPFMGDestroy(pfmg);
-    if (mine) HYPRE_StructVectorGetBoxValues(x_, lo, hi, x.data() + r0);
+    if (mine) {
+      HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, guess_.data());
+      for (std::size_t n = 0; n < nb; ++n) x[rows_[n]] = guess_[n];
+    }
     HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
     r.setup_s = std::chrono::duration<double>(t1 - t0).count();
     r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -125,7 +138,7 @@ class HyprePfmg final : public PressureSolver {
     r.iterations = int(its);
     r.relative_residual = res;
     bool finite = std::isfinite(res);
-    for (std::size_t q = r0; q < r1; ++q) finite = finite && std::isfinite(x[q]);
+    for (std::size_t q : rows_) finite = finite && std::isfinite(x[q]);
     r.converged = finite && res <= s_.tolerance;
     return r;
   }
@@ -136,8 +149,7 @@ class HyprePfmg final : public PressureSolver {
     if (ready_) return;
     ensure_hypre_initialised();
     HYPRE_StructGridCreate(comm_, 3, &grid_);
-    HYPRE_Int lo[3] = {0, 0, k0_}, hi[3] = {dims_[0] - 1, dims_[1] - 1, k1_ - 1};
-    if (k1_ > k0_) HYPRE_StructGridSetExtents(grid_, lo, hi);
+    if (k1_ > k0_) HYPRE_StructGridSetExtents(grid_, lo_, hi_);
     HYPRE_Int period[3] = {0, 0, 0};
     for (int d = 0; d < 3; ++d) {
       self_link_[d] = periodic_[d] && dims_[d] == 1;
@@ -161,7 +173,10 @@ class HyprePfmg final : public PressureSolver {
   std::array<int, 3> dims_;
   std::array<bool, 3> periodic_;
   MPI_Comm comm_;
-  int k0_, k1_;  // this rank's cells along z
+  int axis_, k0_, k1_;  // this rank's cells along axis_
+  HYPRE_Int lo_[3], hi_[3];
+  std::vector<std::size_t> rows_;
+  std::vector<double> rhs_, guess_;
   std::array<bool, 3> self_link_{false, false, false};
   bool ready_ = false;
   HYPRE_StructGrid grid_{};

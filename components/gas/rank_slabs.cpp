@@ -31,64 +31,97 @@ void GasRanks::sum(double* v, int n) const {
   MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, comm_);
 }
 
-void GasRanks::gather_rows(double* values, const std::vector<RowRange>& ranges) const {
+RowSet intersect(const RowSet& a, const RowSet& b) {
+  RowSet out;
+  std::size_t i = 0, j = 0;
+  while (i < a.parts.size() && j < b.parts.size()) {
+    const RowRange x = a.parts[i], y = b.parts[j];
+    out.add(std::max(x.begin, y.begin), std::min(x.end, y.end));
+    (x.end < y.end ? i : j) += 1;
+  }
+  return out;
+}
+
+void GasRanks::gather_rows(double* values, const std::vector<RowSet>& owned) const {
   if (!distributed()) return;
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+  int total = 0;
   for (int r = 0; r < size_; ++r) {
-    counts[std::size_t(r)] = int(ranges[std::size_t(r)].size());
-    displs[std::size_t(r)] = int(ranges[std::size_t(r)].begin);
+    counts[std::size_t(r)] = int(owned[std::size_t(r)].size());
+    displs[std::size_t(r)] = total;
+    total += counts[std::size_t(r)];
   }
-  MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts.data(), displs.data(), MPI_DOUBLE, comm_);
+  // A rank's rows packed in ascending order, every rank's one after the other.
+  std::vector<double> mine, all(static_cast<std::size_t>(total));
+  mine.reserve(std::size_t(counts[std::size_t(rank_)]));
+  owned[std::size_t(rank_)].for_each([&](std::size_t q) { mine.push_back(values[q]); });
+  MPI_Allgatherv(mine.data(), int(mine.size()), MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 comm_);
+  for (int r = 0; r < size_; ++r) {
+    const double* v = all.data() + displs[std::size_t(r)];
+    owned[std::size_t(r)].for_each([&](std::size_t q) { values[q] = *v++; });
+  }
 }
 
-void GasRanks::exchange_windows(double* values, const std::vector<RowRange>& owned,
-                                const std::vector<RowRange>& windows) const {
-  if (!distributed()) return;
-  auto overlap = [](RowRange a, RowRange b) {
-    RowRange o{std::max(a.begin, b.begin), std::min(a.end, b.end)};
-    return o.end > o.begin ? o : RowRange{0, 0};
-  };
-  const RowRange mine = owned[std::size_t(rank_)], seen = windows[std::size_t(rank_)];
-  std::vector<MPI_Request> req;
-  req.reserve(2 * std::size_t(size_));
-  for (int q = 0; q < size_; ++q) {
-    if (q == rank_) continue;
-    const RowRange in = overlap(owned[std::size_t(q)], seen);
-    if (in.size() == 0) continue;
-    req.emplace_back();
-    MPI_Irecv(values + in.begin, int(in.size()), MPI_DOUBLE, q, 719, comm_, &req.back());
+void WindowExchange::build(const std::vector<RowSet>& owned, const std::vector<RowSet>& windows, int rank) {
+  links_.clear();
+  for (int q = 0; q < int(owned.size()); ++q) {
+    if (q == rank) continue;
+    Link l;
+    l.rank = q;
+    l.send = intersect(owned[std::size_t(rank)], windows[std::size_t(q)]);
+    l.recv = intersect(owned[std::size_t(q)], windows[std::size_t(rank)]);
+    if (!l.send.empty() || !l.recv.empty()) links_.push_back(std::move(l));
   }
-  for (int q = 0; q < size_; ++q) {
-    if (q == rank_) continue;
-    const RowRange out = overlap(mine, windows[std::size_t(q)]);
-    if (out.size() == 0) continue;
+  send_buf_.assign(links_.size(), {});
+  recv_buf_.assign(links_.size(), {});
+}
+
+void WindowExchange::exchange(double* values, const GasRanks& ranks) const {
+  if (!ranks.distributed() || links_.empty()) return;
+  std::vector<MPI_Request> req;
+  req.reserve(2 * links_.size());
+  for (std::size_t n = 0; n < links_.size(); ++n) {
+    const Link& l = links_[n];
+    if (l.recv.empty()) continue;
+    recv_buf_[n].resize(l.recv.size());
     req.emplace_back();
-    MPI_Isend(values + out.begin, int(out.size()), MPI_DOUBLE, q, 719, comm_, &req.back());
+    MPI_Irecv(recv_buf_[n].data(), int(recv_buf_[n].size()), MPI_DOUBLE, l.rank, 719, ranks.comm(), &req.back());
+  }
+  for (std::size_t n = 0; n < links_.size(); ++n) {
+    const Link& l = links_[n];
+    if (l.send.empty()) continue;
+    std::vector<double>& b = send_buf_[n];
+    b.clear();
+    l.send.for_each([&](std::size_t q) { b.push_back(values[q]); });
+    req.emplace_back();
+    MPI_Isend(b.data(), int(b.size()), MPI_DOUBLE, l.rank, 719, ranks.comm(), &req.back());
   }
   MPI_Waitall(int(req.size()), req.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t n = 0; n < links_.size(); ++n) {
+    const double* v = recv_buf_[n].data();
+    links_[n].recv.for_each([&](std::size_t q) { values[q] = *v++; });
+  }
 }
 
-void RowHalo::build(const SparseMatrix& a, const std::vector<RowRange>& ranges, int rank) {
+void RowHalo::build(const SparseMatrix& a, const std::vector<RowSet>& owned, int rank) {
   links_.clear();
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
-  auto owner = [&](int col) {
-    for (std::size_t r = 0; r < ranges.size(); ++r)
-      if (std::size_t(col) >= ranges[r].begin && std::size_t(col) < ranges[r].end) return int(r);
-    return -1;
-  };
+  std::vector<int> owner(std::size_t(a.rows()), -1);
+  for (std::size_t r = 0; r < owned.size(); ++r) owned[r].for_each([&](std::size_t q) { owner[q] = int(r); });
   // The rows of `from` that the rows of `to` read, ascending and once each.
   auto reads = [&](int to, int from) {
     std::vector<int> cols;
-    const RowRange& rows = ranges[std::size_t(to)];
-    for (std::size_t row = rows.begin; row < rows.end; ++row)
+    owned[std::size_t(to)].for_each([&](std::size_t row) {
       for (int q = outer[row]; q < outer[row + 1]; ++q)
-        if (owner(inner[q]) == from) cols.push_back(inner[q]);
+        if (owner[std::size_t(inner[q])] == from) cols.push_back(inner[q]);
+    });
     std::sort(cols.begin(), cols.end());
     cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
     return cols;
   };
-  for (int other = 0; other < int(ranges.size()); ++other) {
+  for (int other = 0; other < int(owned.size()); ++other) {
     if (other == rank) continue;
     Link l;
     l.rank = other;
@@ -139,28 +172,28 @@ void RowHalo::exchange(double* x, const GasRanks& ranks) const {
 namespace {
 
 // y[own] = A x over the owned rows (x's halo current).
-void multiply_rows(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, RowRange own) {
+void multiply_rows(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, const RowSet& own) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* val = a.valuePtr();
   const double* xv = x.data();
-  for (std::size_t r = own.begin; r < own.end; ++r) {
+  own.for_each([&](std::size_t r) {
     double s = 0.0;
     for (int q = outer[r]; q < outer[r + 1]; ++q) s += val[q] * xv[inner[q]];
     y[Eigen::Index(r)] = s;
-  }
+  });
 }
 
-double dot_rows(const Eigen::VectorXd& u, const Eigen::VectorXd& v, RowRange own) {
+double dot_rows(const Eigen::VectorXd& u, const Eigen::VectorXd& v, const RowSet& own) {
   double s = 0.0;
-  for (std::size_t r = own.begin; r < own.end; ++r) s += u[Eigen::Index(r)] * v[Eigen::Index(r)];
+  own.for_each([&](std::size_t r) { s += u[Eigen::Index(r)] * v[Eigen::Index(r)]; });
   return s;
 }
 
 }  // namespace
 
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                RowRange own, const RowHalo& halo, const GasRanks& ranks,
+                                const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
                                 double tolerance, int max_iterations, RowKrylovWork& w) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -171,7 +204,7 @@ LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b,
     if (v->size() != n) *v = Eigen::VectorXd::Zero(n);
   const double rhs_sq = ranks.sum(dot_rows(b, b, own));
   if (rhs_sq == 0.0) {
-    for (std::size_t r = own.begin; r < own.end; ++r) x[Eigen::Index(r)] = 0.0;
+    own.for_each([&](std::size_t r) { x[Eigen::Index(r)] = 0.0; });
     return res;
   }
   // Jacobi: 1 / a_ii (1 where a row has no diagonal), as Eigen's DiagonalPreconditioner.
@@ -179,28 +212,28 @@ LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b,
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
     const double* val = a.valuePtr();
-    for (std::size_t r = own.begin; r < own.end; ++r) {
+    own.for_each([&](std::size_t r) {
       double d = 0.0;
       for (int q = outer[r]; q < outer[r + 1]; ++q)
         if (std::size_t(inner[q]) == r) d = val[q];
       w.inv_diag[Eigen::Index(r)] = d != 0.0 ? 1.0 / d : 1.0;
-    }
+    });
   }
   auto residual = [&] {  // r = b - A x
     halo.exchange(x.data(), ranks);
     multiply_rows(a, x, w.t, own);
-    for (std::size_t r = own.begin; r < own.end; ++r) {
+    own.for_each([&](std::size_t r) {
       const Eigen::Index i = Eigen::Index(r);
       w.r[i] = b[i] - w.t[i];
-    }
+    });
   };
   residual();
-  for (std::size_t r = own.begin; r < own.end; ++r) {
+  own.for_each([&](std::size_t r) {
     const Eigen::Index i = Eigen::Index(r);
     w.r0[i] = w.r[i];
     w.p[i] = 0.0;
     w.v[i] = 0.0;
-  }
+  });
   double r0_sq = ranks.sum(dot_rows(w.r0, w.r0, own));
   double r_sq = r0_sq;
   double rho = 1.0, alpha = 1.0, om = 1.0;
@@ -213,36 +246,36 @@ LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b,
     if (std::fabs(rho) < eps2 * r0_sq) {
       // r has become orthogonal to r0: restart from the true residual.
       residual();
-      for (std::size_t r = own.begin; r < own.end; ++r) w.r0[Eigen::Index(r)] = w.r[Eigen::Index(r)];
+      own.for_each([&](std::size_t r) { w.r0[Eigen::Index(r)] = w.r[Eigen::Index(r)]; });
       rho = r0_sq = ranks.sum(dot_rows(w.r, w.r, own));
       if (restarts++ == 0) it = 0;
     }
     const double beta = (rho / rho_old) * (alpha / om);
-    for (std::size_t r = own.begin; r < own.end; ++r) {
+    own.for_each([&](std::size_t r) {
       const Eigen::Index i = Eigen::Index(r);
       w.p[i] = w.r[i] + beta * (w.p[i] - om * w.v[i]);
       w.y[i] = w.inv_diag[i] * w.p[i];
-    }
+    });
     halo.exchange(w.y.data(), ranks);
     multiply_rows(a, w.y, w.v, own);
     alpha = rho / ranks.sum(dot_rows(w.r0, w.v, own));
-    for (std::size_t r = own.begin; r < own.end; ++r) {
+    own.for_each([&](std::size_t r) {
       const Eigen::Index i = Eigen::Index(r);
       w.s[i] = w.r[i] - alpha * w.v[i];
       w.z[i] = w.inv_diag[i] * w.s[i];
-    }
+    });
     halo.exchange(w.z.data(), ranks);
     multiply_rows(a, w.z, w.t, own);
     double ts[2] = {dot_rows(w.t, w.t, own), dot_rows(w.t, w.s, own)};
     ranks.sum(ts, 2);
     om = ts[0] > 0.0 ? ts[1] / ts[0] : 0.0;
     double rr = 0.0;
-    for (std::size_t r = own.begin; r < own.end; ++r) {
+    own.for_each([&](std::size_t r) {
       const Eigen::Index i = Eigen::Index(r);
       x[i] += alpha * w.y[i] + om * w.z[i];
       w.r[i] = w.s[i] - om * w.t[i];
       rr += w.r[i] * w.r[i];
-    }
+    });
     r_sq = ranks.sum(rr);
     ++it;
   }

@@ -1,18 +1,22 @@
 #pragma once
-// The gas over ranks (issue 13): the cell grid is cut into slabs along z, one per rank, and each
-// rank assembles and solves the rows of its slab.
+// The gas over ranks (issue 13): the cell grid is cut into slabs, one per rank, along z
+// (solver.decomposition: z_slabs) or along x as the DEM cuts its box (x_slabs), and each rank
+// assembles and solves the rows of its slab.
 //
-// Why z: the rows of every system (the three momentum lattices and the cells) run i fastest,
-// then j, then k, so a z-slab owns one contiguous block of rows in each of them. The solvers
-// then work on plain row ranges, hypre's Struct interface takes the slab as the rank's box, and
-// every periodic image (x and y may be periodic, z never is) stays inside the slab.
+// The rows of every system (the three momentum lattices and the cells) run i fastest, then j,
+// then k. A z-slab therefore owns one contiguous block of rows in each system, an x-slab one
+// short block per (j, k) line of the lattice: a rank's rows are a RowSet, its ranges in
+// ascending order (one range for a z-slab), and the loops, the solvers and the exchanges below
+// work on such sets. hypre's Struct interface takes the slab as the rank's box; its values in box
+// order (i fastest) are the set's rows in ascending order. A periodic image along the slabs' axis
+// would lie on another rank: x_slabs refuse a periodic x (z is never periodic).
 //
 // What is decomposed and what is not. The assembly of the momentum and pressure-correction
 // systems (most of the step's arithmetic) and both linear solves run on each rank's rows only;
 // the momentum Krylov products exchange one layer of halo rows with the neighbouring slabs
 // (RowHalo), the pressure solve is hypre's over the communicator. The light stages (fluxes,
 // divergence, corrections, halo fills, density) run on the rank's window: its slab and three cell
-// layers of each neighbour, which after each solve come from their owners (exchange_windows).
+// layers of each neighbour, which after each solve come from their owners (WindowExchange).
 // The fields are made whole on every rank once per step, at its end (gather_rows), so the
 // coupling, the probes and the checkpoints read the gas as before.
 #include <mpi.h>
@@ -30,7 +34,32 @@ struct RowRange {
   std::size_t size() const { return end - begin; }
 };
 
-// Cells k in [k0, k1) of rank r of P over nz cells: nz r / P to nz (r + 1) / P.
+// Rows of one system as ascending, disjoint, non-empty ranges (adjacent ones merged).
+struct RowSet {
+  std::vector<RowRange> parts;
+  RowSet() = default;
+  RowSet(std::size_t begin, std::size_t end) { add(begin, end); }
+  void add(std::size_t begin, std::size_t end) {
+    if (end <= begin) return;
+    if (!parts.empty() && parts.back().end == begin) parts.back().end = end;
+    else parts.push_back({begin, end});
+  }
+  std::size_t size() const {
+    std::size_t n = 0;
+    for (const RowRange& p : parts) n += p.size();
+    return n;
+  }
+  bool empty() const { return parts.empty(); }
+  template <class F>
+  void for_each(F&& f) const {
+    for (const RowRange& p : parts)
+      for (std::size_t r = p.begin; r < p.end; ++r) f(r);
+  }
+};
+RowSet intersect(const RowSet& a, const RowSet& b);
+
+// Cells k in [k0, k1) of rank r of P over nz cells: nz r / P to nz (r + 1) / P (the same cut
+// along x for x_slabs).
 struct ZSlab {
   int k0 = 0, k1 = 0;
 };
@@ -50,27 +79,39 @@ class GasRanks {
   double max(double v) const;
   double sum(double v) const;
   void sum(double* v, int n) const;  // element-wise over ranks, in place
-  // values[ranges[r]] of every rank r onto every rank (each rank's own rows are current on
-  // entry, the others' are overwritten).
-  void gather_rows(double* values, const std::vector<RowRange>& ranges) const;
-  // values[owned[q] ∩ windows[me]] from every other rank q, and values[owned[me] ∩ windows[q]]
-  // to it: each rank's window (the rows its light stages read, its own and a few layers of its
-  // neighbours') made current from their owners, one contiguous block per pair of ranks that
-  // overlap (the neighbouring slabs, or more where a window is wider than a slab).
-  void exchange_windows(double* values, const std::vector<RowRange>& owned,
-                        const std::vector<RowRange>& windows) const;
+  // values[owned[r]] of every rank r onto every rank (each rank's own rows are current on entry,
+  // the others' are overwritten).
+  void gather_rows(double* values, const std::vector<RowSet>& owned) const;
 
  private:
   MPI_Comm comm_ = MPI_COMM_SELF;
   int rank_ = 0, size_ = 1;
 };
 
-// For a matrix whose rows are shared among the ranks as the contiguous ranges `ranges`, the
-// entries of a vector each rank reads from the others in its rows' products. Every rank holds the
-// whole pattern, so each works out both what it sends and what it receives without asking.
+// Each rank's window (the rows its light stages read: its own and a few layers of its
+// neighbours') made current from their owners: values[owned[q] ∩ windows[me]] from every other
+// rank q, values[owned[me] ∩ windows[q]] to it. The overlaps are worked out once (build), from
+// the sets every rank holds.
+class WindowExchange {
+ public:
+  void build(const std::vector<RowSet>& owned, const std::vector<RowSet>& windows, int rank);
+  void exchange(double* values, const GasRanks& ranks) const;
+
+ private:
+  struct Link {
+    int rank = 0;
+    RowSet send, recv;
+  };
+  std::vector<Link> links_;
+  mutable std::vector<std::vector<double>> send_buf_, recv_buf_;
+};
+
+// For a matrix whose rows are shared among the ranks as the sets `owned`, the entries of a
+// vector each rank reads from the others in its rows' products. Every rank holds the whole
+// pattern, so each works out both what it sends and what it receives without asking.
 class RowHalo {
  public:
-  void build(const SparseMatrix& a, const std::vector<RowRange>& ranges, int rank);
+  void build(const SparseMatrix& a, const std::vector<RowSet>& owned, int rank);
   // Fills this rank's halo entries of x (a vector over all rows) from their owners.
   void exchange(double* x, const GasRanks& ranks) const;
   std::size_t halo_size() const;
@@ -97,7 +138,7 @@ struct RowKrylovWork {
 // preconditioner does not depend on the split, so the iterates on any rank count differ only
 // by the order of the dot products' sums.
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                RowRange own, const RowHalo& halo, const GasRanks& ranks,
+                                const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
                                 double tolerance, int max_iterations, RowKrylovWork& w);
 
 }  // namespace vb::gas

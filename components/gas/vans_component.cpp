@@ -23,7 +23,8 @@ const Choices<gas::ConvectionScheme> kConvectionSchemes{"gas/vans", "solver.conv
                                                          {"upwind", gas::ConvectionScheme::upwind}}};
 const Choices<gas::GasDecomposition> kDecompositions{"gas/vans", "solver.decomposition",
                                                      {{"none", gas::GasDecomposition::none},
-                                                      {"z_slabs", gas::GasDecomposition::z_slabs}}};
+                                                      {"z_slabs", gas::GasDecomposition::z_slabs},
+                                                      {"x_slabs", gas::GasDecomposition::x_slabs}}};
 const Choices<gas::PressureSolverKind> kPressureSolvers{"gas/vans", "solver.pressure_solver",
                                                         {{"multigrid", gas::PressureSolverKind::multigrid},
                                                          {"pfmg", gas::PressureSolverKind::pfmg}}};
@@ -77,13 +78,18 @@ class VansComponent final : public Component {
     config_.solver.convection = s.choice("convection", kConvectionSchemes);
     config_.solver.pressure_solver.kind = s.choice("pressure_solver", kPressureSolvers);
     config_.solver.decomposition = s.choice("decomposition", kDecompositions);
-    if (config_.solver.decomposition == gas::GasDecomposition::z_slabs) {
+    if (config_.solver.decomposition != gas::GasDecomposition::none) {
+      const bool along_x = config_.solver.decomposition == gas::GasDecomposition::x_slabs;
+      const char* key = along_x ? "x_slabs" : "z_slabs";
       if (config_.solver.pressure_solver.kind != gas::PressureSolverKind::pfmg)
-        s.fail("decomposition", "z_slabs solves the pressure with hypre's PFMG over the ranks: set solver.pressure_solver: pfmg");
+        s.fail("decomposition", std::string(key) + " solves the pressure with hypre's PFMG over the ranks: set solver.pressure_solver: pfmg");
+      if (along_x && config_.boundaries.x_walls == gas::SideWall::periodic)
+        s.fail("decomposition", "x_slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
       static bool said = false;  // once, though `run` builds the components twice (check, then run)
       if (parallel::size() > 1 && parallel::is_root() && !said)
-        said = true, spdlog::info("{}: the gas is split over {} of the {} ranks in slabs along z (solver.decomposition: z_slabs)",
-                                  name_, std::min(parallel::size(), config_.grid.cells[2]), parallel::size());
+        said = true, spdlog::info("{}: the gas is split over {} of the {} ranks in slabs along {} (solver.decomposition: {})",
+                                  name_, std::min(parallel::size(), config_.grid.cells[along_x ? 0 : 2]), parallel::size(),
+                                  along_x ? "x" : "z", key);
     }
     config_.solver.threads = int(s.integer("threads"));
     config_.solver.max_iterations = int(s.integer("max_iterations"));

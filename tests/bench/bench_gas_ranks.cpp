@@ -1,8 +1,8 @@
 // The gas step over ranks (issue 13): one gas step on the paper's grid (100 x 5 x 80 cells of
 // 2 mm) with the gas whole on one process (solver.decomposition: none) and split into z-slabs
-// (z_slabs), on as many ranks as the launcher starts.
+// (z_slabs) or x-slabs (x_slabs), on as many ranks as the launcher starts.
 //
-//   bench_gas_ranks [steps (10)] [decompositions (none,z_slabs)]
+//   bench_gas_ranks [steps (10)] [decompositions (none,z_slabs; or x_slabs)]
 //   mpirun -np 2 bench_gas_ranks 10 z_slabs
 //
 // The scene is bench_gas_step's: 200,000 beads of 0.5 mm in a packed layer 11 mm thick above
@@ -89,7 +89,11 @@ static void run(GasDecomposition d, int steps) {
   std::printf(
       "bench=gas_ranks ranks=%d decomposition=%s cells=%zu steps=%d step_ms=%.2f assemble_ms=%.2f solve_ms=%.2f "
       "other_ms=%.2f whole_ms=%.2f outer_iterations=%.2f momentum_iterations=%.1f pressure_iterations=%.1f\n",
-      vb::parallel::size(), d == GasDecomposition::z_slabs ? "z_slabs" : "none", gas.grid().cells().owned_count(),
+      vb::parallel::size(),
+      d == GasDecomposition::z_slabs   ? "z_slabs"
+      : d == GasDecomposition::x_slabs ? "x_slabs"
+                                       : "none",
+      gas.grid().cells().owned_count(),
       steps, slowest * ms, asm_s * ms, sol_s * ms, oth_s * ms, whole_s * ms, double(outer) / steps, double(miters) / steps,
       double(piters) / steps);
   std::fflush(stdout);
@@ -102,7 +106,10 @@ int main(int argc, char** argv) {
   std::stringstream list(which);
   for (std::string d; std::getline(list, d, ',');) {
     if (d == "none" && vb::parallel::size() > 1) continue;  // the whole gas on every rank: one rank's time
-    run(d == "z_slabs" ? GasDecomposition::z_slabs : GasDecomposition::none, steps);
+    run(d == "z_slabs"   ? GasDecomposition::z_slabs
+        : d == "x_slabs" ? GasDecomposition::x_slabs
+                         : GasDecomposition::none,
+        steps);
   }
   vb::parallel::finalize();
   return 0;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The gas split over ranks (issue 13; components/gas/rank_slabs.hpp): `solver.decomposition:
-# z_slabs` gives each rank a slab of cells along z to assemble and solve.
+# z_slabs` gives each rank a slab of cells along z to assemble and solve, `x_slabs` one along x
+# (as the DEM cuts its box; the rows then numbered block by block).
 #   - Mini Method 4 (the gas, the coupling, the DEM, moving side walls), 20 gas steps with its
 #     probes and fields every 5 gas steps: on 2 and 3 ranks within rtol 1e-6 of one rank (issue
 #     13's criterion for a coupled run), and on one rank within rtol 1e-6 of the whole gas
@@ -10,7 +11,10 @@
 #     to the bit (the sums over ranks round differently).
 #   - A checkpoint of a 2-rank run resumes on 3 ranks.
 #   - More ranks than cell layers along z: the ranks past them hold no rows.
-#   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key.
+#   - x_slabs: the same scene on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas, split for
+#     real, and a 2-rank checkpoint resumed on 3 ranks.
+#   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key;
+#     x_slabs with a periodic x too.
 set -u
 vb="$1"; src="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -83,4 +87,35 @@ grep -qF "the gas is split over 2 of the 3 ranks" "$work/thin3.txt" || { cat "$w
 [ "$code" = 2 ] || { cat "$work/bad.txt"; fail "z_slabs with the multigrid pressure solve: exit $code, not 2"; }
 grep -q "solver.decomposition" "$work/bad.txt" && grep -q "pressure_solver: pfmg" "$work/bad.txt" ||
   { cat "$work/bad.txt"; fail "the refusal of z_slabs with multigrid does not name the key and the fix"; }
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; multigrid with z_slabs refused"
+# Slabs along x, as the DEM's: within rtol 1e-6 of the whole gas on 1, 2 and 3 ranks (mini
+# Method 4's 10 cells along x: on 3 ranks slabs of 3 and 4 cells, narrower than a window).
+xs=("${common[@]}" --set components.gas.solver.decomposition=x_slabs --set run.checkpoint.every=0.001)
+for n in 1 2 3; do
+  on "$n" "$vb" run "$m4" -o "$work/x$n" "${xs[@]}" >"$work/x$n.txt" 2>&1; code=$?
+  [ "$code" = 0 ] || { cat "$work/x$n.txt"; fail "mini method 4 in x-slabs over $n ranks exited $code"; }
+  for f in probes.h5 fields.h5; do
+    "$vb" diff "$work/whole/$f" "$work/x$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "x-slabs over $n ranks: $f differs from the whole gas by more than rtol 1e-6"; }
+  done
+done
+for n in 2 3; do
+  [ "$(grep -cF "the gas is split over $n of the $n ranks in slabs along x" "$work/x$n.txt")" = 1 ] ||
+    { cat "$work/x$n.txt"; fail "over $n ranks the log does not say once that the gas is split along x"; }
+  ! "$vb" diff "$work/x1/fields.h5" "$work/x$n/fields.h5" --rtol 0 --atol 0 >/dev/null ||
+    fail "x-slabs over $n ranks gave one rank's fields to the bit: was the gas split at all?"
+done
+rm -rf "$work/xre"; cp -r "$work/x2" "$work/xre"
+ls "$work/xre/checkpoints" | tail -n +2 | while read -r c; do rm "$work/xre/checkpoints/$c"; done
+on 3 "$vb" run --resume "$work/xre" >"$work/xre.txt" 2>&1 || { cat "$work/xre.txt"; fail "resuming the 2-rank x-slab run on 3 ranks exited $?"; }
+for f in probes.h5 fields.h5; do
+  "$vb" diff "$work/whole/$f" "$work/xre/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+    { cat "$work/diff.txt"; fail "the 2-rank x-slab run resumed on 3 ranks: $f differs from the whole gas by more than rtol 1e-6"; }
+done
+# A periodic x cannot be cut into x-slabs (its images would lie across the box).
+sed -e 's/decomposition: z_slabs/decomposition: x_slabs/' -e 's/inlet: inlet$/inlet: inlet\n    x_walls: periodic/' "$work/gas.yaml" >"$work/periodic.yaml"
+"$vb" check "$work/periodic.yaml" >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/periodic.yaml" "$work/bad.txt"; fail "x_slabs with a periodic x: exit $code, not 2"; }
+grep -q "periodic.yaml.*solver.decomposition" "$work/bad.txt" && grep -qF "x_slabs cannot cut a periodic x axis" "$work/bad.txt" ||
+  { cat "$work/bad.txt"; fail "the refusal of x_slabs with a periodic x does not name the file, the key and the fix"; }
+
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused"

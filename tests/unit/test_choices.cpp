@@ -47,8 +47,9 @@ const std::map<std::tuple<std::string, std::string, std::string>, json> kAlongsi
     {{"probe/scalar_series", "quantities.*.reduce", "mean_velocity"}, json{{"component", "z"}}},
     {{"probe/scalar_series", "quantities.*.reduce", "height_percentile"}, json{{"percentile", 50.0}}},
     {{"probe/scalar_series", "quantities.*.component", "*"}, json{{"reduce", "centre_of_mass"}}},
-    // The gas's z-slabs solve the pressure with hypre's PFMG (multigrid with z_slabs is refused).
+    // The gas's slabs solve the pressure with hypre's PFMG (multigrid with slabs is refused).
     {{"gas/vans", "solver.decomposition", "z_slabs"}, json{{"pressure_solver", "pfmg"}}},
+    {{"gas/vans", "solver.decomposition", "x_slabs"}, json{{"pressure_solver", "pfmg"}}},
 };
 
 std::vector<std::string> split(const std::string& path) {

@@ -1,5 +1,5 @@
-// The pieces of the gas over ranks (components/gas/rank_slabs.hpp) on one process: the z-slab
-// split, the halo lists a rank works out for a split matrix, and the row-split BiCGSTAB.
+// The pieces of the gas over ranks (components/gas/rank_slabs.hpp) on one process: the slab
+// split, row sets, the halo lists a rank works out for a split matrix, and the row-split BiCGSTAB.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseLU>
@@ -56,12 +56,74 @@ TEST(GasRankSlabs, HaloIsTheNeighbouringLayers) {
   // rank reads the top layer of the rank below and the bottom layer of the rank above, and they
   // read its two edge layers; nothing else.
   const SparseMatrix a = convection_diffusion(4, 3, 6);
-  const std::vector<RowRange> ranges = {{0, 24}, {24, 48}, {48, 72}};
+  const std::vector<RowSet> ranges = {{0, 24}, {24, 48}, {48, 72}};
   RowHalo middle, bottom;
   middle.build(a, ranges, 1);
   bottom.build(a, ranges, 0);
   EXPECT_EQ(middle.halo_size(), 24u);
   EXPECT_EQ(bottom.halo_size(), 12u);
+}
+
+TEST(GasRankSlabs, RowSetsMergeAndIntersect) {
+  RowSet s;
+  s.add(0, 4);
+  s.add(4, 6);  // adjacent: merged
+  s.add(8, 8);  // empty: ignored
+  s.add(10, 12);
+  ASSERT_EQ(s.parts.size(), 2u);
+  EXPECT_EQ(s.parts[0].end, 6u);
+  EXPECT_EQ(s.size(), 8u);
+  RowSet t;
+  t.add(5, 11);
+  const RowSet u = intersect(s, t);  // {5} and {10}
+  ASSERT_EQ(u.parts.size(), 2u);
+  EXPECT_EQ(u.parts[0].begin, 5u);
+  EXPECT_EQ(u.parts[0].end, 6u);
+  EXPECT_EQ(u.parts[1].begin, 10u);
+  EXPECT_EQ(u.parts[1].end, 11u);
+  EXPECT_TRUE(intersect(s, RowSet(6, 10)).empty());
+}
+
+TEST(GasRankSlabs, XSlabHaloIsTheNeighbouringPlanes) {
+  // 6 x 3 x 4 lattice (i fastest), periodic along x as the test matrix is, split along x into
+  // three slabs of two i-planes: each rank's rows are one short range per (j, k) line. The middle
+  // rank reads one i-plane (12 rows) of each neighbour; an end rank one plane of its neighbour
+  // and, through the periodic wrap, one of the rank at the other end.
+  const int n0 = 6, n1 = 3, n2 = 4;
+  const SparseMatrix a = convection_diffusion(n0, n1, n2);
+  std::vector<RowSet> slabs(3);
+  for (int k = 0; k < n2; ++k)
+    for (int j = 0; j < n1; ++j)
+      for (int r = 0; r < 3; ++r) {
+        const std::size_t line = std::size_t((k * n1 + j) * n0);
+        slabs[std::size_t(r)].add(line + std::size_t(2 * r), line + std::size_t(2 * r + 2));
+      }
+  EXPECT_EQ(slabs[1].parts.size(), std::size_t(n1 * n2));
+  RowHalo middle, first;
+  middle.build(a, slabs, 1);
+  first.build(a, slabs, 0);
+  EXPECT_EQ(middle.halo_size(), std::size_t(2 * n1 * n2));
+  EXPECT_EQ(first.halo_size(), std::size_t(2 * n1 * n2));
+}
+
+TEST(GasRankSlabs, RowBicgstabOnManyRangesIsTheOneRangeToTheBit) {
+  // The rows of one process as one range or as one range per lattice line (an x-slab's shape):
+  // the same rows in the same order, so the same sums and the same iterates, bit for bit.
+  const SparseMatrix a = convection_diffusion(6, 3, 8);
+  const Eigen::Index n = a.rows();
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) b[i] = std::cos(0.21 * double(i)) - 0.3;
+  RowSet lines;
+  for (std::size_t q = 0; q < std::size_t(n); q += 6) lines.parts.push_back({q, q + 6});  // not merged
+  RowHalo halo;
+  halo.build(a, {RowSet(0, std::size_t(n))}, 0);
+  RowKrylovWork w1, w2;
+  Eigen::VectorXd x1 = Eigen::VectorXd::Zero(n), x2 = Eigen::VectorXd::Zero(n);
+  const LinearSolveResult r1 = bicgstab_rows(a, b, x1, RowSet(0, std::size_t(n)), halo, GasRanks{}, 1e-10, 200, w1);
+  const LinearSolveResult r2 = bicgstab_rows(a, b, x2, lines, halo, GasRanks{}, 1e-10, 200, w2);
+  EXPECT_EQ(r1.iterations, r2.iterations);
+  EXPECT_GT(r1.iterations, 1);
+  for (Eigen::Index i = 0; i < n; ++i) EXPECT_EQ(x1[i], x2[i]) << "row " << i;
 }
 
 TEST(GasRankSlabs, RowBicgstabSolvesTheSystem) {
@@ -77,16 +139,16 @@ TEST(GasRankSlabs, RowBicgstabSolvesTheSystem) {
   const Eigen::VectorXd exact = lu.solve(b);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   RowHalo halo;
-  halo.build(a, {{0, std::size_t(n)}}, 0);
+  halo.build(a, {RowSet(0, std::size_t(n))}, 0);
   RowKrylovWork w;
-  const LinearSolveResult r = bicgstab_rows(a, b, x, {0, std::size_t(n)}, halo, GasRanks{}, 1e-10, 200, w);
+  const LinearSolveResult r = bicgstab_rows(a, b, x, RowSet(0, std::size_t(n)), halo, GasRanks{}, 1e-10, 200, w);
   EXPECT_TRUE(r.converged);
   EXPECT_GT(r.iterations, 1);
   EXPECT_LE((a * x - b).norm(), 1e-10 * b.norm() * 1.0001);
   EXPECT_LT((x - exact).cwiseAbs().maxCoeff(), 1e-9 * exact.cwiseAbs().maxCoeff());
   // A zero right-hand side gives zero at once.
   Eigen::VectorXd x0 = Eigen::VectorXd::Ones(n);
-  const LinearSolveResult z = bicgstab_rows(a, Eigen::VectorXd::Zero(n), x0, {0, std::size_t(n)}, halo, GasRanks{}, 1e-10, 200, w);
+  const LinearSolveResult z = bicgstab_rows(a, Eigen::VectorXd::Zero(n), x0, RowSet(0, std::size_t(n)), halo, GasRanks{}, 1e-10, 200, w);
   EXPECT_EQ(z.iterations, 0);
   EXPECT_EQ(x0.cwiseAbs().maxCoeff(), 0.0);
 }
