@@ -21,6 +21,7 @@
 #include <algorithm>
 
 #include "components/coupling/drag_coupling.hpp"
+#include "components/coupling/rank_sums.hpp"
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_view.hpp"
 #include "framework/core/component.hpp"
@@ -113,7 +114,19 @@ class CfdDemCoupling final : public Component {
     ++forces_->version;
     // The last sub-step of a gas interval: the reaction that gas step gets, averaged over it.
     if (exchange_ticks_ > 0 && step.tick % exchange_ticks_ == 0) {
-      if (split()) accumulator_->restore(summed_over_ranks(accumulator_->accumulated()), accumulator_->time());
+      if (split()) {
+        // Onto the ranks that own the nodes where the gas is split (rank_sums.hpp), onto every
+        // rank where each holds the whole gas.
+        gas::InterphaseExchange sum = accumulator_->accumulated();
+        if (gas_->spans) {
+          std::vector<GridField*> fields;
+          for (int c = 0; c < 3; ++c) fields.push_back(&sum.coefficient[c]), fields.push_back(&sum.source[c]);
+          gas::sum_onto_owners(fields, *gas_->spans, parallel::comm());
+        } else {
+          sum = summed_over_ranks(std::move(sum));
+        }
+        accumulator_->restore(sum, accumulator_->time());
+      }
       accumulator_->average_into(*exchange_);
       accumulator_->reset();
     }

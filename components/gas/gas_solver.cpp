@@ -315,6 +315,8 @@ GasSolver::GasSolver(GasConfig config)
       }
     }
   };
+  m.spans.axis = a;
+  for (const Span& o : owned_span) m.spans.span.push_back({o.lo, o.hi});
   split(m.cells, m.cell_ranges, m.cell_windows);
   m.own_cells = m.cell_ranges[std::size_t(me)];
   m.win_cells = m.cell_windows[std::size_t(me)];
@@ -358,6 +360,8 @@ GasSolver::GasSolver(GasConfig config)
 }
 
 GasSolver::~GasSolver() = default;
+
+const RankSpans* GasSolver::rank_spans() const { return impl_->ranks.distributed() ? &impl_->spans : nullptr; }
 
 void GasSolver::commit_void_fraction_history() {
   fill_cell_halo(layout_, fields_.void_fraction, CellHalo::zero_gradient, 0.0);

@@ -38,6 +38,7 @@
 // halved steps down to dt_min.
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 #include <functional>
 #include <memory>
 
@@ -108,6 +109,15 @@ struct GasConfig {
   BoundaryConditions boundaries;
   std::function<Eigen::Vector3d(double)> gravity;  // m/s^2 at time t; empty = (0, 0, -9.81)
   SolverSettings solver;
+};
+
+// Which rank owns which nodes of a gas split into slabs (solver.decomposition): a node whose index
+// along `axis` is n (a cell or a face of any lattice) belongs to the rank r with
+// span[r][0] <= n < span[r][1] (the ends unbounded; ranks past the slabs own nothing). The gas
+// reads the interphase exchange only at the nodes it owns.
+struct RankSpans {
+  int axis = 2;
+  std::vector<std::array<int, 2>> span;
 };
 
 // Momentum from the particles, on the face lattices of the velocity: the gas receives
@@ -185,6 +195,8 @@ class GasSolver {
   void commit_void_fraction_history();
   InterphaseExchange& exchange() { return exchange_; }
   const InterphaseExchange& exchange() const { return exchange_; }
+  // The gas's split over ranks, or nullptr where every rank holds the whole gas.
+  const RankSpans* rank_spans() const;
 
   // One implicit step from t to t + dt. Throws RunError (state restored) if it does not converge.
   StepReport step(double t, double dt);

@@ -98,6 +98,7 @@ struct GasSolver::Impl {
   RowSet win_cells;
   int win_lo = -(1 << 28), win_hi = 1 << 28;
   std::array<WindowExchange, 3> window_exchange;
+  RankSpans spans;  // every rank's nodes along split_axis (GasSolver::rank_spans)
   WindowExchange cell_exchange;
   RowKrylovWork krylov;
 

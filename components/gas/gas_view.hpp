@@ -12,6 +12,9 @@ struct GasView {
   const gas::BoundaryLayout* layout = nullptr;
   gas::GasProperties properties;
   std::function<double(double)> wall_velocity_z;  // tangential side-wall velocity at t
+  // The gas's split over ranks (nullptr: whole on every rank): the coupling sums the reaction of
+  // the particles onto the ranks that own its nodes only.
+  const gas::RankSpans* spans = nullptr;
   double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
 };
 

@@ -118,6 +118,7 @@ class VansComponent final : public Component {
     view.layout = &solver_->layout();
     view.properties = config_.gas;
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
+    view.spans = solver_->rank_spans();
     publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
                               std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
     publish();

@@ -53,9 +53,11 @@ DEFAULTS = {
     # each of the 40,000 coupling steps the particles and their forces pass as each rank's share,
     # in place (ParticleSet::share): nothing of them moves. The whole set (16 doubles a free
     # particle) goes to every rank only where its energy and height are read, every 25 coupling
-    # steps in the paper's pipelines (monitors every 0.005 s); the grid sums go over ranks at every
-    # coupling step (the reaction's 6 and the solid volume's 1 field on 100 x 5 x 80 cells; an
-    # allreduce moves about twice that).
+    # steps in the paper's pipelines (monitors every 0.005 s). At every coupling step the solid
+    # volume (1 field on 100 x 5 x 80 cells) is allreduced (an allreduce moves about twice it);
+    # the reaction (6 fields) goes as each rank's part to the gas's owners of its layers
+    # (rank_sums.hpp): the 1/P of the grid a rank's particles reach, in a message to each of the
+    # gas's slabs (at most 80) in z-slabs.
     "gas_hours": 1.0,
     # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks 10 z_slabs, 22 Dec): each
     # rank assembles and solves its slab's rows and runs the light stages on its window (the slab
@@ -75,7 +77,8 @@ DEFAULTS = {
     "coupling_steps": 40_000,
     "whole_set_every": 25,
     "bytes_per_gathered": 128,
-    "bytes_of_grid_sums": 2 * 7 * 40_000 * 8,
+    "bytes_of_grid_sums": 2 * 1 * 40_000 * 8,
+    "bytes_of_reaction": 6 * 40_000 * 8,
 }
 
 
@@ -140,8 +143,10 @@ def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
-        moved = p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
-        gather = 0.0 if ranks == 1 else p["coupling_steps"] * moved / p["bandwidth"]
+        moved = (p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
+                 + p["bytes_of_reaction"] / ranks)
+        messages = min(ranks - 1, p["gas_layers"]) * p["latency"]
+        gather = 0.0 if ranks == 1 else p["coupling_steps"] * (moved / p["bandwidth"] + messages)
         replicated = gas_hours(ranks, p) + p["coupling_hours"] / ranks + gather / 3600.0
         shape = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
         rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"], "shape": shape,
