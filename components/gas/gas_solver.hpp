@@ -143,7 +143,7 @@ struct StepTimings {
   double assemble_s = 0.0;  // momentum and pressure-equation assembly, residuals
   double solve_s = 0.0;     // linear solves (incl. preconditioner set-up)
   double other_s = 0.0;     // halo fills, corrections, fluxes
-  // Of other_s, what every rank of a z-slab split does on the whole grid whatever its share:
+  // Of other_s, what every rank of a split into slabs does on the whole grid whatever its share:
   // the start-of-step copies, and at the end the gather of the fields onto every rank and their
   // halos, density, gradients and fluxes (the light stages between run on each rank's window).
   double whole_s = 0.0;

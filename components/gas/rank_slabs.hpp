@@ -4,12 +4,15 @@
 // assembles and solves the rows of its slab.
 //
 // The rows of every system (the three momentum lattices and the cells) run i fastest, then j,
-// then k. A z-slab therefore owns one contiguous block of rows in each system, an x-slab one
-// short block per (j, k) line of the lattice: a rank's rows are a RowSet, its ranges in
-// ascending order (one range for a z-slab), and the loops, the solvers and the exchanges below
-// work on such sets. hypre's Struct interface takes the slab as the rank's box; its values in box
-// order (i fastest) are the set's rows in ascending order. A periodic image along the slabs' axis
-// would lie on another rank: x_slabs refuse a periodic x (z is never periodic).
+// then k, so a z-slab owns one contiguous block of rows in each system. With x_slabs over
+// several ranks the rows are numbered block by block of the slabs, i fastest within each
+// (gas_solver.cpp), so an x-slab owns one block too. A rank's window (its slab and layers of its
+// neighbours') is not one block in that numbering: the neighbours' layers come one short range
+// per lattice line. So a set of rows is a RowSet, its ranges in ascending order, and the loops,
+// the solvers and the exchanges below work on such sets. hypre's Struct interface takes the slab
+// as the rank's box; its values in box order (i fastest) are the block's rows in order. A periodic
+// image along the slabs' axis would lie on another rank: x_slabs refuse a periodic x (z is never
+// periodic).
 //
 // What is decomposed and what is not. The assembly of the momentum and pressure-correction
 // systems (most of the step's arithmetic) and both linear solves run on each rank's rows only;

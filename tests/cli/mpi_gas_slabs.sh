@@ -19,6 +19,13 @@ set -u
 vb="$1"; src="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# agree REFERENCE RUN WHAT: probes.h5 and fields.h5 of RUN within rtol 1e-6 of REFERENCE's.
+agree() {
+  for f in probes.h5 fields.h5; do
+    "$vb" diff "$work/$1/$f" "$work/$2/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
+      { cat "$work/diff.txt"; fail "$3: $f differs from the reference by more than rtol 1e-6"; }
+  done
+}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 on() { local n=$1; shift; timeout 180 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
 if ! on 2 "$vb" --version >"$work/probe.txt" 2>&1; then
@@ -31,19 +38,13 @@ slabs=("${common[@]}" --set components.gas.solver.decomposition=z_slabs --set ru
 
 "$vb" run "$m4" -o "$work/whole" "${common[@]}" >"$work/whole.txt" 2>&1 || { cat "$work/whole.txt"; fail "mini method 4 (whole gas) exited $?"; }
 "$vb" run "$m4" -o "$work/s1" "${slabs[@]}" >"$work/s1.txt" 2>&1 || { cat "$work/s1.txt"; fail "mini method 4 in z-slabs on one rank exited $?"; }
-for f in probes.h5 fields.h5; do
-  "$vb" diff "$work/whole/$f" "$work/s1/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
-    { cat "$work/diff.txt"; fail "z-slabs on one rank: $f differs from the whole gas by more than rtol 1e-6"; }
-done
+agree whole s1 "z-slabs on one rank against the whole gas"
 for n in 2 3; do
   on "$n" "$vb" run "$m4" -o "$work/s$n" "${slabs[@]}" >"$work/s$n.txt" 2>&1; code=$?
   [ "$code" = 0 ] || { cat "$work/s$n.txt"; fail "mini method 4 in z-slabs over $n ranks exited $code"; }
   [ "$(grep -cF "the gas is split over $n of the $n ranks in slabs along z" "$work/s$n.txt")" = 1 ] ||
     { cat "$work/s$n.txt"; fail "over $n ranks the log does not say once that the gas is split"; }
-  for f in probes.h5 fields.h5; do
-    "$vb" diff "$work/s1/$f" "$work/s$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
-      { cat "$work/diff.txt"; fail "z-slabs over $n ranks: $f differs from one rank by more than rtol 1e-6"; }
-  done
+  agree s1 "s$n" "z-slabs over $n ranks against one rank"
   ! "$vb" diff "$work/s1/fields.h5" "$work/s$n/fields.h5" --rtol 0 --atol 0 >/dev/null ||
     fail "z-slabs over $n ranks gave one rank's fields to the bit: was the gas split at all?"
 done
@@ -55,10 +56,7 @@ rm -rf "$work/re"; cp -r "$work/s2" "$work/re"
 ls "$work/re/checkpoints" | tail -n +2 | while read -r c; do rm "$work/re/checkpoints/$c"; done
 [ "$(ls "$work/re/checkpoints" | wc -l)" = 1 ] || fail "the 2-rank run left no checkpoint to resume"
 on 3 "$vb" run --resume "$work/re" >"$work/re.txt" 2>&1 || { cat "$work/re.txt"; fail "resuming the 2-rank z-slab run on 3 ranks exited $?"; }
-for f in probes.h5 fields.h5; do
-  "$vb" diff "$work/s1/$f" "$work/re/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
-    { cat "$work/diff.txt"; fail "the 2-rank z-slab run resumed on 3 ranks: $f differs from one rank by more than rtol 1e-6"; }
-done
+agree s1 re "the 2-rank z-slab run resumed on 3 ranks against one rank"
 
 # More ranks than cell layers: a gas alone on 2 layers over 3 ranks takes 2 slabs, the third rank
 # holds no rows (and no hypre box) and waits in the gas's reductions; within rtol 1e-6 of one rank.
@@ -93,10 +91,7 @@ xs=("${common[@]}" --set components.gas.solver.decomposition=x_slabs --set run.c
 for n in 1 2 3; do
   on "$n" "$vb" run "$m4" -o "$work/x$n" "${xs[@]}" >"$work/x$n.txt" 2>&1; code=$?
   [ "$code" = 0 ] || { cat "$work/x$n.txt"; fail "mini method 4 in x-slabs over $n ranks exited $code"; }
-  for f in probes.h5 fields.h5; do
-    "$vb" diff "$work/whole/$f" "$work/x$n/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
-      { cat "$work/diff.txt"; fail "x-slabs over $n ranks: $f differs from the whole gas by more than rtol 1e-6"; }
-  done
+  agree whole "x$n" "x-slabs over $n ranks against the whole gas"
 done
 for n in 2 3; do
   [ "$(grep -cF "the gas is split over $n of the $n ranks in slabs along x" "$work/x$n.txt")" = 1 ] ||
@@ -107,10 +102,7 @@ done
 rm -rf "$work/xre"; cp -r "$work/x2" "$work/xre"
 ls "$work/xre/checkpoints" | tail -n +2 | while read -r c; do rm "$work/xre/checkpoints/$c"; done
 on 3 "$vb" run --resume "$work/xre" >"$work/xre.txt" 2>&1 || { cat "$work/xre.txt"; fail "resuming the 2-rank x-slab run on 3 ranks exited $?"; }
-for f in probes.h5 fields.h5; do
-  "$vb" diff "$work/whole/$f" "$work/xre/$f" --rtol 1e-6 --atol 0 >"$work/diff.txt" ||
-    { cat "$work/diff.txt"; fail "the 2-rank x-slab run resumed on 3 ranks: $f differs from the whole gas by more than rtol 1e-6"; }
-done
+agree whole xre "the 2-rank x-slab run resumed on 3 ranks against the whole gas"
 # A periodic x cannot be cut into x-slabs (its images would lie across the box).
 sed -e 's/decomposition: z_slabs/decomposition: x_slabs/' -e 's/inlet: inlet$/inlet: inlet\n    x_walls: periodic/' "$work/gas.yaml" >"$work/periodic.yaml"
 "$vb" check "$work/periodic.yaml" >"$work/bad.txt" 2>&1; code=$?
