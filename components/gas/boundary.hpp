@@ -112,12 +112,12 @@ struct Layers {
   int axis = 2;
   int k0 = -(1 << 28), k1 = 1 << 28;
 };
-void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, Layers z = {});
+void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, Layers layers = {});
 
 // Ghost and fixed nodes of the face lattice of velocity component c. `void_fraction` (halo
 // filled) gives the inlet's interstitial velocity U / eps.
 void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const BoundaryValues& v,
-                        const GridField& void_fraction, Layers z = {});
+                        const GridField& void_fraction, Layers layers = {});
 
 // Ghost and boundary nodes of a face-lattice gradient field (the pressure gradient read by the
 // particles): boundary faces copy their active neighbour, ghosts are even images, periodic wraps.

@@ -89,21 +89,50 @@ GasSolver::GasSolver(GasConfig config)
     m.flux[c].allocate(grid_.faces(c), 1, 0.0);
   }
 
+  // Over ranks: this rank's slab of cells (along z, or along x as the DEM cuts its box) and the
+  // rows it owns in each system (rank_slabs.hpp).
+  const GasDecomposition dec = config_.solver.decomposition;
+  m.slabs = dec != GasDecomposition::none;
+  m.split_axis = dec == GasDecomposition::x_slabs ? 0 : 2;
+  const int a = m.split_axis;
+  if (dec == GasDecomposition::x_slabs && layout_.kind(0) == AxisKind::periodic)
+    throw ConfigError("the gas's x-slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
+  const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
+  const int me = nranks > 1 ? parallel::rank() : 0;
+  if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
+  // At most one slab per cell layer: past n_a ranks the others hold no rows (they wait for the
+  // gas's reductions and gathers, as for its whole step on every rank before).
+  const int na = grid_.n(a);
+  const int slabs = std::min(nranks, na);
+  constexpr int kUnbounded = 1 << 28;
+  // Rank r's nodes along a: [lo, hi) in cell layers (a lattice's last face to the last slab);
+  // its window kWindowLayers further on either side (unbounded at the ends of the row of slabs).
+  struct Span {
+    int lo, hi;
+  };
+  std::vector<Span> owned_span(std::size_t(nranks), Span{0, 0}), window_span(std::size_t(nranks), Span{0, 0});
+  for (int r = 0; r < slabs; ++r) {
+    const ZSlab sl = z_slab(na, r, slabs);
+    owned_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0, r + 1 == slabs ? kUnbounded : sl.k1};
+    window_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0 - kWindowLayers,
+                                   r + 1 == slabs ? kUnbounded : sl.k1 + kWindowLayers};
+  }
+  m.spans.axis = a;
+  for (const Span& o : owned_span) m.spans.span.push_back({o.lo, o.hi});
+
   // The row order. Rows run i fastest, then j, then k; with x_slabs over several ranks, block by
   // block of the slabs along x (each block i fastest within its slab), so that a rank's rows are
   // one block in every system, as a z-slab's are without reordering (rank_slabs.hpp).
-  const int x_blocks = config_.solver.decomposition == GasDecomposition::x_slabs && parallel::active()
-                           ? std::min(parallel::size(), grid_.n(0))
-                           : 1;
+  const int x_blocks = a == 0 ? slabs : 1;
   auto block_of = [&](int i) {  // the slab along x of a node (the last face to the last slab)
     int b = 0;
-    while (b + 1 < x_blocks && i >= z_slab(grid_.n(0), b + 1, x_blocks).k0) ++b;
+    while (b + 1 < x_blocks && i >= owned_span[std::size_t(b)].hi) ++b;
     return b;
   };
   auto block_span = [&](int b, int lo, int hi) {  // [lo, hi] (inclusive) cut to block b
     if (x_blocks == 1) return std::array<int, 2>{lo, hi};
-    const ZSlab sl = z_slab(grid_.n(0), b, x_blocks);
-    return std::array<int, 2>{std::max(lo, sl.k0), b + 1 == x_blocks ? hi : std::min(hi, sl.k1 - 1)};
+    const Span o = owned_span[std::size_t(b)];
+    return std::array<int, 2>{std::max(lo, o.lo), std::min(hi, o.hi - 1)};
   };
   // Momentum systems: rows are the active face nodes.
   std::array<std::vector<int>, 3> row_at;  // lattice node (GridField index) -> row, or -1
@@ -273,34 +302,6 @@ GasSolver::GasSolver(GasConfig config)
   }
   m.pc.assign(ncell, 0.0);
 
-  // Over ranks: this rank's slab of cells (along z, or along x as the DEM cuts its box) and the
-  // rows it owns in each system (rank_slabs.hpp).
-  const GasDecomposition dec = config_.solver.decomposition;
-  m.slabs = dec != GasDecomposition::none;
-  m.split_axis = dec == GasDecomposition::x_slabs ? 0 : 2;
-  const int a = m.split_axis;
-  if (dec == GasDecomposition::x_slabs && m.pressure.periodic[0])
-    throw ConfigError("the gas's x-slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
-  const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
-  const int me = nranks > 1 ? parallel::rank() : 0;
-  if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
-  // At most one slab per cell layer: past n_a ranks the others hold no rows (they wait for the
-  // gas's reductions and gathers, as for its whole step on every rank before).
-  const int na = grid_.n(a);
-  const int slabs = std::min(nranks, na);
-  constexpr int kUnbounded = 1 << 28;
-  // Rank r's nodes along a: [lo, hi) in cell layers (a lattice's last face to the last slab);
-  // its window kWindowLayers further on either side (unbounded at the ends of the row of slabs).
-  struct Span {
-    int lo, hi;
-  };
-  std::vector<Span> owned_span(std::size_t(nranks), Span{0, 0}), window_span(std::size_t(nranks), Span{0, 0});
-  for (int r = 0; r < slabs; ++r) {
-    const ZSlab sl = z_slab(na, r, slabs);
-    owned_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0, r + 1 == slabs ? kUnbounded : sl.k1};
-    window_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0 - kWindowLayers,
-                                   r + 1 == slabs ? kUnbounded : sl.k1 + kWindowLayers};
-  }
   // Every rank's rows and window of a system whose row q sits at node[q] (ascending rows).
   auto split = [&](const std::vector<std::array<int, 3>>& nodes, std::vector<RowSet>& owned,
                    std::vector<RowSet>& windows) {
@@ -315,8 +316,6 @@ GasSolver::GasSolver(GasConfig config)
       }
     }
   };
-  m.spans.axis = a;
-  for (const Span& o : owned_span) m.spans.span.push_back({o.lo, o.hi});
   split(m.cells, m.cell_ranges, m.cell_windows);
   m.own_cells = m.cell_ranges[std::size_t(me)];
   m.win_cells = m.cell_windows[std::size_t(me)];
@@ -574,6 +573,38 @@ double max_over_set(int nt, const RowSet& set, F&& f) {
 // thread on a loaded machine; the assembly loops (most of the arithmetic) use the step's threads.
 constexpr int kLightThreads = 1;
 
+void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, Layers window) {
+  const double* eps = f.void_fraction.values.data();
+  const double* rho = f.density.values.data();
+  const GridField& p = f.pressure;
+  const std::array<std::ptrdiff_t, 3> cs = strides(p);
+  for (int c = 0; c < 3; ++c) {
+    double* F = flux[c].values.data();
+    const double* u = f.velocity[c].values.data();
+    const double A = grid.face_area(c);
+    int lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = -1;
+      hi[d] = grid.n(d) + (d == c ? 1 : 0);
+    }
+    lo[window.axis] = std::max(lo[window.axis], window.k0);
+    hi[window.axis] = std::min(hi[window.axis], window.k1 - 1);
+    if (hi[window.axis] < lo[window.axis]) continue;
+    const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
+    const GridField& fl = flux[c];
+    const std::size_t csc = std::size_t(cs[c]);
+    for_rows(kLightThreads, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
+      const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
+      std::size_t q = fl.index(lo[0], j, k);
+      const std::size_t cr = p.index(lo[0], j, k);
+      const std::size_t cl = cr - csc;
+      for (int i = 0; i <= hi[0] - lo[0]; ++i, ++q)
+        F[q] = fv::mass_flux(eps[cl + std::size_t(i)], eps[cr + std::size_t(i)], rho[cl + std::size_t(i)],
+                             rho[cr + std::size_t(i)], u[q], A);
+    });
+  }
+}
+
 // The stages of one implicit step from t to t + dt on the solver's fields (see gas_solver.hpp).
 class GasSolver::Step {
  public:
@@ -613,41 +644,9 @@ class GasSolver::Step {
     s_.refresh(t_);
   }
 
-  // Mass flow through the faces of the three lattices that the assembly reads: the owned
-  // nodes and one ghost layer on each side.
-  void fluxes(bool window = true) {
-    const double* eps = f_.void_fraction.values.data();
-    const double* rho = f_.density.values.data();
-    for (int c = 0; c < 3; ++c) {
-      double* F = m_.flux[c].values.data();
-      const double* u = f_.velocity[c].values.data();
-      const double A = grid_.face_area(c);
-      int lo[3], hi[3];
-      for (int d = 0; d < 3; ++d) {
-        lo[d] = -1;
-        hi[d] = grid_.n(d) + (d == c ? 1 : 0);
-      }
-      if (window) {
-        const int a = m_.split_axis;
-        lo[a] = std::max(lo[a], m_.win_lo);
-        hi[a] = std::min(hi[a], m_.win_hi - 1);
-        if (hi[a] < lo[a]) continue;
-      }
-      const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
-      const GridField& flux = m_.flux[c];
-      const GridField& p = f_.pressure;
-      const std::size_t csc = std::size_t(cs_[c]);
-      for_rows(kLightThreads, std::size_t(nj) * std::size_t(nk), [&](std::size_t line) {
-        const int j = lo[1] + int(line % std::size_t(nj)), k = lo[2] + int(line / std::size_t(nj));
-        std::size_t q = flux.index(lo[0], j, k);
-        const std::size_t cr = p.index(lo[0], j, k);
-        const std::size_t cl = cr - csc;
-        for (int i = 0; i <= hi[0] - lo[0]; ++i, ++q)
-          F[q] = fv::mass_flux(eps[cl + std::size_t(i)], eps[cr + std::size_t(i)], rho[cl + std::size_t(i)],
-                               rho[cr + std::size_t(i)], u[q], A);
-      });
-    }
-  }
+  // Mass flow through the faces of the three lattices that the assembly reads (mass_fluxes),
+  // over this rank's window.
+  void fluxes() { mass_fluxes(grid_, f_, m_.flux, zw_); }
 
   // div u of the owned cells (for the explicit viscous term), zero-gradient halo.
   void divergence() {
@@ -1044,7 +1043,6 @@ class GasSolver::Step {
   void finish() {
     if (m_.ranks.distributed()) gather_whole();
     s_.refresh(t1_);
-    if (m_.ranks.distributed()) fluxes(false);  // whole, as the checkpoint stores them
     m_.eps_old.values = f_.void_fraction.values;
   }
 

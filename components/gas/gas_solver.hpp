@@ -145,7 +145,7 @@ struct StepTimings {
   double other_s = 0.0;     // halo fills, corrections, fluxes
   // Of other_s, what every rank of a split into slabs does on the whole grid whatever its share:
   // the start-of-step copies, and at the end the gather of the fields onto every rank and their
-  // halos, density, gradients and fluxes (the light stages between run on each rank's window).
+  // halos, density and gradients (the light stages between run on each rank's window).
   double whole_s = 0.0;
 };
 

@@ -49,6 +49,11 @@ struct PressureFace {
 
 }  // namespace detail
 
+// The mass flow through the faces of the three lattices (the assembly reads it; gas_solver.cpp):
+// the nodes of each flux lattice from one ghost layer below to one above, those along
+// window.axis cut to [window.k0, window.k1) (a rank's window; all of them by default).
+void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, Layers window = {});
+
 struct GasSolver::Impl {
   std::array<std::vector<detail::MomentumRow>, 3> mrows;
   std::vector<std::size_t> pcell;

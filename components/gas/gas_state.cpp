@@ -73,7 +73,17 @@ void GasSolver::save_state(StateArchive& a, const std::string& pre) const {
   const Impl& m = *impl_;
   a.put_int(pre + "format", kGasStateFormat);
   a.put(pre + "cells", std::vector<std::int64_t>{grid_.n(0), grid_.n(1), grid_.n(2)});
-  for (const auto& [key, field] : state_fields(*this)) a.put(pre + key, field->values);
+  // Over ranks a rank keeps the mass fluxes current only on its window, and every step
+  // recomputes them before it reads them: the file gets them whole, from the whole fields.
+  std::array<GridField, 3> flux;
+  if (m.ranks.distributed()) {
+    flux = m.flux;
+    mass_fluxes(grid_, fields_, flux);
+  }
+  for (const auto& [key, field] : state_fields(*this)) {
+    const bool recomputed = m.ranks.distributed() && key.rfind("mass_flux_", 0) == 0;
+    a.put(pre + key, recomputed ? flux[std::size_t(key.back() - 'x')].values : field->values);
+  }
   // The momentum unknowns in the layout's order (i fastest), whatever order this run's rows are
   // in (x_slabs over ranks number them block by block), so the file does not depend on the split.
   for (int c = 0; c < 3; ++c) {

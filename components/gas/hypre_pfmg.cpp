@@ -42,7 +42,7 @@ class HyprePfmg final : public PressureSolver {
     lo_[axis_] = k0_, hi_[axis_] = k1_ - 1;
     const std::size_t layer = std::size_t(dims_[0]) * std::size_t(dims_[1]) * std::size_t(dims_[2]) /
                               std::size_t(dims_[std::size_t(axis_)]);
-    for (std::size_t q = std::size_t(k0_) * layer; q < std::size_t(std::max(k0_, k1_)) * layer; ++q) rows_.push_back(q);
+    r0_ = std::size_t(k0_) * layer, r1_ = std::size_t(std::max(k0_, k1_)) * layer;
   }
   ~HyprePfmg() override {
     if (!ready_) return;
@@ -60,25 +60,22 @@ class HyprePfmg final : public PressureSolver {
     const std::size_t n = a.rows();
     if (x.size() != n) x.assign(n, 0.0);
     // This rank's rows: the cells of its slab (all of them on one process).
-    const std::size_t nb = rows_.size();
+    const std::size_t r0 = r0_, r1 = r1_;
     double bb = 0.0;
-    for (std::size_t q : rows_) bb += a.rhs[q] * a.rhs[q];
+    for (std::size_t q = r0; q < r1; ++q) bb += a.rhs[q] * a.rhs[q];
     bb = s_.ranks.sum(bb);  // every rank takes the same branch
     if (bb == 0.0) {
-      for (std::size_t q : rows_) x[q] = 0.0;
+      std::fill(x.begin() + std::ptrdiff_t(r0), x.begin() + std::ptrdiff_t(r1), 0.0);
       return r;
     }
     auto t0 = std::chrono::steady_clock::now();
     create();  // MPI and the grid on the first solve, so that `vibrobed check` never starts MPI
     // Interleaved values, point by point: centre, then the six links. A periodic axis of one
     // cell links a row to itself: that link belongs to the centre.
-    vals_.resize(7 * nb);
-    rhs_.resize(nb), guess_.resize(nb);
-    for (std::size_t n = 0; n < nb; ++n) {
-      const std::size_t q = rows_[n];
-      rhs_[n] = a.rhs[q], guess_[n] = x[q];
+    vals_.resize(7 * (r1 - r0));
+    for (std::size_t q = r0; q < r1; ++q) {
       double c = a.diag[q];
-      double* v = &vals_[7 * n];
+      double* v = &vals_[7 * (q - r0)];
       for (int l = 0; l < 6; ++l) {
         const double w = a.link[l][q];
         if (self_link_[l / 2]) {
@@ -91,12 +88,12 @@ class HyprePfmg final : public PressureSolver {
       v[0] = c;
     }
     HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
-    const bool mine = nb > 0;  // a rank past the slabs holds no box
+    const bool mine = r1 > r0;  // a rank past the slabs holds no box
     if (mine) HYPRE_StructMatrixSetBoxValues(a_, lo_, hi_, 7, entries, vals_.data());
     HYPRE_StructMatrixAssemble(a_);
-    if (mine) HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, rhs_.data());
+    if (mine) HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, const_cast<double*>(a.rhs.data() + r0));
     HYPRE_StructVectorAssemble(b_);
-    if (mine) HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, guess_.data());
+    if (mine) HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, x.data() + r0);
     HYPRE_StructVectorAssemble(x_);
 
     HYPRE_StructSolver krylov, pfmg;
@@ -127,10 +124,7 @@ class HyprePfmg final : public PressureSolver {
     HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
     HYPRE_StructBiCGSTABDestroy(krylov);
     HYPRE_StructPFMGDestroy(pfmg);
-    if (mine) {
-      HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, guess_.data());
-      for (std::size_t n = 0; n < nb; ++n) x[rows_[n]] = guess_[n];
-    }
+    if (mine) HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data() + r0);
     HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
     r.setup_s = std::chrono::duration<double>(t1 - t0).count();
     r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -138,7 +132,7 @@ class HyprePfmg final : public PressureSolver {
     r.iterations = int(its);
     r.relative_residual = res;
     bool finite = std::isfinite(res);
-    for (std::size_t q : rows_) finite = finite && std::isfinite(x[q]);
+    for (std::size_t q = r0; q < r1; ++q) finite = finite && std::isfinite(x[q]);
     r.converged = finite && res <= s_.tolerance;
     return r;
   }
@@ -175,8 +169,7 @@ class HyprePfmg final : public PressureSolver {
   MPI_Comm comm_;
   int axis_, k0_, k1_;  // this rank's cells along axis_
   HYPRE_Int lo_[3], hi_[3];
-  std::vector<std::size_t> rows_;
-  std::vector<double> rhs_, guess_;
+  std::size_t r0_ = 0, r1_ = 0;  // the box's rows, in box order
   std::array<bool, 3> self_link_{false, false, false};
   bool ready_ = false;
   HYPRE_StructGrid grid_{};
