@@ -66,12 +66,14 @@ add_library(vibrobed_components STATIC ${VIBROBED_COMPONENT_SOURCES})
 target_link_libraries(vibrobed_components PUBLIC vibrobed_framework ZLIB::ZLIB ${HYPRE_LIBRARY})
 target_include_directories(vibrobed_components PRIVATE ${HYPRE_INCLUDE_DIR})
 
-# The SIMD pair kernels pick their instruction set with `#pragma GCC target`, which clang does not
+# The SIMD pair kernels (and the gas's momentum rows) pick their instruction set with `#pragma GCC target`, which clang does not
 # extend to the intrinsics they inline: give clang the flag per file (the kernels are still chosen
 # at run time from what the CPU has). g++ builds are unchanged.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set_source_files_properties(components/particles/dem/pair_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(components/particles/dem/pair_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(components/gas/momentum_rows_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(components/gas/momentum_rows_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 endif()
 
 # Only the file that resolves the schema directory needs the install layout.

@@ -48,6 +48,83 @@ class EigenThreadScope {
 
 constexpr int kLinkAxis[6] = {0, 0, 1, 1, 2, 2};
 constexpr int kLinkSide[6] = {-1, 1, -1, 1, -1, 1};
+
+}  // namespace
+
+// Each row's RowPattern (momentum_rows.hpp) and the runs of consecutive rows that share one.
+// A row whose entries are not each written once (two links onto one column, a periodic axis of
+// one or two nodes) gets none: the scalar loop assembles it.
+void GasSolver::Impl::find_row_patterns(int c) {
+  Impl& m = *this;
+  const std::size_t nr = m.mrows[c].size();
+  const StencilMatrix& M = m.momentum[c];
+  const int* outer = M.matrix().outerIndexPtr();
+  constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  m.patterns[c].clear();
+  m.pattern_of[c].assign(nr, kNone);
+  m.plain_run[c].assign(nr, 0);
+  for (std::size_t r = 0; r < nr; ++r) {
+    const MomentumRow& mr = m.mrows[c][r];
+    RowPattern pat;
+    pat.plain = m.interior[c][r] != 0;
+    pat.length = outer[r + 1] - outer[r];
+    pat.diag_pos = M.diagonal_slot(r) - outer[r];
+    if (pat.length > 7 || pat.diag_pos < 0 || pat.diag_pos >= pat.length) continue;
+    int written[7] = {0, 0, 0, 0, 0, 0, 0};
+    ++written[pat.diag_pos];
+    for (int l = 0; l < 6; ++l) {
+      const detail::MomentumLink& lk = m.links[c][r][std::size_t(l)];
+      pat.sign[l] = lk.sign;
+      pat.wall_factor[l] = lk.wall_factor;
+      if (lk.column == int(r)) {
+        pat.kind[l] = RowPattern::fold;
+      } else if (lk.column >= 0) {
+        pat.kind[l] = RowPattern::entry;
+        pat.pos[l] = M.link_slot(r, l) - outer[r];
+        if (pat.pos[l] < 0 || pat.pos[l] >= pat.length) pat.length = 8;  // no pattern
+        else ++written[pat.pos[l]];
+      } else {
+        pat.kind[l] = RowPattern::fixed;
+        pat.fixed_node[l] = std::ptrdiff_t(mr.fixed[std::size_t(l)]) - std::ptrdiff_t(mr.u);
+      }
+    }
+    bool once = pat.length <= 7;
+    for (int q = 0; once && q < pat.length; ++q) once = written[q] == 1;
+    if (!once) continue;
+    for (int q = 0; q < pat.length; ++q)
+      pat.entry_node[q] = std::ptrdiff_t(m.entry_node[c][std::size_t(outer[r] + q)]) - std::ptrdiff_t(mr.u);
+    // The previous row's pattern is nearly always this one; otherwise look it up.
+    auto same = [&](const RowPattern& o) {
+      if (o.plain != pat.plain || o.length != pat.length || o.diag_pos != pat.diag_pos) return false;
+      for (int l = 0; l < 6; ++l)
+        if (o.kind[l] != pat.kind[l] || o.sign[l] != pat.sign[l] || o.wall_factor[l] != pat.wall_factor[l] ||
+            (pat.kind[l] == RowPattern::entry && o.pos[l] != pat.pos[l]) ||
+            (pat.kind[l] == RowPattern::fixed && o.fixed_node[l] != pat.fixed_node[l]))
+          return false;
+      for (int q = 0; q < pat.length; ++q)
+        if (o.entry_node[q] != pat.entry_node[q]) return false;
+      return true;
+    };
+    std::uint32_t id = kNone;
+    if (r > 0 && m.pattern_of[c][r - 1] != kNone && same(m.patterns[c][m.pattern_of[c][r - 1]]))
+      id = m.pattern_of[c][r - 1];
+    for (std::size_t q = 0; id == kNone && q < m.patterns[c].size(); ++q)
+      if (same(m.patterns[c][q])) id = std::uint32_t(q);
+    if (id == kNone) {
+      id = std::uint32_t(m.patterns[c].size());
+      m.patterns[c].push_back(pat);
+    }
+    m.pattern_of[c][r] = id;
+  }
+  for (std::size_t r = nr; r-- > 0;) {
+    if (m.pattern_of[c][r] == kNone) continue;
+    const bool next = r + 1 < nr && m.pattern_of[c][r + 1] == m.pattern_of[c][r] &&
+                      m.mrows[c][r + 1].u == m.mrows[c][r].u + 1 && m.mrows[c][r + 1].cell == m.mrows[c][r].cell + 1;
+    m.plain_run[c][r] = next ? m.plain_run[c][r + 1] + 1 : 1;
+  }
+}
+
+namespace {
 // The cell layers of the neighbouring slabs in a rank's window (Impl::windows). A momentum row at
 // node k reads the velocity at k +- 2 (the TVD scheme's far upwind node) and the face fluxes at
 // k +- 1, which read the cells at k - 1 .. k + 1; a pressure row reads d and the velocity on its
@@ -271,7 +348,9 @@ GasSolver::GasSolver(GasConfig config)
     const int nnz = A.outerIndexPtr()[A.rows()];
     m.entry_node[c].resize(std::size_t(nnz));
     for (int q = 0; q < nnz; ++q) m.entry_node[c][std::size_t(q)] = m.mrows[c][std::size_t(A.innerIndexPtr()[q])].u;
+    m.find_row_patterns(c);
   }
+  m.rows_kernel = momentum_rows_kernel(config_.solver.simd);
   m.pcell.resize(ncell);
   m.pfaces.assign(ncell, {});
   m.pkind.assign(ncell, {});
@@ -481,6 +560,7 @@ AdvanceReport GasSolver::advance(double t0, double t1) {
     StepReport r = try_step(t, h);
     a.timings.assemble_s += r.timings.assemble_s;
     a.timings.solve_s += r.timings.solve_s;
+    a.timings.pressure_solve_s += r.timings.pressure_solve_s;
     a.timings.other_s += r.timings.other_s;
     a.timings.whole_s += r.timings.whole_s;
     a.iterations += r.iterations;
@@ -566,6 +646,31 @@ double max_over_set(int nt, const RowSet& set, F&& f) {
   return v;
 }
 
+// max(0, f(b, e) over blocks [b, e) that cover the set's rows), each thread taking the blocks of
+// its rows as max_over_rows and for_set share them out (the result does not depend on the split).
+template <class F>
+double max_over_blocks(int nt, const RowSet& set, F&& f) {
+  if (set.parts.size() == 1) {
+    const std::size_t b = set.parts[0].begin, n = set.parts[0].size();
+    if (nt <= 1) return std::max(0.0, f(b, b + n));
+    std::vector<double> part(std::size_t(nt), 0.0);
+#pragma omp parallel num_threads(nt)
+    {
+      const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
+      part[t] = f(b + n * t / m, b + n * (t + 1) / m);
+    }
+    double v = 0.0;
+    for (double q : part) v = std::max(v, q);
+    return v;
+  }
+  const RowRange* parts = set.parts.data();
+  const std::ptrdiff_t np = std::ptrdiff_t(set.parts.size());
+  double v = 0.0;
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1) reduction(max : v)
+  for (std::ptrdiff_t q = 0; q < np; ++q) v = std::max(v, f(parts[q].begin, parts[q].end));
+  return v;
+}
+
 }  // namespace
 
 // Threads of the light, memory-bound row loops (fluxes, divergence, corrections, copies): one.
@@ -628,6 +733,7 @@ class GasSolver::Step {
   // The state at the start of the step (for the time derivative and for a restore), then the
   // boundary values of the new time (the inlet velocity depends on the new void fraction).
   void start() {
+    m_.p_solver->next_step();
     const BoundaryLayout& lay = s_.layout_;
     fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0, zw_);
     m_.rho_old.values = f_.density.values;
@@ -745,7 +851,7 @@ class GasSolver::Step {
     high_faces<Scheme, c>();
     const double* const Fh[3] = {m_.face_flux[0].data(), m_.face_flux[1].data(), m_.face_flux[2].data()};
     const double* const Dh[3] = {m_.face_dc[0].data(), m_.face_dc[1].data(), m_.face_dc[2].data()};
-    return m_.ranks.max(max_over_set(nt_, own, [&](std::size_t r) __attribute__((always_inline)) {
+    auto row_residual = [&](std::size_t r) __attribute__((always_inline)) {
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
       const double eps_f = fv::face_mean(eps[L], eps[R]);
@@ -813,6 +919,38 @@ class GasSolver::Step {
         for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[entry_node[q]];
       }
       return std::fabs(rhs - ax) / (ap * u_ref);
+    };
+    const MomentumRowsKernel kernel = m_.rows_kernel;
+    if (kernel.rows == nullptr) return m_.ranks.max(max_over_set(nt_, own, row_residual));
+    // Runs of plain rows W at a time (bitwise row_residual's numbers), the rest row by row.
+    PlainMomentumRows pr;
+    pr.eps = eps, pr.rho = rho, pr.eps0 = eps0, pr.rho0 = rho0, pr.p = p, pr.div = dv;
+    pr.u = u, pr.u0 = u0, pr.K = K, pr.S = S;
+    for (int d = 0; d < 3; ++d) pr.face_flux[d] = Fh[d], pr.face_dc[d] = Dh[d], pr.diffusion[d] = dcoef[d];
+    pr.deferred = Scheme != ConvectionScheme::upwind;
+    pr.b = b, pr.x = x, pr.a_diag = a_diag, pr.val = val, pr.outer = outer;
+    pr.cell_stride = csc;
+    for (int l = 0; l < 6; ++l) pr.neighbour[l] = nb[l];
+    pr.area = Ac, pr.gravity = gc, pr.volume = V, pr.inv_dt = inv_dt, pr.viscosity = mu, pr.u_ref = u_ref;
+    pr.wall_velocity = uwall;
+    const std::uint32_t* run = m_.plain_run[c].data();
+    const std::uint32_t* pattern_of = m_.pattern_of[c].data();
+    const RowPattern* pats = m_.patterns[c].data();
+    const std::size_t W = std::size_t(kernel.width);
+    return m_.ranks.max(max_over_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
+      double v = 0.0;
+      while (r < e) {
+        const std::size_t n = std::min<std::size_t>(run[r], e - r) / W * W;
+        if (n > 0) {
+          const double w = kernel.rows(pr, pats[pattern_of[r]], r, n, rows[r].u, rows[r].cell);
+          v = std::max(v, w);
+          r += n;
+        } else {
+          v = std::max(v, row_residual(r));
+          ++r;
+        }
+      }
+      return v;
     }));
   }
 
@@ -1152,6 +1290,7 @@ StepReport GasSolver::try_step(double t, double dt) {
       auto t_sol = Clock::now();
       finite = step.solve_pressure();
       rep.timings.solve_s += seconds_since(t_sol);
+      rep.timings.pressure_solve_s += seconds_since(t_sol);
       if (!finite) break;
       t_other = Clock::now();
       step.correct();

@@ -41,6 +41,7 @@
 #include <vector>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "components/gas/boundary.hpp"
 #include "components/gas/fields.hpp"
@@ -89,6 +90,9 @@ struct SolverSettings {
   // far more than they save on these systems (measured 10x slower on 2 loaded cores).
   int eigen_threads = 1;
   bool log_iterations = false;       // print the residuals of every outer iteration to stdout
+  // The momentum assembly's plain rows several at a time (momentum_rows.hpp): auto (the widest
+  // the CPU has), scalar, sse2, avx2 or avx512. Every choice gives the same bits.
+  std::string simd = "auto";
   double momentum_relaxation = 1.0;  // implicit under-relaxation of the momentum predictor
   double pressure_relaxation = 1.0;
   PressureSolverSettings pressure_solver{};  // multigrid, to a relative residual of 1e-3
@@ -142,6 +146,7 @@ struct InterphaseExchange {
 struct StepTimings {
   double assemble_s = 0.0;  // momentum and pressure-equation assembly, residuals
   double solve_s = 0.0;     // linear solves (incl. preconditioner set-up)
+  double pressure_solve_s = 0.0;  // of solve_s, the pressure-correction solves
   double other_s = 0.0;     // halo fills, corrections, fluxes
   // Of other_s, what every rank of a split into slabs does on the whole grid whatever its share:
   // the start-of-step copies, and at the end the gather of the fields onto every rank and their

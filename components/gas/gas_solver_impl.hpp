@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "components/gas/gas_solver.hpp"
+#include "components/gas/momentum_rows.hpp"
 
 namespace vb::gas {
 namespace detail {
@@ -66,6 +67,13 @@ struct GasSolver::Impl {
   std::array<std::vector<std::array<int, 3>>, 3> rows;  // active nodes of each lattice
   std::array<std::vector<std::array<detail::MomentumLink, 6>>, 3> links;
   std::array<std::vector<unsigned char>, 3> interior;  // 1: a row of seven plain links
+  // The rows that follow row r along x with its links, r included (consecutive rows, nodes and
+  // cells of one pattern: a run the SIMD kernel assembles W at a time, momentum_rows.hpp), and
+  // row r's pattern; run 0 for a row no pattern describes.
+  std::array<std::vector<std::uint32_t>, 3> plain_run, pattern_of;
+  std::array<std::vector<RowPattern>, 3> patterns;
+  void find_row_patterns(int c);  // fills the three above for lattice c (gas_solver.cpp)
+  MomentumRowsKernel rows_kernel;
   std::array<std::vector<std::size_t>, 3> entry_node;  // the lattice node of each stored entry's column
   std::array<StencilMatrix, 3> momentum;
   std::array<std::vector<double>, 3> a_diag, d_coef;

@@ -46,6 +46,7 @@ class HyprePfmg final : public PressureSolver {
   }
   ~HyprePfmg() override {
     if (!ready_) return;
+    destroy_solver();
     HYPRE_StructVectorDestroy(x_);
     HYPRE_StructVectorDestroy(b_);
     HYPRE_StructMatrixDestroy(a_);
@@ -96,39 +97,40 @@ class HyprePfmg final : public PressureSolver {
     if (mine) HYPRE_StructVectorSetBoxValues(x_, lo_, hi_, x.data() + r0);
     HYPRE_StructVectorAssemble(x_);
 
-    HYPRE_StructSolver krylov, pfmg;
-    HYPRE_StructBiCGSTABCreate(comm_, &krylov);
-    HYPRE_StructBiCGSTABSetTol(krylov, s_.tolerance);
-    HYPRE_StructBiCGSTABSetMaxIter(krylov, s_.max_iterations);
-    HYPRE_StructBiCGSTABSetLogging(krylov, 1);
-    HYPRE_StructPFMGCreate(comm_, &pfmg);
-    HYPRE_StructPFMGSetTol(pfmg, 0.0);
-    HYPRE_StructPFMGSetMaxIter(pfmg, 1);
-    HYPRE_StructPFMGSetZeroGuess(pfmg);
-    // Red-black Gauss-Seidel, red then black both before and after the coarse correction (type
-    // 3; BiCGSTAB needs no symmetric preconditioner): on the paper's grid (walls on every side)
-    // 2.4 iterations per solve instead of 3 with the symmetric order (type 2), at the same cost
-    // per cycle. With a periodic axis it can stall (a 2 x 2 x 12 system periodic in x and y did
-    // not converge), so there the symmetric order.
-    const bool any_periodic = periodic_[0] || periodic_[1] || periodic_[2];
-    HYPRE_StructPFMGSetRelaxType(pfmg, any_periodic ? 2 : 3);
-    HYPRE_StructPFMGSetNumPreRelax(pfmg, 1);
-    HYPRE_StructPFMGSetNumPostRelax(pfmg, 1);
-    HYPRE_StructBiCGSTABSetPrecond(krylov, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg);
-    HYPRE_StructBiCGSTABSetup(krylov, a_, b_, x_);
+    // The preconditioner is built at the first solve of a step and kept for the step's later
+    // solves: their matrices differ only through the outer iterations' small changes of d and
+    // the density, and BiCGSTAB multiplies by the current matrix whatever the preconditioner.
+    // PFMG's finest level reads the current values too (it refers to the matrix, it does not
+    // copy it); only its coarse operators are the first solve's. On the paper's grid the
+    // iterations per solve stay the same and the set-up (about a third of a solve) goes from
+    // every solve to one a step.
+    if (!solver_ready_ || rebuild_) {
+      build_solver();
+      rebuild_ = false;
+      r.preconditioner_rebuilt = true;
+    }
     auto t1 = std::chrono::steady_clock::now();
-    HYPRE_StructBiCGSTABSolve(krylov, a_, b_, x_);
+    HYPRE_StructBiCGSTABSolve(krylov_, a_, b_, x_);
     HYPRE_Int its = 0;
     double res = 0.0;
-    HYPRE_StructBiCGSTABGetNumIterations(krylov, &its);
-    HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov, &res);
-    HYPRE_StructBiCGSTABDestroy(krylov);
-    HYPRE_StructPFMGDestroy(pfmg);
+    HYPRE_StructBiCGSTABGetNumIterations(krylov_, &its);
+    HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov_, &res);
+    if (!(res <= s_.tolerance) && !r.preconditioner_rebuilt) {
+      // The kept preconditioner no longer serves: build it on this matrix and go on from where
+      // the solve stopped (res is the same on every rank, so every rank takes this branch).
+      HYPRE_ClearAllErrors();
+      build_solver();
+      r.preconditioner_rebuilt = true;
+      HYPRE_Int more = 0;
+      HYPRE_StructBiCGSTABSolve(krylov_, a_, b_, x_);
+      HYPRE_StructBiCGSTABGetNumIterations(krylov_, &more);
+      HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(krylov_, &res);
+      its += more;
+    }
     if (mine) HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data() + r0);
     HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
     r.setup_s = std::chrono::duration<double>(t1 - t0).count();
     r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    r.preconditioner_rebuilt = true;
     r.iterations = int(its);
     r.relative_residual = res;
     bool finite = std::isfinite(res);
@@ -136,9 +138,41 @@ class HyprePfmg final : public PressureSolver {
     r.converged = finite && res <= s_.tolerance;
     return r;
   }
+  void next_step() override { rebuild_ = true; }
   std::string name() const override { return "bicgstab+pfmg (hypre)"; }
 
  private:
+  // BiCGSTAB preconditioned by one PFMG V-cycle, set up on the matrix's current values.
+  void build_solver() {
+    destroy_solver();
+    HYPRE_StructBiCGSTABCreate(comm_, &krylov_);
+    HYPRE_StructBiCGSTABSetTol(krylov_, s_.tolerance);
+    HYPRE_StructBiCGSTABSetMaxIter(krylov_, s_.max_iterations);
+    HYPRE_StructBiCGSTABSetLogging(krylov_, 1);
+    HYPRE_StructPFMGCreate(comm_, &pfmg_);
+    HYPRE_StructPFMGSetTol(pfmg_, 0.0);
+    HYPRE_StructPFMGSetMaxIter(pfmg_, 1);
+    HYPRE_StructPFMGSetZeroGuess(pfmg_);
+    // Red-black Gauss-Seidel, red then black both before and after the coarse correction (type
+    // 3; BiCGSTAB needs no symmetric preconditioner): on the paper's grid (walls on every side)
+    // 2.4 iterations per solve instead of 3 with the symmetric order (type 2), at the same cost
+    // per cycle. With a periodic axis it can stall (a 2 x 2 x 12 system periodic in x and y did
+    // not converge), so there the symmetric order.
+    const bool any_periodic = periodic_[0] || periodic_[1] || periodic_[2];
+    HYPRE_StructPFMGSetRelaxType(pfmg_, any_periodic ? 2 : 3);
+    HYPRE_StructPFMGSetNumPreRelax(pfmg_, 1);
+    HYPRE_StructPFMGSetNumPostRelax(pfmg_, 1);
+    HYPRE_StructBiCGSTABSetPrecond(krylov_, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg_);
+    HYPRE_StructBiCGSTABSetup(krylov_, a_, b_, x_);
+    solver_ready_ = true;
+  }
+  void destroy_solver() {
+    if (!solver_ready_) return;
+    HYPRE_StructBiCGSTABDestroy(krylov_);
+    HYPRE_StructPFMGDestroy(pfmg_);
+    solver_ready_ = false;
+  }
+
   void create() {
     if (ready_) return;
     ensure_hypre_initialised();
@@ -172,6 +206,8 @@ class HyprePfmg final : public PressureSolver {
   std::size_t r0_ = 0, r1_ = 0;  // the box's rows, in box order
   std::array<bool, 3> self_link_{false, false, false};
   bool ready_ = false;
+  bool solver_ready_ = false, rebuild_ = true;
+  HYPRE_StructSolver krylov_{}, pfmg_{};
   HYPRE_StructGrid grid_{};
   HYPRE_StructStencil stencil_{};
   HYPRE_StructMatrix a_{};

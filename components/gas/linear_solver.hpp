@@ -68,6 +68,9 @@ class StencilMatrix {
   void add_diagonal(std::size_t row, double v) { a_.valuePtr()[diag_[row]] += v; }
   void add_link(std::size_t row, int link, double v) { a_.valuePtr()[link_slot_[row][link]] += v; }
   double diagonal(std::size_t row) const { return a_.valuePtr()[diag_[row]]; }
+  // Where add_diagonal and add_link write (positions in the value array; -1: no entry).
+  int diagonal_slot(std::size_t row) const { return diag_[row]; }
+  int link_slot(std::size_t row, int link) const { return link_slot_[row][std::size_t(link)]; }
   Eigen::VectorXd& rhs() { return rhs_; }
   const SparseMatrix& matrix() const { return a_; }
   SparseMatrix& matrix_values() { return a_; }  // for writing values in place; keep the pattern

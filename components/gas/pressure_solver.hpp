@@ -76,6 +76,9 @@ class PressureSolver {
   // x: the initial guess on entry (resized to the rows if its size differs), the solution on
   // return. The stencil's pattern (dims, periodic axes) is fixed for the solver's life.
   virtual LinearSolveResult solve(const CellStencil& a, std::vector<double>& x) = 0;
+  // The next solve is the first of a new gas step (or of a step tried again). A solver that
+  // keeps its preconditioner between the solves of one step builds it again there.
+  virtual void next_step() {}
   virtual std::string name() const = 0;
 };
 

@@ -10,7 +10,8 @@
 // (multigrid coarse-correction scale), GAS_PRECOND=diagonal|ilut|dilu|multigrid (eigen), GAS_PTOL,
 // GAS_ILUT_FILL, GAS_ILUT_DROP, GAS_NCORR (pressure correctors), GAS_ALPHA_U (momentum
 // relaxation), GAS_MTOL (the momentum linear solves' tolerance), GAS_OUTER_MOMENTUM_TOL and
-// GAS_OUTER_MASS_TOL (the step's convergence tolerances), GAS_LOG_ITERATIONS (print residuals).
+// GAS_OUTER_MASS_TOL (the step's convergence tolerances), GAS_LOG_ITERATIONS (print residuals),
+// GAS_SIMD=auto|scalar|sse2|avx2|avx512 (the momentum rows' width, SolverSettings::simd).
 //
 // The particles form a packed layer (eps ~ 0.4, floor 0.37) 11 mm thick above z = 17 mm with the
 // paper's d = 0.5 mm; U = 0.3 m/s; the fluid step is the paper's 1e-4 s. Each step: void fraction
@@ -115,7 +116,8 @@ static void sort_by_cell(std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d&
 // (default "pfmg,multigrid"; a list of pfmg, multigrid, eigen) a fresh GasSolver on the same
 // particles takes warm-up + `steps` steps, each after the same void fraction and drag coupling
 // as the main loop; only the gas step is timed. Keys per solver S:
-//   gas_S_step_ms gas_S_assemble_ms gas_S_solve_ms gas_S_other_ms   (wall ms per step)
+//   gas_S_step_ms gas_S_assemble_ms gas_S_solve_ms gas_S_pressure_solve_ms gas_S_other_ms   (wall ms per
+//                   step; pressure_solve_ms is the pressure-correction share of solve_ms)
 //   gas_S_cpu_ms   (process CPU ms per step: all threads; on one thread what a loaded machine
 //                   inflates least)
 //   gas_S_outer_iterations gas_S_pressure_solves gas_S_pressure_iterations_per_solve
@@ -152,7 +154,7 @@ static std::string gas_solver_keys(const GasConfig& base, const std::vector<Eige
     DragCoupling coupling(gas.layout());
     const ParticleView pv{x, v, r};
     const int warm = 3;
-    double step_s = 0, asm_s = 0, sol_s = 0, oth_s = 0, cpu_s = 0;
+    double step_s = 0, asm_s = 0, sol_s = 0, psol_s = 0, oth_s = 0, cpu_s = 0;
     long outer = 0, solves = 0, piters = 0;
     double t = 0.0;
     const double dt = 1e-4;
@@ -170,6 +172,7 @@ static std::string gas_solver_keys(const GasConfig& base, const std::vector<Eige
       cpu_s += cpu;
       asm_s += rep.timings.assemble_s;
       sol_s += rep.timings.solve_s;
+      psol_s += rep.timings.pressure_solve_s;
       oth_s += rep.timings.other_s;
       outer += rep.iterations;
       solves += rep.pressure_solves;
@@ -179,10 +182,11 @@ static std::string gas_solver_keys(const GasConfig& base, const std::vector<Eige
     const char* k = pressure_solver_name(kind);
     const double ms = 1e3 / steps;
     std::snprintf(buf, sizeof buf,
-                  " gas_%s_step_ms=%.2f gas_%s_assemble_ms=%.2f gas_%s_solve_ms=%.2f gas_%s_other_ms=%.2f "
+                  " gas_%s_step_ms=%.2f gas_%s_assemble_ms=%.2f gas_%s_solve_ms=%.2f gas_%s_pressure_solve_ms=%.2f "
+                  "gas_%s_other_ms=%.2f "
                   "gas_%s_cpu_ms=%.2f gas_%s_outer_iterations=%.2f gas_%s_pressure_solves=%.2f "
                   "gas_%s_pressure_iterations_per_solve=%.2f",
-                  k, step_s * ms, k, asm_s * ms, k, sol_s * ms, k, oth_s * ms, k, cpu_s * ms, k, double(outer) / steps, k,
+                  k, step_s * ms, k, asm_s * ms, k, sol_s * ms, k, psol_s * ms, k, oth_s * ms, k, cpu_s * ms, k, double(outer) / steps, k,
                   double(solves) / steps, k, solves ? double(piters) / double(solves) : 0.0);
     out += buf;
   }
@@ -299,6 +303,7 @@ int main(int argc, char** argv) {
                                            : Preconditioner::ilut;
   c.solver.log_iterations = std::getenv("GAS_LOG_ITERATIONS") != nullptr;
   if (const char* e = std::getenv("GAS_NCORR")) c.solver.pressure_correctors = std::atoi(e);
+  if (const char* e = std::getenv("GAS_SIMD")) c.solver.simd = e;
   if (const char* e = std::getenv("GAS_ALPHA_U")) c.solver.momentum_relaxation = std::atof(e);
   if (const char* e = std::getenv("GAS_PTOL")) c.solver.pressure_solver.tolerance = std::atof(e);
   if (const char* e = std::getenv("GAS_MTOL")) c.solver.momentum_solver.tolerance = std::atof(e);

@@ -1,0 +1,135 @@
+#pragma once
+// The plain-row kernel for a vector width W (momentum_rows.hpp). Included by one translation unit
+// per instruction set, each compiled with FMA contraction off; everything here has internal
+// linkage, so the linker cannot hand one variant's code to another.
+#include <cstdint>
+#include <cstring>
+
+#include "components/gas/momentum_rows.hpp"
+
+namespace vb::gas {
+namespace {
+
+template <int W> struct Lanes;
+template <> struct Lanes<2> {
+  typedef double V __attribute__((vector_size(16)));
+  typedef std::int64_t M __attribute__((vector_size(16)));
+};
+template <> struct Lanes<4> {
+  typedef double V __attribute__((vector_size(32)));
+  typedef std::int64_t M __attribute__((vector_size(32)));
+};
+template <> struct Lanes<8> {
+  typedef double V __attribute__((vector_size(64)));
+  typedef std::int64_t M __attribute__((vector_size(64)));
+};
+
+template <int W>
+inline typename Lanes<W>::V load(const double* p) {
+  typename Lanes<W>::V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <int W>
+inline void store(double* p, typename Lanes<W>::V v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// The links in kLinkAxis / kLinkSide order (-x, +x, -y, +y, -z, +z) and where each sits in a
+// plain row's seven entries (as gas_solver.cpp's kPos).
+constexpr int kAxis[6] = {0, 0, 1, 1, 2, 2};
+constexpr int kSide[6] = {-1, 1, -1, 1, -1, 1};
+constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
+
+template <int W>
+double plain_rows(const PlainMomentumRows& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node0,
+                  std::size_t cell0) {
+  using V = typename Lanes<W>::V;
+  using M = typename Lanes<W>::M;
+  const V zero = V{} + 0.0, negzero = -zero;  // +0.0 and -0.0 in every lane
+  V vmax = zero;
+  const V half = zero + 0.5;
+  const double third_area = a.viscosity / 3.0 * a.area;  // as momentum_explicit_source rounds it
+  const M abs_mask = M{} + std::int64_t(0x7fffffffffffffffLL);
+  const int len = pat.length;
+  for (std::size_t g = 0; g < n; g += W) {
+    const std::size_t r = r0 + g, nd = node0 + g, R = cell0 + g, L = R - std::size_t(a.cell_stride);
+    const double* u = a.u + nd;
+    // face_mean, momentum_time_coefficient and momentum_explicit_source, lane by lane.
+    const V eps_f = half * (load<W>(a.eps + L) + load<W>(a.eps + R));
+    const V rho_f = half * (load<W>(a.rho + L) + load<W>(a.rho + R));
+    const V erho0L = load<W>(a.eps0 + L) * load<W>(a.rho0 + L), erho0R = load<W>(a.eps0 + R) * load<W>(a.rho0 + R);
+    const V a0 = half * (erho0L + erho0R) * a.volume * a.inv_dt;
+    V ap = a0 + load<W>(a.K + nd) * a.volume;
+    V rhs = a0 * load<W>(a.u0 + nd) + load<W>(a.S + nd) * a.volume;
+    rhs -= eps_f * a.area * (load<W>(a.p + R) - load<W>(a.p + L));
+    rhs += eps_f * rho_f * a.gravity * a.volume;
+    rhs += third_area * (load<W>(a.div + R) - load<W>(a.div + L));
+    V entry[7];
+    V diag_fold = zero;
+#pragma GCC unroll 6
+    for (int l = 0; l < 6; ++l) {
+      const int d = kAxis[l];
+      const std::size_t f = kSide[l] > 0 ? nd : std::size_t(std::ptrdiff_t(nd) + a.neighbour[l]);
+      const V F = load<W>(a.face_flux[d] + f);
+      const V Fout = kSide[l] > 0 ? F : -F;
+      const V m = -Fout;
+      const V up = m < zero ? zero : m;  // std::max(-Fout, 0.0)
+      const V anb = a.diffusion[d] + up;  // momentum_link
+      ap += anb;
+      if (pat.plain) {
+        entry[kPos[l]] = -anb;
+      } else {
+        const double sg = pat.sign[l], wf = pat.wall_factor[l];
+        switch (pat.kind[l]) {
+          case RowPattern::entry:
+            entry[pat.pos[l]] = zero + (-sg) * anb;  // add_link onto a zeroed row
+            rhs += anb * wf * a.wall_velocity;
+            break;
+          case RowPattern::fold:
+            diag_fold += sg * anb;
+            rhs += anb * wf * a.wall_velocity;
+            break;
+          case RowPattern::fixed:
+            rhs += anb * (sg * load<W>(u + pat.fixed_node[l]) + wf * a.wall_velocity);
+            break;
+        }
+      }
+      if (a.deferred) {
+        const V D = load<W>(a.face_dc[d] + f);
+        const V dc = kSide[l] > 0 ? D : -D;
+        rhs += Fout != zero ? dc : negzero;
+      }
+    }
+    if (pat.plain) {
+      entry[3] = ap;
+    } else {
+      ap -= diag_fold;
+      entry[pat.diag_pos] = zero + ap;  // add_diagonal
+    }
+    store<W>(a.b + r, rhs);
+    store<W>(a.a_diag + r, ap);
+    store<W>(a.x + r, load<W>(u));
+    // The residual in column order, as the scalar loop sums it.
+    V ax = zero;
+    for (int q = 0; q < len; ++q) ax += entry[q] * load<W>(u + pat.entry_node[q]);
+    const V diff = rhs - ax;
+    M bits;
+    std::memcpy(&bits, &diff, sizeof bits);
+    bits &= abs_mask;
+    V mag;
+    std::memcpy(&mag, &bits, sizeof mag);
+    const V res = mag / (ap * a.u_ref);
+    vmax = vmax < res ? res : vmax;  // std::max(v, res): a NaN residual is passed over
+    // The values of each row.
+    double* row = a.val + a.outer[r];
+    for (int q = 0; q < W; ++q, row += len)
+      for (int e = 0; e < len; ++e) row[e] = entry[e][q];
+  }
+  double v = 0.0;
+  for (int q = 0; q < W; ++q) v = v < vmax[q] ? vmax[q] : v;
+  return v;
+}
+
+}  // namespace
+}  // namespace vb::gas
