@@ -62,7 +62,7 @@ void GasSolver::Impl::find_row_patterns(int c) {
   constexpr std::uint32_t kNone = ~std::uint32_t(0);
   m.patterns[c].clear();
   m.pattern_of[c].assign(nr, kNone);
-  m.plain_run[c].assign(nr, 0);
+  m.run_length[c].assign(nr, 0);
   for (std::size_t r = 0; r < nr; ++r) {
     const MomentumRow& mr = m.mrows[c][r];
     RowPattern pat;
@@ -70,7 +70,7 @@ void GasSolver::Impl::find_row_patterns(int c) {
     pat.length = outer[r + 1] - outer[r];
     pat.diag_pos = M.diagonal_slot(r) - outer[r];
     if (pat.length > 7 || pat.diag_pos < 0 || pat.diag_pos >= pat.length) continue;
-    int written[7] = {0, 0, 0, 0, 0, 0, 0};
+    int written[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // per entry; [7]: a link outside the row
     ++written[pat.diag_pos];
     for (int l = 0; l < 6; ++l) {
       const detail::MomentumLink& lk = m.links[c][r][std::size_t(l)];
@@ -81,14 +81,13 @@ void GasSolver::Impl::find_row_patterns(int c) {
       } else if (lk.column >= 0) {
         pat.kind[l] = RowPattern::entry;
         pat.pos[l] = M.link_slot(r, l) - outer[r];
-        if (pat.pos[l] < 0 || pat.pos[l] >= pat.length) pat.length = 8;  // no pattern
-        else ++written[pat.pos[l]];
+        ++written[pat.pos[l] >= 0 && pat.pos[l] < pat.length ? pat.pos[l] : 7];
       } else {
         pat.kind[l] = RowPattern::fixed;
         pat.fixed_node[l] = std::ptrdiff_t(mr.fixed[std::size_t(l)]) - std::ptrdiff_t(mr.u);
       }
     }
-    bool once = pat.length <= 7;
+    bool once = written[7] == 0;
     for (int q = 0; once && q < pat.length; ++q) once = written[q] == 1;
     if (!once) continue;
     for (int q = 0; q < pat.length; ++q)
@@ -120,7 +119,7 @@ void GasSolver::Impl::find_row_patterns(int c) {
     if (m.pattern_of[c][r] == kNone) continue;
     const bool next = r + 1 < nr && m.pattern_of[c][r + 1] == m.pattern_of[c][r] &&
                       m.mrows[c][r + 1].u == m.mrows[c][r].u + 1 && m.mrows[c][r + 1].cell == m.mrows[c][r].cell + 1;
-    m.plain_run[c][r] = next ? m.plain_run[c][r + 1] + 1 : 1;
+    m.run_length[c][r] = next ? m.run_length[c][r + 1] + 1 : 1;
   }
 }
 
@@ -590,30 +589,6 @@ void for_rows(int nt, std::size_t n, F&& f) {
   for (std::ptrdiff_t r = 0; r < std::ptrdiff_t(n); ++r) f(std::size_t(r));
 }
 
-// max(0, f(r) for r in [0, n)) by std::max, in blocks per thread; a maximum does not depend on
-// the order, so neither does the result on the thread count.
-template <class F>
-double max_over_rows(int nt, std::size_t n, F&& f) {
-  if (nt <= 1) {
-    double v = 0.0;
-    for (std::size_t r = 0; r < n; ++r) v = std::max(v, f(r));
-    return v;
-  }
-  std::vector<double> part(std::size_t(nt), 0.0);
-#pragma omp parallel num_threads(nt)
-  {
-    // The team may be smaller than asked for (OMP_DYNAMIC, thread limits): split by its size.
-    const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
-    const std::size_t b = n * t / m, e = n * (t + 1) / m;
-    double v = 0.0;
-    for (std::size_t r = b; r < e; ++r) v = std::max(v, f(r));
-    part[t] = v;
-  }
-  double v = 0.0;
-  for (double p : part) v = std::max(v, p);
-  return v;
-}
-
 // f(r) for the rows r of a set: one range (the whole system, a z-slab) split among the threads as
 // for_rows, the short ranges of an x-slab (one per lattice line) shared out whole. The loops call
 // f directly (no wrapping lambda), so that it is inlined into them as into for_rows's.
@@ -630,24 +605,9 @@ void for_set(int nt, const RowSet& set, F&& f) {
   for (std::ptrdiff_t p = 0; p < std::ptrdiff_t(set.parts.size()); ++p)
     for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) f(r);
 }
-// max(0, f(r) over the set's rows), as max_over_rows (the result does not depend on the split).
-template <class F>
-double max_over_set(int nt, const RowSet& set, F&& f) {
-  if (set.parts.size() == 1) {
-    const std::size_t b = set.parts[0].begin;
-    return max_over_rows(nt, set.parts[0].size(), [&](std::size_t q) __attribute__((always_inline)) { return f(b + q); });
-  }
-  const RowRange* parts = set.parts.data();
-  const std::ptrdiff_t np = std::ptrdiff_t(set.parts.size());
-  double v = 0.0;
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1) reduction(max : v)
-  for (std::ptrdiff_t p = 0; p < np; ++p)
-    for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) v = std::max(v, f(r));
-  return v;
-}
-
-// max(0, f(b, e) over blocks [b, e) that cover the set's rows), each thread taking the blocks of
-// its rows as max_over_rows and for_set share them out (the result does not depend on the split).
+// max(0, f(b, e) over blocks [b, e) that cover the set's rows): one range (the whole system, a
+// z-slab) split into one block per thread of the team, the short ranges of an x-slab shared out
+// whole. A maximum does not depend on the order, so neither does the result on the split.
 template <class F>
 double max_over_blocks(int nt, const RowSet& set, F&& f) {
   if (set.parts.size() == 1) {
@@ -656,6 +616,7 @@ double max_over_blocks(int nt, const RowSet& set, F&& f) {
     std::vector<double> part(std::size_t(nt), 0.0);
 #pragma omp parallel num_threads(nt)
     {
+      // The team may be smaller than asked for (OMP_DYNAMIC, thread limits): split by its size.
       const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
       part[t] = f(b + n * t / m, b + n * (t + 1) / m);
     }
@@ -669,6 +630,15 @@ double max_over_blocks(int nt, const RowSet& set, F&& f) {
 #pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1) reduction(max : v)
   for (std::ptrdiff_t q = 0; q < np; ++q) v = std::max(v, f(parts[q].begin, parts[q].end));
   return v;
+}
+// max(0, f(r) over the set's rows) by std::max (a NaN f(r) is passed over), as max_over_blocks.
+template <class F>
+double max_over_set(int nt, const RowSet& set, F&& f) {
+  return max_over_blocks(nt, set, [&](std::size_t b, std::size_t e) __attribute__((always_inline)) {
+    double v = 0.0;
+    for (std::size_t r = b; r < e; ++r) v = std::max(v, f(r));
+    return v;
+  });
 }
 
 }  // namespace
@@ -921,9 +891,9 @@ class GasSolver::Step {
       return std::fabs(rhs - ax) / (ap * u_ref);
     };
     const MomentumRowsKernel kernel = m_.rows_kernel;
-    if (kernel.rows == nullptr) return m_.ranks.max(max_over_set(nt_, own, row_residual));
-    // Runs of plain rows W at a time (bitwise row_residual's numbers), the rest row by row.
-    PlainMomentumRows pr;
+    // Runs of rows W at a time (bitwise row_residual's numbers), the rest row by row (every row
+    // without a SIMD kernel).
+    MomentumRowFields pr;
     pr.eps = eps, pr.rho = rho, pr.eps0 = eps0, pr.rho0 = rho0, pr.p = p, pr.div = dv;
     pr.u = u, pr.u0 = u0, pr.K = K, pr.S = S;
     for (int d = 0; d < 3; ++d) pr.face_flux[d] = Fh[d], pr.face_dc[d] = Dh[d], pr.diffusion[d] = dcoef[d];
@@ -933,16 +903,17 @@ class GasSolver::Step {
     for (int l = 0; l < 6; ++l) pr.neighbour[l] = nb[l];
     pr.area = Ac, pr.gravity = gc, pr.volume = V, pr.inv_dt = inv_dt, pr.viscosity = mu, pr.u_ref = u_ref;
     pr.wall_velocity = uwall;
-    const std::uint32_t* run = m_.plain_run[c].data();
+    const std::uint32_t* run = m_.run_length[c].data();
     const std::uint32_t* pattern_of = m_.pattern_of[c].data();
     const RowPattern* pats = m_.patterns[c].data();
     const std::size_t W = std::size_t(kernel.width);
+    const bool runs = kernel.run != nullptr;
     return m_.ranks.max(max_over_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
       double v = 0.0;
       while (r < e) {
-        const std::size_t n = std::min<std::size_t>(run[r], e - r) / W * W;
+        const std::size_t n = runs ? std::min<std::size_t>(run[r], e - r) / W * W : 0;
         if (n > 0) {
-          const double w = kernel.rows(pr, pats[pattern_of[r]], r, n, rows[r].u, rows[r].cell);
+          const double w = kernel.run(pr, pats[pattern_of[r]], r, n, rows[r].u, rows[r].cell);
           v = std::max(v, w);
           r += n;
         } else {

@@ -70,7 +70,7 @@ struct GasSolver::Impl {
   // The rows that follow row r along x with its links, r included (consecutive rows, nodes and
   // cells of one pattern: a run the SIMD kernel assembles W at a time, momentum_rows.hpp), and
   // row r's pattern; run 0 for a row no pattern describes.
-  std::array<std::vector<std::uint32_t>, 3> plain_run, pattern_of;
+  std::array<std::vector<std::uint32_t>, 3> run_length, pattern_of;
   std::array<std::vector<RowPattern>, 3> patterns;
   void find_row_patterns(int c);  // fills the three above for lattice c (gas_solver.cpp)
   MomentumRowsKernel rows_kernel;

@@ -34,8 +34,8 @@ struct RowPattern {
   std::ptrdiff_t entry_node[7]{};
 };
 
-// What the plain rows read and write; the pointers and strides of one lattice c.
-struct PlainMomentumRows {
+// What the rows of a run read and write; the pointers and strides of one lattice c.
+struct MomentumRowFields {
   // Cell fields (flat, halo included) and the lattice's own node fields.
   const double *eps, *rho, *eps0, *rho0, *p, *div;
   const double *u, *u0, *K, *S;
@@ -56,11 +56,11 @@ struct PlainMomentumRows {
 // Rows [r0, r0 + n) (n a multiple of the kernel's width) of one run of pattern `pat`, whose
 // first row is node `node` above cell `cell`; returns max(0, residual of each row) as std::max
 // would.
-using PlainRowsKernel = double (*)(const PlainMomentumRows& a, const RowPattern& pat, std::size_t r0, std::size_t n,
+using RunKernel = double (*)(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n,
                                    std::size_t node, std::size_t cell);
 
 struct MomentumRowsKernel {
-  PlainRowsKernel rows = nullptr;  // nullptr: every row through the scalar loop
+  RunKernel run = nullptr;  // nullptr: every row through the scalar loop
   int width = 1;
   const char* name = "scalar";
 };

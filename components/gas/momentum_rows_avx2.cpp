@@ -1,4 +1,4 @@
-// The plain momentum rows 4 at a time (avx2), chosen at run time when the CPU has it
+// The momentum rows' runs 4 at a time (avx2), chosen at run time when the CPU has it
 // (momentum_rows_sse2.cpp).
 #if defined(__GNUC__) && defined(__x86_64__)
 #pragma GCC target("avx2")
@@ -8,9 +8,9 @@
 
 namespace vb::gas {
 
-double plain_rows_avx2(const PlainMomentumRows& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node,
+double assemble_run_avx2(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node,
                        std::size_t cell) {
-  return plain_rows<4>(a, pat, r0, n, node, cell);
+  return assemble_run<4>(a, pat, r0, n, node, cell);
 }
 
 }  // namespace vb::gas

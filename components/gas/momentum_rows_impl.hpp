@@ -1,37 +1,26 @@
 #pragma once
-// The plain-row kernel for a vector width W (momentum_rows.hpp). Included by one translation unit
+// The run kernel for a vector width W (momentum_rows.hpp). Included by one translation unit
 // per instruction set, each compiled with FMA contraction off; everything here has internal
 // linkage, so the linker cannot hand one variant's code to another.
 #include <cstdint>
 #include <cstring>
 
 #include "components/gas/momentum_rows.hpp"
+#include "framework/core/simd.hpp"
 
 namespace vb::gas {
 namespace {
 
-template <int W> struct Lanes;
-template <> struct Lanes<2> {
-  typedef double V __attribute__((vector_size(16)));
-  typedef std::int64_t M __attribute__((vector_size(16)));
-};
-template <> struct Lanes<4> {
-  typedef double V __attribute__((vector_size(32)));
-  typedef std::int64_t M __attribute__((vector_size(32)));
-};
-template <> struct Lanes<8> {
-  typedef double V __attribute__((vector_size(64)));
-  typedef std::int64_t M __attribute__((vector_size(64)));
-};
+template <int W> using Lanes = vb::simd::Lanes<W>;
 
 template <int W>
-inline typename Lanes<W>::V load(const double* p) {
-  typename Lanes<W>::V v;
+inline typename Lanes<W>::value load(const double* p) {
+  typename Lanes<W>::value v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
 template <int W>
-inline void store(double* p, typename Lanes<W>::V v) {
+inline void store(double* p, typename Lanes<W>::value v) {
   std::memcpy(p, &v, sizeof v);
 }
 
@@ -42,10 +31,10 @@ constexpr int kSide[6] = {-1, 1, -1, 1, -1, 1};
 constexpr int kPos[6] = {2, 4, 1, 5, 0, 6};
 
 template <int W>
-double plain_rows(const PlainMomentumRows& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node0,
+double assemble_run(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node0,
                   std::size_t cell0) {
-  using V = typename Lanes<W>::V;
-  using M = typename Lanes<W>::M;
+  using V = typename Lanes<W>::value;
+  using M = typename Lanes<W>::mask;
   const V zero = V{} + 0.0, negzero = -zero;  // +0.0 and -0.0 in every lane
   V vmax = zero;
   const V half = zero + 0.5;

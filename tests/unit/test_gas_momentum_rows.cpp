@@ -108,5 +108,5 @@ TEST(GasMomentumRows, EveryWidthIsTheScalarLoopBitwise) {
 TEST(GasMomentumRows, UnknownOrUnsupportedWidthIsAConfigError) {
   EXPECT_THROW(momentum_rows_kernel("avx1024"), vb::ConfigError);
   EXPECT_EQ(std::string(momentum_rows_kernel("scalar").name), "scalar");
-  EXPECT_EQ(momentum_rows_kernel("scalar").rows, nullptr);
+  EXPECT_EQ(momentum_rows_kernel("scalar").run, nullptr);
 }

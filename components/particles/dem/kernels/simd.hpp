@@ -12,23 +12,12 @@
 #endif
 
 #include "components/particles/dem/kernels/vec3.hpp"
+#include "framework/core/simd.hpp"
 
 namespace vb::dem {
 
-// GCC ignores a vector_size that depends on a template parameter: one specialisation per width.
-template <int W> struct PackTypes;
-template <> struct PackTypes<2> {
-  typedef double value __attribute__((vector_size(16)));
-  typedef std::int64_t mask __attribute__((vector_size(16)));
-};
-template <> struct PackTypes<4> {
-  typedef double value __attribute__((vector_size(32)));
-  typedef std::int64_t mask __attribute__((vector_size(32)));
-};
-template <> struct PackTypes<8> {
-  typedef double value __attribute__((vector_size(64)));
-  typedef std::int64_t mask __attribute__((vector_size(64)));
-};
+// The vector types of W doubles, shared with the other components' kernels (framework/core/simd.hpp).
+template <int W> using PackTypes = vb::simd::Lanes<W>;
 
 template <int W> struct PackMask {
   using V = typename PackTypes<W>::mask;
