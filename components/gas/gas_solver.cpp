@@ -431,7 +431,6 @@ GasSolver::GasSolver(GasConfig config)
     ps.slab_k1 = sl.k1;
   }
   m.p_solver = make_pressure_solver(ps, m.pressure.dims, m.pressure.periodic);
-  m.m_solver = make_linear_solver(config_.solver.momentum_solver);
   m.dt_next = config_.solver.dt_max;
   initialise(0.0);
 }
@@ -821,6 +820,7 @@ class GasSolver::Step {
     high_faces<Scheme, c>();
     const double* const Fh[3] = {m_.face_flux[0].data(), m_.face_flux[1].data(), m_.face_flux[2].data()};
     const double* const Dh[3] = {m_.face_dc[0].data(), m_.face_dc[1].data(), m_.face_dc[2].data()};
+    double* const dcoef_out = d_in_assembly() ? m_.d_coef[c].data() : nullptr;
     auto row_residual = [&](std::size_t r) __attribute__((always_inline)) {
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
@@ -888,6 +888,11 @@ class GasSolver::Step {
         M.add_diagonal(r, ap);
         for (int q = outer[r]; q < outer[r + 1]; ++q) ax += val[q] * u[entry_node[q]];
       }
+      if (dcoef_out != nullptr) {  // SIMPLEC's d of this row (predict_velocity otherwise)
+        double rowsum = 0.0;
+        for (int q = outer[r]; q < outer[r + 1]; ++q) rowsum += val[q];
+        dcoef_out[r] = fv::velocity_correction_coefficient(eps_f, Ac, rowsum);
+      }
       return std::fabs(rhs - ax) / (ap * u_ref);
     };
     const MomentumRowsKernel kernel = m_.rows_kernel;
@@ -903,6 +908,7 @@ class GasSolver::Step {
     for (int l = 0; l < 6; ++l) pr.neighbour[l] = nb[l];
     pr.area = Ac, pr.gravity = gc, pr.volume = V, pr.inv_dt = inv_dt, pr.viscosity = mu, pr.u_ref = u_ref;
     pr.wall_velocity = uwall;
+    pr.d_coef = dcoef_out;
     const std::uint32_t* run = m_.run_length[c].data();
     const std::uint32_t* pattern_of = m_.pattern_of[c].data();
     const RowPattern* pats = m_.patterns[c].data();
@@ -1009,6 +1015,13 @@ class GasSolver::Step {
     return v / (reference_density() * u_ref * grid_.face_area(2));
   }
 
+  // Whether the momentum assembly writes the coefficients d of the velocity correction: with
+  // SIMPLEC and no under-relaxation the row sum it needs is the assembled row's, and the
+  // assembly has the row and the face's void fraction at hand.
+  bool d_in_assembly() const {
+    return st_.coupling == PressureCoupling::simplec && st_.momentum_relaxation == 1.0;
+  }
+
   // Momentum predictor of lattice c: under-relaxation, the SIMPLEC (or SIMPLE) coefficients d,
   // the solve, and the new velocities with their halo.
   void predict_velocity(int c) {
@@ -1023,7 +1036,8 @@ class GasSolver::Step {
     const double* eps = f_.void_fraction.values.data();
     const std::size_t csc = std::size_t(cs_[c]);
     const RowSet& own = m_.own[c];
-    for_set(kLightThreads, own, [&](std::size_t r) {
+    // With SIMPLEC and no under-relaxation the assembly wrote d (assemble_momentum_rows).
+    if (!d_in_assembly()) for_set(kLightThreads, own, [&](std::size_t r) {
       const double ap = m_.a_diag[c][r];
       if (alpha != 1.0) {
         M.add_diagonal(r, ap / alpha - ap);
@@ -1041,19 +1055,15 @@ class GasSolver::Step {
     rep_.timings.assemble_s += seconds_since(t_asm);
     if (nrow == 0) return;
     auto t_sol = Clock::now();
-    if (m_.slabs) {
-      // The pressure equation reads d on the faces of the slab's cells, the top ones owned by
-      // the rank above; the correction reads all of it.
-      m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
-      const LinearSolverSettings& ms = st_.momentum_solver;
-      const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks,
-                                                 ms.tolerance, ms.max_iterations, m_.krylov);
-      m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
-      rep_.momentum_iterations += lr.iterations;
-    } else {
-      const LinearSolveResult lr = m_.m_solver->solve(M.matrix(), M.rhs(), m_.x[c]);
-      rep_.momentum_iterations += lr.iterations;
-    }
+    // The pressure equation reads d on the faces of the slab's cells, the top ones owned by the
+    // rank above; the correction reads all of it. (Without a decomposition `own` is every row, the
+    // halo and the exchanges are empty.)
+    if (m_.slabs) m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
+    const MomentumSolveSettings& ms = st_.momentum_solver;
+    const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks, ms.tolerance,
+                                               ms.max_iterations, m_.krylov, M.diagonal_slots());
+    if (m_.slabs) m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
+    rep_.momentum_iterations += lr.iterations;
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();

@@ -64,9 +64,18 @@ enum class PressureCoupling {
 // How the gas runs over the ranks of one run (rank_slabs.hpp).
 enum class GasDecomposition {
   none,     // whole on every rank (each rank solves the same gas, bitwise)
-  z_slabs,  // one slab of cells along z per rank; the momentum solve is the row-split Jacobi
-            // BiCGSTAB and the pressure solve hypre's PFMG over the ranks, on one rank too
+  z_slabs,  // one slab of cells along z per rank; the pressure solve is hypre's PFMG over the
+            // ranks (on one rank too), the momentum solve bicgstab_rows over the slabs' rows
   x_slabs,  // the same with slabs along x, as the DEM cuts its box (no periodic x)
+};
+
+// The momentum systems' solve: BiCGSTAB with the diagonal (Jacobi) preconditioner on the rows a
+// process owns (bicgstab_rows, rank_slabs.hpp), whole or split into slabs. The systems are
+// strongly diagonal at the gas step (on the paper's grid two iterations take the residual from
+// 1e-2 to 1e-9 of ||b||).
+struct MomentumSolveSettings {
+  double tolerance = 1e-8;  // on ||b - A u|| / ||b||
+  int max_iterations = 500;
 };
 
 struct SolverSettings {
@@ -96,7 +105,7 @@ struct SolverSettings {
   double momentum_relaxation = 1.0;  // implicit under-relaxation of the momentum predictor
   double pressure_relaxation = 1.0;
   PressureSolverSettings pressure_solver{};  // multigrid, to a relative residual of 1e-3
-  LinearSolverSettings momentum_solver{KrylovMethod::bicgstab, Preconditioner::diagonal, 1e-8, 500};
+  MomentumSolveSettings momentum_solver{};
   // advance(): steps between dt_min and dt_max, halved on failure, grown by 1.5 after easy steps.
   double dt_min = 1e-6;
   double dt_max = 1e-4;

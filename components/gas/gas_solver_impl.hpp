@@ -116,7 +116,6 @@ struct GasSolver::Impl {
   RowKrylovWork krylov;
 
   std::unique_ptr<PressureSolver> p_solver;
-  std::unique_ptr<LinearSolver> m_solver;
   int threads = 1;  // of the row loops, from SolverSettings::threads and the grid size
   double dt_next = 0.0;
 };

@@ -70,6 +70,7 @@ class StencilMatrix {
   double diagonal(std::size_t row) const { return a_.valuePtr()[diag_[row]]; }
   // Where add_diagonal and add_link write (positions in the value array; -1: no entry).
   int diagonal_slot(std::size_t row) const { return diag_[row]; }
+  const int* diagonal_slots() const { return diag_.data(); }
   int link_slot(std::size_t row, int link) const { return link_slot_[row][std::size_t(link)]; }
   Eigen::VectorXd& rhs() { return rhs_; }
   const SparseMatrix& matrix() const { return a_; }

@@ -46,6 +46,9 @@ struct MomentumRowFields {
   bool deferred = true;  // false for the upwind scheme (no deferred correction)
   // Outputs, by row: right-hand side, a_P, the guess (the current velocity), the seven values.
   double *b, *x, *a_diag, *val;
+  // SIMPLEC's velocity-correction coefficient of each row, eps_f A / (sum of the row's values)
+  // (fv::velocity_correction_coefficient); nullptr: not written here.
+  double* d_coef = nullptr;
   const int* outer;
   // Row r0 of a run: its node, its cell (the cell above the face: R), the strides.
   std::ptrdiff_t cell_stride;      // of the cell fields along c (R - L)

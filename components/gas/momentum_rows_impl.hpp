@@ -109,6 +109,12 @@ double assemble_run(const MomentumRowFields& a, const RowPattern& pat, std::size
     V mag;
     std::memcpy(&mag, &bits, sizeof mag);
     const V res = mag / (ap * a.u_ref);
+    if (a.d_coef != nullptr) {
+      V rowsum = zero;
+      for (int q = 0; q < len; ++q) rowsum += entry[q];
+      const V tiny = zero + 1e-300;
+      store<W>(a.d_coef + r, eps_f * a.area / (rowsum < tiny ? tiny : rowsum));  // std::max(rowsum, 1e-300)
+    }
     vmax = vmax < res ? res : vmax;  // std::max(v, res): a NaN residual is passed over
     // The values of each row.
     double* row = a.val + a.outer[r];

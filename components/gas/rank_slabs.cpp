@@ -171,30 +171,30 @@ void RowHalo::exchange(double* x, const GasRanks& ranks) const {
 
 namespace {
 
-// y[own] = A x over the owned rows (x's halo current).
-void multiply_rows(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, const RowSet& own) {
+// y = A x over the rows of `own` (x's halo current), calling after(r) as each row of y is done (the dot products
+// that read it, summed in row order).
+template <class After>
+void multiply_rows(const SparseMatrix& a, const double* x, double* y, const RowSet& own, After&& after) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* val = a.valuePtr();
-  const double* xv = x.data();
   own.for_each([&](std::size_t r) {
     double s = 0.0;
-    for (int q = outer[r]; q < outer[r + 1]; ++q) s += val[q] * xv[inner[q]];
-    y[Eigen::Index(r)] = s;
+    for (int q = outer[r]; q < outer[r + 1]; ++q) s += val[q] * x[inner[q]];
+    y[r] = s;
+    after(r);
   });
-}
-
-double dot_rows(const Eigen::VectorXd& u, const Eigen::VectorXd& v, const RowSet& own) {
-  double s = 0.0;
-  own.for_each([&](std::size_t r) { s += u[Eigen::Index(r)] * v[Eigen::Index(r)]; });
-  return s;
 }
 
 }  // namespace
 
+// Every pass over the rows does all that its values allow: the dot products are summed in the
+// loops that write their operands (in row order, each sum as a separate pass over the rows
+// would add it, so the bits are those of the unfused recurrences), and the Jacobi diagonal is read at
+// the stored diagonal's place. Five passes an iteration instead of nine.
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                 const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
-                                double tolerance, int max_iterations, RowKrylovWork& w) {
+                                double tolerance, int max_iterations, RowKrylovWork& w, const int* diagonal_slot) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   LinearSolveResult res;
@@ -202,81 +202,100 @@ LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b,
   if (x.size() != n) x = Eigen::VectorXd::Zero(n);
   for (Eigen::VectorXd* v : {&w.r, &w.r0, &w.p, &w.v, &w.s, &w.t, &w.y, &w.z, &w.inv_diag})
     if (v->size() != n) *v = Eigen::VectorXd::Zero(n);
-  const double rhs_sq = ranks.sum(dot_rows(b, b, own));
-  if (rhs_sq == 0.0) {
-    own.for_each([&](std::size_t r) { x[Eigen::Index(r)] = 0.0; });
-    return res;
-  }
-  // Jacobi: 1 / a_ii (1 where a row has no diagonal), as Eigen's DiagonalPreconditioner.
+  double* X = x.data();
+  const double* B = b.data();
+  double *R = w.r.data(), *R0 = w.r0.data(), *P = w.p.data(), *Vv = w.v.data(), *S = w.s.data(), *T = w.t.data(),
+         *Y = w.y.data(), *Z = w.z.data(), *D = w.inv_diag.data();
+  double rhs_sq = 0.0;
   {
+    // Jacobi: 1 / a_ii (1 where a row has no diagonal), as Eigen's DiagonalPreconditioner.
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
     const double* val = a.valuePtr();
     own.for_each([&](std::size_t r) {
+      rhs_sq += B[r] * B[r];
       double d = 0.0;
-      for (int q = outer[r]; q < outer[r + 1]; ++q)
-        if (std::size_t(inner[q]) == r) d = val[q];
-      w.inv_diag[Eigen::Index(r)] = d != 0.0 ? 1.0 / d : 1.0;
+      if (diagonal_slot != nullptr) {
+        d = diagonal_slot[r] >= 0 ? val[diagonal_slot[r]] : 0.0;
+      } else {
+        const int* e = inner + outer[r + 1];
+        const int* q = std::lower_bound(inner + outer[r], e, int(r));
+        if (q != e && std::size_t(*q) == r) d = val[q - inner];
+      }
+      D[r] = d != 0.0 ? 1.0 / d : 1.0;
     });
   }
-  auto residual = [&] {  // r = b - A x
-    halo.exchange(x.data(), ranks);
-    multiply_rows(a, x, w.t, own);
-    own.for_each([&](std::size_t r) {
-      const Eigen::Index i = Eigen::Index(r);
-      w.r[i] = b[i] - w.t[i];
+  rhs_sq = ranks.sum(rhs_sq);
+  if (rhs_sq == 0.0) {
+    own.for_each([&](std::size_t r) { X[r] = 0.0; });
+    return res;
+  }
+  // r = b - A x, and r . r.
+  auto residual = [&] {
+    halo.exchange(X, ranks);
+    double rr = 0.0;
+    multiply_rows(a, X, T, own, [&](std::size_t r) {
+      R[r] = B[r] - T[r];
+      rr += R[r] * R[r];
     });
+    return ranks.sum(rr);
   };
-  residual();
+  double r0_sq = residual();
   own.for_each([&](std::size_t r) {
-    const Eigen::Index i = Eigen::Index(r);
-    w.r0[i] = w.r[i];
-    w.p[i] = 0.0;
-    w.v[i] = 0.0;
+    R0[r] = R[r];
+    P[r] = 0.0;
+    Vv[r] = 0.0;
   });
-  double r0_sq = ranks.sum(dot_rows(w.r0, w.r0, own));
   double r_sq = r0_sq;
   double rho = 1.0, alpha = 1.0, om = 1.0;
+  double r0_r = r0_sq;  // r0 . r of the current r (r0 is r here)
   const double tol2 = tolerance * tolerance * rhs_sq;
   const double eps2 = std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon();
   int it = 0, restarts = 0;
   while (r_sq > tol2 && it < max_iterations) {
     const double rho_old = rho;
-    rho = ranks.sum(dot_rows(w.r0, w.r, own));
+    rho = r0_r;
     if (std::fabs(rho) < eps2 * r0_sq) {
       // r has become orthogonal to r0: restart from the true residual.
-      residual();
-      own.for_each([&](std::size_t r) { w.r0[Eigen::Index(r)] = w.r[Eigen::Index(r)]; });
-      rho = r0_sq = ranks.sum(dot_rows(w.r, w.r, own));
+      rho = r0_sq = residual();
+      own.for_each([&](std::size_t r) { R0[r] = R[r]; });
       if (restarts++ == 0) it = 0;
     }
     const double beta = (rho / rho_old) * (alpha / om);
     own.for_each([&](std::size_t r) {
-      const Eigen::Index i = Eigen::Index(r);
-      w.p[i] = w.r[i] + beta * (w.p[i] - om * w.v[i]);
-      w.y[i] = w.inv_diag[i] * w.p[i];
+      P[r] = R[r] + beta * (P[r] - om * Vv[r]);
+      Y[r] = D[r] * P[r];
     });
-    halo.exchange(w.y.data(), ranks);
-    multiply_rows(a, w.y, w.v, own);
-    alpha = rho / ranks.sum(dot_rows(w.r0, w.v, own));
+    halo.exchange(Y, ranks);
+    double r0_v = 0.0;
+    multiply_rows(a, Y, Vv, own, [&](std::size_t r) { r0_v += R0[r] * Vv[r]; });
+    alpha = rho / ranks.sum(r0_v);
     own.for_each([&](std::size_t r) {
-      const Eigen::Index i = Eigen::Index(r);
-      w.s[i] = w.r[i] - alpha * w.v[i];
-      w.z[i] = w.inv_diag[i] * w.s[i];
+      S[r] = R[r] - alpha * Vv[r];
+      Z[r] = D[r] * S[r];
     });
-    halo.exchange(w.z.data(), ranks);
-    multiply_rows(a, w.z, w.t, own);
-    double ts[2] = {dot_rows(w.t, w.t, own), dot_rows(w.t, w.s, own)};
+    halo.exchange(Z, ranks);
+    // Scalar accumulators (an array's address would keep its sums in memory, a store and a load
+    // a row); gathered into one array for the one reduction.
+    double tt = 0.0, tsum = 0.0;
+    multiply_rows(a, Z, T, own, [&](std::size_t r) {
+      tt += T[r] * T[r];
+      tsum += T[r] * S[r];
+    });
+    double ts[2] = {tt, tsum};
     ranks.sum(ts, 2);
     om = ts[0] > 0.0 ? ts[1] / ts[0] : 0.0;
-    double rr = 0.0;
+    double rr = 0.0, r0r = 0.0;  // r . r and r0 . r of the new r
     own.for_each([&](std::size_t r) {
-      const Eigen::Index i = Eigen::Index(r);
-      x[i] += alpha * w.y[i] + om * w.z[i];
-      w.r[i] = w.s[i] - om * w.t[i];
-      rr += w.r[i] * w.r[i];
+      X[r] += alpha * Y[r] + om * Z[r];
+      R[r] = S[r] - om * T[r];
+      rr += R[r] * R[r];
+      r0r += R0[r] * R[r];
     });
-    r_sq = ranks.sum(rr);
+    double sums[2] = {rr, r0r};
+    ranks.sum(sums, 2);
+    r_sq = sums[0];
+    r0_r = sums[1];
     ++it;
   }
   res.iterations = it;

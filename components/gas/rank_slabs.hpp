@@ -140,8 +140,11 @@ struct RowKrylovWork {
 // solution on return in the owned rows (the halo rows hold the last exchange). The Jacobi
 // preconditioner does not depend on the split, so the iterates on any rank count differ only
 // by the order of the dot products' sums.
+// diagonal_slot: where each row's diagonal is in a's values (StencilMatrix::diagonal_slots), or
+// nullptr to look for it.
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                 const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
-                                double tolerance, int max_iterations, RowKrylovWork& w);
+                                double tolerance, int max_iterations, RowKrylovWork& w,
+                                const int* diagonal_slot = nullptr);
 
 }  // namespace vb::gas
