@@ -944,6 +944,7 @@ class GasSolver::Step {
     const BoundaryLayout& lay = s_.layout_;
     // The owned rows' nodes along the slabs' axis (a rank owns whole planes of them).
     const int a = m_.split_axis, first = m_.own_first[c], last = m_.own_last[c];
+    const SmartFacesKernel faces = m_.rows_kernel.smart_faces;
     for (int d = 0; d < 3; ++d) {
       double* Fh = m_.face_flux[d].data();
       double* Dh = m_.face_dc[d].data();
@@ -969,6 +970,10 @@ class GasSolver::Step {
         const std::size_t n = lat.index(lo[0], j, k);
         const std::size_t qf = fl.index(lo[0], j, k);
         int i = 0;
+        if constexpr (Scheme == ConvectionScheme::smart) {
+          if (faces != nullptr)  // W at a time (momentum_rows.hpp), bitwise the loops below
+            i = faces(hi[0] - lo[0] + 1, Fd + qf, fa, fb, u + n, sd, Fh + n, Dh + n);
+        }
 #if defined(__SSE2__) && defined(__x86_64__)
         if constexpr (Scheme == ConvectionScheme::smart) {
           // Two faces per step (fv::smart_high_face_correction2, bitwise the scalar kernel).

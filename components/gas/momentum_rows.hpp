@@ -62,8 +62,14 @@ struct MomentumRowFields {
 using RunKernel = double (*)(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n,
                                    std::size_t node, std::size_t cell);
 
+// The SMART face pass of one lattice line (GasSolver::high_faces) W faces at a time: the first
+// count - count % W faces; returns how many.
+using SmartFacesKernel = int (*)(int count, const double* flux, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
+                                 std::ptrdiff_t stride, double* face_flux, double* face_dc);
+
 struct MomentumRowsKernel {
   RunKernel run = nullptr;  // nullptr: every row through the scalar loop
+  SmartFacesKernel smart_faces = nullptr;  // nullptr: two faces at a time (SSE2) or one
   int width = 1;
   const char* name = "scalar";
 };

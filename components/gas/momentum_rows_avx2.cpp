@@ -13,4 +13,9 @@ double assemble_run_avx2(const MomentumRowFields& a, const RowPattern& pat, std:
   return assemble_run<4>(a, pat, r0, n, node, cell);
 }
 
+int smart_faces_avx2(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
+                     std::ptrdiff_t sd, double* Fh, double* Dh) {
+  return smart_faces<4>(count, f, fa, fb, u, sd, Fh, Dh);
+}
+
 }  // namespace vb::gas

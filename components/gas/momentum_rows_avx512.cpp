@@ -13,4 +13,9 @@ double assemble_run_avx512(const MomentumRowFields& a, const RowPattern& pat, st
   return assemble_run<8>(a, pat, r0, n, node, cell);
 }
 
+int smart_faces_avx512(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
+                     std::ptrdiff_t sd, double* Fh, double* Dh) {
+  return smart_faces<8>(count, f, fa, fb, u, sd, Fh, Dh);
+}
+
 }  // namespace vb::gas

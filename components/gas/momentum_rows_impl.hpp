@@ -126,5 +126,37 @@ double assemble_run(const MomentumRowFields& a, const RowPattern& pat, std::size
   return v;
 }
 
+// The face pass's SMART faces of one lattice line, W at a time: faces [0, count - count % W) of
+// the line whose flux values start at f (the two that straddle each face at f + fa and f + fb)
+// and whose nodes start at u (stride sd along the face's axis); returns how many it did. Each
+// lane is fv::smart_high_face_correction2's lane, so bitwise fv::high_face_correction.
+template <int W>
+int smart_faces(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u, std::ptrdiff_t sd,
+                double* Fh, double* Dh) {
+  using V = typename Lanes<W>::value;
+  const V zero = V{} + 0.0;
+  const int n = count / W * W;
+  for (int i = 0; i < n; i += W) {
+    const V F = 0.5 * (load<W>(f + i + fa) + load<W>(f + i + fb));  // outward_flux(+1, a, b)
+    store<W>(Fh + i, F);
+    const double* um = u + i;
+    const V u_m1 = load<W>(um - sd), u_0 = load<W>(um), u_p1 = load<W>(um + sd), u_p2 = load<W>(um + 2 * sd);
+    const auto inflow = F < zero;
+    const V c = inflow ? u_p1 : u_0, d = inflow ? u_0 : u_p1, up = inflow ? u_p2 : u_m1;
+    const V dd = d - c;
+    const V r = (c - up) / dd;
+    // max(0, min(min(4 r, 3/4 + r/4), 2)) with std::min's and std::max's operand order.
+    const V four_r = 4.0 * r, quick = 0.75 + 0.25 * r;
+    const V m1 = quick < four_r ? quick : four_r;
+    const V m2 = 2.0 < m1 ? (zero + 2.0) : m1;
+    const V psi = m2 > zero ? m2 : zero;
+    const V higher = c + 0.5 * psi * dd;
+    const V face = dd == zero ? c : higher;
+    const V dc = -F * (face - c);
+    store<W>(Dh + i, F == zero ? zero : dc);  // no flow: +0, as the scalar function
+  }
+  return n;
+}
+
 }  // namespace
 }  // namespace vb::gas

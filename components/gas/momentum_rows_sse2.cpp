@@ -12,6 +12,11 @@ double assemble_run_avx2(const MomentumRowFields& a, const RowPattern& pat, std:
 double assemble_run_avx512(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node,
                          std::size_t cell);
 
+int smart_faces_avx2(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
+                     std::ptrdiff_t sd, double* Fh, double* Dh);
+int smart_faces_avx512(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
+                       std::ptrdiff_t sd, double* Fh, double* Dh);
+
 namespace {
 double assemble_run_sse2(const MomentumRowFields& a, const RowPattern& pat, std::size_t r0, std::size_t n, std::size_t node,
                        std::size_t cell) {
@@ -22,13 +27,13 @@ double assemble_run_sse2(const MomentumRowFields& a, const RowPattern& pat, std:
 MomentumRowsKernel momentum_rows_kernel(const std::string& request) {
   switch (simd::choose_isa(request, "gas", true)) {
     case simd::Isa::scalar:
-      return {nullptr, 1, "scalar"};
+      return {nullptr, nullptr, 1, "scalar"};
     case simd::Isa::avx2:
-      return {assemble_run_avx2, 4, "avx2"};
+      return {assemble_run_avx2, smart_faces_avx2, 4, "avx2"};
     case simd::Isa::avx512:
-      return {assemble_run_avx512, 8, "avx512"};
+      return {assemble_run_avx512, smart_faces_avx512, 8, "avx512"};
     default:
-      return {assemble_run_sse2, 2, "sse2"};
+      return {assemble_run_sse2, nullptr, 2, "sse2"};  // the face pass's own SSE2 loop
   }
 }
 
