@@ -269,6 +269,7 @@ GasSolver::GasSolver(GasConfig config)
     }
     m.a_diag[c].assign(n, 0.0);
     m.d_coef[c].assign(n, 0.0);
+    m.residual[c].assign(n, 0.0);
     m.x[c] = Eigen::VectorXd::Zero(Eigen::Index(n));
   }
 
@@ -821,6 +822,7 @@ class GasSolver::Step {
     const double* const Fh[3] = {m_.face_flux[0].data(), m_.face_flux[1].data(), m_.face_flux[2].data()};
     const double* const Dh[3] = {m_.face_dc[0].data(), m_.face_dc[1].data(), m_.face_dc[2].data()};
     double* const dcoef_out = d_in_assembly() ? m_.d_coef[c].data() : nullptr;
+    double* const res_out = m_.residual[c].data();
     auto row_residual = [&](std::size_t r) __attribute__((always_inline)) {
       const MomentumRow& mr = rows[r];
       const std::size_t R = mr.cell, L = mr.cell - std::size_t(csc);
@@ -893,6 +895,7 @@ class GasSolver::Step {
         for (int q = outer[r]; q < outer[r + 1]; ++q) rowsum += val[q];
         dcoef_out[r] = fv::velocity_correction_coefficient(eps_f, Ac, rowsum);
       }
+      res_out[r] = rhs - ax;
       return std::fabs(rhs - ax) / (ap * u_ref);
     };
     const MomentumRowsKernel kernel = m_.rows_kernel;
@@ -909,6 +912,7 @@ class GasSolver::Step {
     pr.area = Ac, pr.gravity = gc, pr.volume = V, pr.inv_dt = inv_dt, pr.viscosity = mu, pr.u_ref = u_ref;
     pr.wall_velocity = uwall;
     pr.d_coef = dcoef_out;
+    pr.residual = res_out;
     const std::uint32_t* run = m_.run_length[c].data();
     const std::uint32_t* pattern_of = m_.pattern_of[c].data();
     const RowPattern* pats = m_.patterns[c].data();
@@ -1065,8 +1069,12 @@ class GasSolver::Step {
     // halo and the exchanges are empty.)
     if (m_.slabs) m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
     const MomentumSolveSettings& ms = st_.momentum_solver;
+    // Without under-relaxation the system and the guess are the assembly's, and so is the first
+    // residual (summed in the order of a compressed-row product; the halo rows hold the same
+    // velocities on every rank of the window).
     const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks, ms.tolerance,
-                                               ms.max_iterations, m_.krylov, M.diagonal_slots());
+                                               ms.max_iterations, m_.krylov, M.diagonal_slots(),
+                                               alpha == 1.0 ? m_.residual[c].data() : nullptr);
     if (m_.slabs) m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
     rep_.momentum_iterations += lr.iterations;
     rep_.timings.solve_s += seconds_since(t_sol);

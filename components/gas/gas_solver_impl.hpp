@@ -77,6 +77,7 @@ struct GasSolver::Impl {
   std::array<std::vector<std::size_t>, 3> entry_node;  // the lattice node of each stored entry's column
   std::array<StencilMatrix, 3> momentum;
   std::array<std::vector<double>, 3> a_diag, d_coef;
+  std::array<std::vector<double>, 3> residual;  // b - A u of each row at its assembly
   std::array<Eigen::VectorXd, 3> x;
   Eigen::VectorXd res;
   // The high faces of the momentum control volumes of the lattice being assembled, per axis d

@@ -71,26 +71,28 @@ class HyprePfmg final : public PressureSolver {
     }
     auto t0 = std::chrono::steady_clock::now();
     create();  // MPI and the grid on the first solve, so that `vibrobed check` never starts MPI
-    // Interleaved values, point by point: centre, then the six links. A periodic axis of one
-    // cell links a row to itself: that link belongs to the centre.
-    vals_.resize(7 * (r1 - r0));
-    for (std::size_t q = r0; q < r1; ++q) {
-      double c = a.diag[q];
-      double* v = &vals_[7 * (q - r0)];
-      for (int l = 0; l < 6; ++l) {
-        const double w = a.link[l][q];
-        if (self_link_[l / 2]) {
-          c += w;
-          v[1 + l] = 0.0;
-        } else {
-          v[1 + l] = w;
-        }
-      }
-      v[0] = c;
-    }
-    HYPRE_Int entries[7] = {0, 1, 2, 3, 4, 5, 6};
+    // Each stencil entry from its own array of the box's rows (hypre reads one entry's values
+    // contiguously): the centre, then the six links. A periodic axis of one cell links a row to
+    // itself: that link belongs to the centre, and its entry is zero.
     const bool mine = r1 > r0;  // a rank past the slabs holds no box
-    if (mine) HYPRE_StructMatrixSetBoxValues(a_, lo_, hi_, 7, entries, vals_.data());
+    if (mine) {
+      const double* centre = a.diag.data() + r0;
+      if (self_link_[0] || self_link_[1] || self_link_[2]) {
+        vals_.assign(a.diag.begin() + std::ptrdiff_t(r0), a.diag.begin() + std::ptrdiff_t(r1));
+        zeros_.assign(r1 - r0, 0.0);
+        for (int l = 0; l < 6; ++l)
+          if (self_link_[l / 2])
+            for (std::size_t q = r0; q < r1; ++q) vals_[q - r0] += a.link[l][q];
+        centre = vals_.data();
+      }
+      HYPRE_Int entry = 0;
+      HYPRE_StructMatrixSetBoxValues(a_, lo_, hi_, 1, &entry, const_cast<double*>(centre));
+      for (int l = 0; l < 6; ++l) {
+        entry = HYPRE_Int(1 + l);
+        const double* w = self_link_[l / 2] ? zeros_.data() : a.link[l].data() + r0;
+        HYPRE_StructMatrixSetBoxValues(a_, lo_, hi_, 1, &entry, const_cast<double*>(w));
+      }
+    }
     HYPRE_StructMatrixAssemble(a_);
     if (mine) HYPRE_StructVectorSetBoxValues(b_, lo_, hi_, const_cast<double*>(a.rhs.data() + r0));
     HYPRE_StructVectorAssemble(b_);
@@ -212,7 +214,7 @@ class HyprePfmg final : public PressureSolver {
   HYPRE_StructStencil stencil_{};
   HYPRE_StructMatrix a_{};
   HYPRE_StructVector b_{}, x_{};
-  std::vector<double> vals_;
+  std::vector<double> vals_, zeros_;  // the centre and a zero entry where a row links to itself
 };
 
 }  // namespace

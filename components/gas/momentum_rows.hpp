@@ -49,6 +49,8 @@ struct MomentumRowFields {
   // SIMPLEC's velocity-correction coefficient of each row, eps_f A / (sum of the row's values)
   // (fv::velocity_correction_coefficient); nullptr: not written here.
   double* d_coef = nullptr;
+  // Each row's b - A u (the residual before its normalisation), the Krylov solve's first one.
+  double* residual = nullptr;
   const int* outer;
   // Row r0 of a run: its node, its cell (the cell above the face: R), the strides.
   std::ptrdiff_t cell_stride;      // of the cell fields along c (R - L)

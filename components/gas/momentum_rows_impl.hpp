@@ -103,6 +103,7 @@ double assemble_run(const MomentumRowFields& a, const RowPattern& pat, std::size
     V ax = zero;
     for (int q = 0; q < len; ++q) ax += entry[q] * load<W>(u + pat.entry_node[q]);
     const V diff = rhs - ax;
+    store<W>(a.residual + r, diff);
     M bits;
     std::memcpy(&bits, &diff, sizeof bits);
     bits &= abs_mask;

@@ -194,14 +194,17 @@ void multiply_rows(const SparseMatrix& a, const double* x, double* y, const RowS
 // the stored diagonal's place. Five passes an iteration instead of nine.
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                 const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
-                                double tolerance, int max_iterations, RowKrylovWork& w, const int* diagonal_slot) {
+                                double tolerance, int max_iterations, RowKrylovWork& w, const int* diagonal_slot,
+                                const double* initial_residual) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   LinearSolveResult res;
   const Eigen::Index n = b.size();
   if (x.size() != n) x = Eigen::VectorXd::Zero(n);
+  // The work vectors only grow: the gas's three lattices share them, each with its row count,
+  // and a solve reads only the entries of its rows that it has written.
   for (Eigen::VectorXd* v : {&w.r, &w.r0, &w.p, &w.v, &w.s, &w.t, &w.y, &w.z, &w.inv_diag})
-    if (v->size() != n) *v = Eigen::VectorXd::Zero(n);
+    if (v->size() < n) *v = Eigen::VectorXd::Zero(n);
   double* X = x.data();
   const double* B = b.data();
   double *R = w.r.data(), *R0 = w.r0.data(), *P = w.p.data(), *Vv = w.v.data(), *S = w.s.data(), *T = w.t.data(),
@@ -240,7 +243,16 @@ LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b,
     });
     return ranks.sum(rr);
   };
-  double r0_sq = residual();
+  double r0_sq = 0.0;
+  if (initial_residual == nullptr) {
+    r0_sq = residual();
+  } else {
+    own.for_each([&](std::size_t r) {
+      R[r] = initial_residual[r];
+      r0_sq += R[r] * R[r];
+    });
+    r0_sq = ranks.sum(r0_sq);
+  }
   own.for_each([&](std::size_t r) {
     R0[r] = R[r];
     P[r] = 0.0;

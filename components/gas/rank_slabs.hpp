@@ -128,7 +128,8 @@ class RowHalo {
   mutable std::vector<double> send_buf_, recv_buf_;
 };
 
-// Work vectors of bicgstab_rows (kept between solves, so a solve allocates nothing).
+// Work vectors of bicgstab_rows (kept between solves, so a solve allocates nothing; at least as
+// long as the largest system solved with them).
 struct RowKrylovWork {
   Eigen::VectorXd r, r0, p, v, s, t, y, z, inv_diag;
 };
@@ -141,10 +142,11 @@ struct RowKrylovWork {
 // preconditioner does not depend on the split, so the iterates on any rank count differ only
 // by the order of the dot products' sums.
 // diagonal_slot: where each row's diagonal is in a's values (StencilMatrix::diagonal_slots), or
-// nullptr to look for it.
+// nullptr to look for it. initial_residual: b - A x of the guess in the owned rows, as a
+// compressed-row product sums it (the momentum assembly's), or nullptr to compute it.
 LinearSolveResult bicgstab_rows(const SparseMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                 const RowSet& own, const RowHalo& halo, const GasRanks& ranks,
                                 double tolerance, int max_iterations, RowKrylovWork& w,
-                                const int* diagonal_slot = nullptr);
+                                const int* diagonal_slot = nullptr, const double* initial_residual = nullptr);
 
 }  // namespace vb::gas
