@@ -72,8 +72,8 @@ target_include_directories(vibrobed_components PRIVATE ${HYPRE_INCLUDE_DIR})
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set_source_files_properties(components/particles/dem/pair_batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(components/particles/dem/pair_batch_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
-  set_source_files_properties(components/gas/momentum_rows_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(components/gas/momentum_rows_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(components/gas/row_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(components/gas/row_kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
 endif()
 
 # Only the file that resolves the schema directory needs the install layout.

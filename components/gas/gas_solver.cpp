@@ -51,7 +51,7 @@ constexpr int kLinkSide[6] = {-1, 1, -1, 1, -1, 1};
 
 }  // namespace
 
-// Each row's RowPattern (momentum_rows.hpp) and the runs of consecutive rows that share one.
+// Each row's RowPattern (row_kernels.hpp) and the runs of consecutive rows that share one.
 // A row whose entries are not each written once (two links onto one column, a periodic axis of
 // one or two nodes) gets none: the scalar loop assembles it.
 void GasSolver::Impl::find_row_patterns(int c) {
@@ -350,7 +350,7 @@ GasSolver::GasSolver(GasConfig config)
     for (int q = 0; q < nnz; ++q) m.entry_node[c][std::size_t(q)] = m.mrows[c][std::size_t(A.innerIndexPtr()[q])].u;
     m.find_row_patterns(c);
   }
-  m.rows_kernel = momentum_rows_kernel(config_.solver.simd);
+  m.rows_kernel = gas_row_kernels(config_.solver.simd);
   m.pcell.resize(ncell);
   m.pfaces.assign(ncell, {});
   m.pkind.assign(ncell, {});
@@ -378,6 +378,18 @@ GasSolver::GasSolver(GasConfig config)
       pf.mrow = std::uint32_t(mrow);
       m.pfaces[r][l] = pf;
     }
+  }
+  m.pressure_run_length.assign(ncell, 0);
+  for (std::size_t r = ncell; r-- > 0;) {
+    bool next = r + 1 < ncell && m.pcell[r + 1] == m.pcell[r] + 1 && m.pkind[r + 1] == m.pkind[r] &&
+                m.cells[r + 1][0] == m.cells[r][0] + 1 && m.cells[r + 1][1] == m.cells[r][1] &&
+                m.cells[r + 1][2] == m.cells[r][2];
+    for (int l = 0; next && l < 6; ++l) {
+      if (m.pkind[r][l] == PressureLink::closed) continue;
+      const PressureFace &a = m.pfaces[r][l], &b = m.pfaces[r + 1][l];
+      next = b.face == a.face + 1 && b.cell_l == a.cell_l + 1 && b.cell_r == a.cell_r + 1 && b.mrow == a.mrow + 1;
+    }
+    m.pressure_run_length[r] = next ? m.pressure_run_length[r + 1] + 1 : 1;
   }
   m.pc.assign(ncell, 0.0);
 
@@ -605,6 +617,24 @@ void for_set(int nt, const RowSet& set, F&& f) {
   for (std::ptrdiff_t p = 0; p < std::ptrdiff_t(set.parts.size()); ++p)
     for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) f(r);
 }
+// f(b, e) for blocks [b, e) that cover the set's rows, shared out as max_over_blocks does.
+template <class F>
+void for_blocks(int nt, const RowSet& set, F&& f) {
+  if (set.parts.size() == 1) {
+    const std::size_t b = set.parts[0].begin, n = set.parts[0].size();
+    if (nt <= 1) return f(b, b + n);
+#pragma omp parallel num_threads(nt)
+    {
+      const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
+      f(b + n * t / m, b + n * (t + 1) / m);
+    }
+    return;
+  }
+  const RowRange* parts = set.parts.data();
+#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
+  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(set.parts.size()); ++q) f(parts[q].begin, parts[q].end);
+}
+
 // max(0, f(b, e) over blocks [b, e) that cover the set's rows): one range (the whole system, a
 // z-slab) split into one block per thread of the team, the short ranges of an x-slab shared out
 // whole. A maximum does not depend on the order, so neither does the result on the split.
@@ -898,7 +928,7 @@ class GasSolver::Step {
       res_out[r] = rhs - ax;
       return std::fabs(rhs - ax) / (ap * u_ref);
     };
-    const MomentumRowsKernel kernel = m_.rows_kernel;
+    const GasRowKernels kernel = m_.rows_kernel;
     // Runs of rows W at a time (bitwise row_residual's numbers), the rest row by row (every row
     // without a SIMD kernel).
     MomentumRowFields pr;
@@ -975,7 +1005,7 @@ class GasSolver::Step {
         const std::size_t qf = fl.index(lo[0], j, k);
         int i = 0;
         if constexpr (Scheme == ConvectionScheme::smart) {
-          if (faces != nullptr)  // W at a time (momentum_rows.hpp), bitwise the loops below
+          if (faces != nullptr)  // W at a time (row_kernels.hpp), bitwise the loops below
             i = faces(hi[0] - lo[0] + 1, Fd + qf, fa, fb, u + n, sd, Fh + n, Dh + n);
         }
 #if defined(__SSE2__) && defined(__x86_64__)
@@ -1095,7 +1125,7 @@ class GasSolver::Step {
     const double* const dcoef[3] = {m_.d_coef[0].data(), m_.d_coef[1].data(), m_.d_coef[2].data()};
     const double* const vel[3] = {f_.velocity[0].values.data(), f_.velocity[1].values.data(),
                                   f_.velocity[2].values.data()};
-    for_set(nt_, own, [&](std::size_t r) __attribute__((always_inline)) {
+    auto row = [&](std::size_t r) __attribute__((always_inline)) {
       const std::size_t cell = m_.pcell[r];
       double diag = fv::pressure_time_coefficient(eps[cell], psi_, V_, inv_dt_);
       P.rhs[r] = -cell_imbalance(r);
@@ -1123,6 +1153,42 @@ class GasSolver::Step {
         P.link[l][r] = link;
       }
       P.diag[r] = diag;
+    };
+    // Runs of cells W at a time (bitwise `row`'s numbers, row_kernels.hpp), the rest row by row.
+    const PressureRunKernel kernel = m_.rows_kernel.pressure_run;
+    const std::size_t W = std::size_t(m_.rows_kernel.width);
+    PressureRowFields pr;
+    pr.eps = eps, pr.rho = rho, pr.eps0 = m_.eps_old.values.data(), pr.rho0 = m_.rho_old.values.data();
+    for (int d = 0; d < 3; ++d) {
+      pr.flux[d] = m_.flux[d].values.data();
+      pr.flux_stride[d] = fs_[d][d];
+      pr.velocity[d] = vel[d];
+      pr.d_coef[d] = dcoef[d];
+      pr.area[d] = area[d];
+    }
+    pr.psi = psi_, pr.volume = V_, pr.inv_dt = inv_dt_;
+    pr.diag = P.diag.data(), pr.rhs = P.rhs.data();
+    for (int l = 0; l < 6; ++l) pr.link[l] = P.link[l].data();
+    const std::uint32_t* run = m_.pressure_run_length.data();
+    for_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
+      while (r < e) {
+        const std::size_t n = kernel != nullptr ? std::min<std::size_t>(run[r], e - r) / W * W : 0;
+        if (n == 0) {
+          row(r++);
+          continue;
+        }
+        PressureRunStart st;
+        st.cell = m_.pcell[r];
+        const auto& nd = m_.cells[r];
+        for (int d = 0; d < 3; ++d) st.flux[d] = m_.flux[d].index(nd[0], nd[1], nd[2]);
+        for (int l = 0; l < 6; ++l) {
+          st.kind[l] = m_.pkind[r][l];
+          const PressureFace& pf = m_.pfaces[r][l];
+          st.face[l] = pf.face, st.cell_l[l] = pf.cell_l, st.cell_r[l] = pf.cell_r, st.mrow[l] = pf.mrow;
+        }
+        kernel(pr, st, r, n);
+        r += n;
+      }
     });
   }
 

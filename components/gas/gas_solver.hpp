@@ -99,7 +99,7 @@ struct SolverSettings {
   // far more than they save on these systems (measured 10x slower on 2 loaded cores).
   int eigen_threads = 1;
   bool log_iterations = false;       // print the residuals of every outer iteration to stdout
-  // The momentum assembly's plain rows several at a time (momentum_rows.hpp): auto (the widest
+  // The momentum assembly's plain rows several at a time (row_kernels.hpp): auto (the widest
   // the CPU has), scalar, sse2, avx2 or avx512. Every choice gives the same bits.
   std::string simd = "auto";
   double momentum_relaxation = 1.0;  // implicit under-relaxation of the momentum predictor

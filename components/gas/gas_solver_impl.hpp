@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "components/gas/gas_solver.hpp"
-#include "components/gas/momentum_rows.hpp"
+#include "components/gas/row_kernels.hpp"
 
 namespace vb::gas {
 namespace detail {
@@ -60,6 +60,9 @@ struct GasSolver::Impl {
   std::vector<std::size_t> pcell;
   std::vector<std::array<detail::PressureFace, 6>> pfaces;
   std::vector<std::array<unsigned char, 6>> pkind;  // PressureLink::Kind of each face of a cell
+  // The cells that follow cell row r along x with faces that follow its faces, r included (a
+  // run the pressure row kernel assembles W at a time, row_kernels.hpp).
+  std::vector<std::uint32_t> pressure_run_length;
   GridField eps_old, rho_old, p_old, div, p_corr;
   std::array<GridField, 3> u_old, flux;
   double psi = 0.0;
@@ -68,12 +71,12 @@ struct GasSolver::Impl {
   std::array<std::vector<std::array<detail::MomentumLink, 6>>, 3> links;
   std::array<std::vector<unsigned char>, 3> interior;  // 1: a row of seven plain links
   // The rows that follow row r along x with its links, r included (consecutive rows, nodes and
-  // cells of one pattern: a run the SIMD kernel assembles W at a time, momentum_rows.hpp), and
+  // cells of one pattern: a run the SIMD kernel assembles W at a time, row_kernels.hpp), and
   // row r's pattern; run 0 for a row no pattern describes.
   std::array<std::vector<std::uint32_t>, 3> run_length, pattern_of;
   std::array<std::vector<RowPattern>, 3> patterns;
   void find_row_patterns(int c);  // fills the three above for lattice c (gas_solver.cpp)
-  MomentumRowsKernel rows_kernel;
+  GasRowKernels rows_kernel;
   std::array<std::vector<std::size_t>, 3> entry_node;  // the lattice node of each stored entry's column
   std::array<StencilMatrix, 3> momentum;
   std::array<std::vector<double>, 3> a_diag, d_coef;

@@ -1,11 +1,11 @@
 #pragma once
-// The run kernel for a vector width W (momentum_rows.hpp). Included by one translation unit
+// The run kernel for a vector width W (row_kernels.hpp). Included by one translation unit
 // per instruction set, each compiled with FMA contraction off; everything here has internal
 // linkage, so the linker cannot hand one variant's code to another.
 #include <cstdint>
 #include <cstring>
 
-#include "components/gas/momentum_rows.hpp"
+#include "components/gas/row_kernels.hpp"
 #include "framework/core/simd.hpp"
 
 namespace vb::gas {
@@ -157,6 +157,58 @@ int smart_faces(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb
     store<W>(Dh + i, F == zero ? zero : dc);  // no flow: +0, as the scalar function
   }
   return n;
+}
+
+// The pressure rows of a run, W at a time: each lane the scalar assemble_pressure's operations
+// (fv::pressure_time_coefficient, fv::mass_imbalance, fv::pressure_outlet, fv::pressure_face) in
+// its order.
+template <int W>
+void pressure_run(const PressureRowFields& a, const PressureRunStart& s, std::size_t r0, std::size_t n) {
+  using V = typename Lanes<W>::value;
+  using M = typename Lanes<W>::mask;
+  const V zero = V{} + 0.0, half = zero + 0.5;
+  const M abs_mask = M{} + std::int64_t(0x7fffffffffffffffLL);
+  constexpr int kAxisOf[6] = {0, 0, 1, 1, 2, 2};
+  constexpr int kSideOf[6] = {-1, 1, -1, 1, -1, 1};
+  for (std::size_t g = 0; g < n; g += W) {
+    const std::size_t r = r0 + g, cell = s.cell + g;
+    const V eps = load<W>(a.eps + cell), rho = load<W>(a.rho + cell);
+    V diag = eps * a.psi * a.volume * a.inv_dt;
+    V imb = (eps * rho - load<W>(a.eps0 + cell) * load<W>(a.rho0 + cell)) * a.volume * a.inv_dt;
+    for (int d = 0; d < 3; ++d) {
+      const double* f = a.flux[d] + s.flux[d] + g;
+      imb += load<W>(f + a.flux_stride[d]) - load<W>(f);
+    }
+    store<W>(a.rhs + r, -imb);
+#pragma GCC unroll 6
+    for (int l = 0; l < 6; ++l) {
+      V link = zero;
+      if (s.kind[l] != 0) {
+        const int d = kAxisOf[l];
+        const V eps_f = half * (load<W>(a.eps + s.cell_l[l] + g) + load<W>(a.eps + s.cell_r[l] + g));
+        const V rho_f = half * (load<W>(a.rho + s.cell_l[l] + g) + load<W>(a.rho + s.cell_r[l] + g));
+        const V dc = load<W>(a.d_coef[d] + s.mrow[l] + g);
+        const V cf = eps_f * rho_f * dc * a.area[d];
+        if (s.kind[l] == 2) {
+          diag += 2.0 * cf;  // pressure_outlet
+        } else {
+          const V v = load<W>(a.velocity[d] + s.face[l] + g);
+          const V uout = kSideOf[l] > 0 ? v : -v;
+          M bits;
+          std::memcpy(&bits, &uout, sizeof bits);
+          bits &= abs_mask;
+          V mag;
+          std::memcpy(&mag, &bits, sizeof mag);
+          const V gc = eps_f * a.psi * mag * a.area[d];
+          const auto out = uout > zero;
+          diag += out ? cf + gc : cf;
+          link = out ? -cf : -cf - gc;
+        }
+      }
+      store<W>(a.link[l] + r, link);
+    }
+    store<W>(a.diag + r, diag);
+  }
 }
 
 }  // namespace

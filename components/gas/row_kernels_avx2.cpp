@@ -1,10 +1,10 @@
 // The momentum rows' runs 4 at a time (avx2), chosen at run time when the CPU has it
-// (momentum_rows_sse2.cpp).
+// (row_kernels_sse2.cpp).
 #if defined(__GNUC__) && defined(__x86_64__)
 #pragma GCC target("avx2")
 #endif
 #pragma GCC optimize("fp-contract=off")
-#include "components/gas/momentum_rows_impl.hpp"
+#include "components/gas/row_kernels_impl.hpp"
 
 namespace vb::gas {
 
@@ -16,6 +16,10 @@ double assemble_run_avx2(const MomentumRowFields& a, const RowPattern& pat, std:
 int smart_faces_avx2(int count, const double* f, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
                      std::ptrdiff_t sd, double* Fh, double* Dh) {
   return smart_faces<4>(count, f, fa, fb, u, sd, Fh, Dh);
+}
+
+void pressure_run_avx2(const PressureRowFields& a, const PressureRunStart& s, std::size_t r0, std::size_t n) {
+  pressure_run<4>(a, s, r0, n);
 }
 
 }  // namespace vb::gas

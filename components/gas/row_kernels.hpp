@@ -1,5 +1,6 @@
 #pragma once
-// The rows of a momentum system assembled several at a time (SIMD).
+// The gas's row loops several rows at a time (SIMD): the momentum rows, the SMART face pass of
+// the momentum assembly and the pressure-correction rows.
 //
 // Rows that follow each other along x with the same links (a run: consecutive rows, nodes and
 // cells, one RowPattern) read and write consecutive memory, so W of them go through one pass of
@@ -9,7 +10,8 @@
 // Each lane does exactly the scalar assembly's IEEE operations in its order (the translation
 // units are compiled with FMA contraction off), so the matrix, right-hand side, a_P, guess and
 // residual are bitwise those of GasSolver's row-by-row loop, which stays the reference
-// (GasMomentumRows tests) and assembles every row that is not in a run of W.
+// (GasRowKernels tests) and assembles every row that is not in a run of W; likewise the faces
+// and the pressure rows.
 #include <cstddef>
 #include <string>
 
@@ -69,15 +71,40 @@ using RunKernel = double (*)(const MomentumRowFields& a, const RowPattern& pat, 
 using SmartFacesKernel = int (*)(int count, const double* flux, std::ptrdiff_t fa, std::ptrdiff_t fb, const double* u,
                                  std::ptrdiff_t stride, double* face_flux, double* face_dc);
 
-struct MomentumRowsKernel {
+// The pressure-correction rows (GasSolver's assemble_pressure) of a run of cells along x whose
+// faces follow each other too (consecutive cells, faces, cells either side and momentum rows, the
+// same kinds of faces), W at a time.
+struct PressureRowFields {
+  const double *eps, *rho, *eps0, *rho0;  // cell fields
+  const double* flux[3];                  // mass flows of the three face lattices
+  std::ptrdiff_t flux_stride[3];          // of flux d along d (the cell's high face from its low one)
+  const double* velocity[3];
+  const double* d_coef[3];  // SIMPLEC's d by momentum row
+  double area[3], psi, volume, inv_dt;
+  double *diag, *rhs, *link[6];  // the stencil's rows (CellStencil)
+};
+// The first cell of a run: its flat index, the flux index of its low faces, and per link the kind
+// (0 closed, 1 interior, 2 outlet: PressureLink::Kind) and the face's flux node, the cells below
+// and above it and its momentum row.
+struct PressureRunStart {
+  std::size_t cell = 0, flux[3]{};
+  unsigned char kind[6]{};
+  std::size_t face[6]{}, cell_l[6]{}, cell_r[6]{}, mrow[6]{};
+};
+// Rows [r0, r0 + n) (n a multiple of the width) of the run starting with s.
+using PressureRunKernel = void (*)(const PressureRowFields& a, const PressureRunStart& s, std::size_t r0,
+                                   std::size_t n);
+
+struct GasRowKernels {
   RunKernel run = nullptr;  // nullptr: every row through the scalar loop
   SmartFacesKernel smart_faces = nullptr;  // nullptr: two faces at a time (SSE2) or one
+  PressureRunKernel pressure_run = nullptr;  // nullptr: every pressure row through the scalar loop
   int width = 1;
   const char* name = "scalar";
 };
 
 // request: "auto" (the widest the CPU has), "scalar", "sse2", "avx2" or "avx512"; a ConfigError
 // for an unknown one or one the CPU lacks.
-MomentumRowsKernel momentum_rows_kernel(const std::string& request);
+GasRowKernels gas_row_kernels(const std::string& request);
 
 }  // namespace vb::gas

@@ -1,8 +1,9 @@
-// The momentum assembly's SIMD rows (components/gas/momentum_rows.hpp) against the scalar
-// row-by-row loop, which is the reference: every width must give the same bits. The scenes cover
+// The gas's SIMD row kernels (components/gas/row_kernels.hpp: the momentum rows, the SMART face
+// pass, the pressure-correction rows) against the scalar loops, which are the reference: every
+// width must give the same bits. The scenes cover
 // what the row patterns encode: no-slip and free-slip walls (images that fold into the diagonal
 // or read a fixed value), a moving wall (Method 4's sliding walls: the wall-velocity terms),
-// periodic axes (wrapped columns), the inlet and outlet, beads that move (a drag coefficient and
+// periodic axes (wrapped columns), the inlet and the outlet (its pressure faces), beads that move (a drag coefficient and
 // source on the right-hand side), the upwind and SMART schemes, and one and two threads.
 #include <gtest/gtest.h>
 
@@ -15,7 +16,7 @@
 #include "components/coupling/drag_coupling.hpp"
 #include "components/coupling/void_fraction.hpp"
 #include "components/gas/gas_solver.hpp"
-#include "components/gas/momentum_rows.hpp"
+#include "components/gas/row_kernels.hpp"
 #include "framework/core/errors.hpp"
 
 using namespace vb::gas;
@@ -78,7 +79,7 @@ std::vector<std::string> widths() {
   std::vector<std::string> w;
   for (const char* k : {"sse2", "avx2", "avx512"}) {
     try {
-      momentum_rows_kernel(k);
+      gas_row_kernels(k);
       w.emplace_back(k);
     } catch (const vb::ConfigError&) {  // not on this CPU
     }
@@ -88,7 +89,7 @@ std::vector<std::string> widths() {
 
 }  // namespace
 
-TEST(GasMomentumRows, EveryWidthIsTheScalarLoopBitwise) {
+TEST(GasRowKernels, EveryWidthIsTheScalarLoopBitwise) {
   const std::vector<Scene> scenes = {
       {},                                                                              // the paper's walls
       {SideWall::free_slip, SideWall::no_slip, ConvectionScheme::smart, false, 1},     // free-slip images
@@ -105,8 +106,8 @@ TEST(GasMomentumRows, EveryWidthIsTheScalarLoopBitwise) {
   }
 }
 
-TEST(GasMomentumRows, UnknownOrUnsupportedWidthIsAConfigError) {
-  EXPECT_THROW(momentum_rows_kernel("avx1024"), vb::ConfigError);
-  EXPECT_EQ(std::string(momentum_rows_kernel("scalar").name), "scalar");
-  EXPECT_EQ(momentum_rows_kernel("scalar").run, nullptr);
+TEST(GasRowKernels, UnknownOrUnsupportedWidthIsAConfigError) {
+  EXPECT_THROW(gas_row_kernels("avx1024"), vb::ConfigError);
+  EXPECT_EQ(std::string(gas_row_kernels("scalar").name), "scalar");
+  EXPECT_EQ(gas_row_kernels("scalar").run, nullptr);
 }
