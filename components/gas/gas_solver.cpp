@@ -951,11 +951,14 @@ class GasSolver::Step {
     return m_.ranks.max(max_over_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
       double v = 0.0;
       while (r < e) {
-        const std::size_t n = runs ? std::min<std::size_t>(run[r], e - r) / W * W : 0;
-        if (n > 0) {
-          const double w = kernel.run(pr, pats[pattern_of[r]], r, n, rows[r].u, rows[r].cell);
+        const std::size_t len = runs ? std::min<std::size_t>(run[r], e - r) : 0;
+        if (len > 0) {
+          const std::size_t n = len / W * W;
+          const RunKernel k = n > 0 ? kernel.run : kernel.run_one;
+          const std::size_t m = n > 0 ? n : len;
+          const double w = k(pr, pats[pattern_of[r]], r, m, rows[r].u, rows[r].cell);
           v = std::max(v, w);
-          r += n;
+          r += m;
         } else {
           v = std::max(v, row_residual(r));
           ++r;
@@ -1172,11 +1175,13 @@ class GasSolver::Step {
     const std::uint32_t* run = m_.pressure_run_length.data();
     for_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
       while (r < e) {
-        const std::size_t n = kernel != nullptr ? std::min<std::size_t>(run[r], e - r) / W * W : 0;
-        if (n == 0) {
+        const std::size_t len = kernel != nullptr ? std::min<std::size_t>(run[r], e - r) : 0;
+        if (len == 0) {
           row(r++);
           continue;
         }
+        const std::size_t n = len / W * W > 0 ? len / W * W : len;
+        const PressureRunKernel k = len / W * W > 0 ? kernel : m_.rows_kernel.pressure_run_one;
         PressureRunStart st;
         st.cell = m_.pcell[r];
         const auto& nd = m_.cells[r];
@@ -1186,7 +1191,7 @@ class GasSolver::Step {
           const PressureFace& pf = m_.pfaces[r][l];
           st.face[l] = pf.face, st.cell_l[l] = pf.cell_l, st.cell_r[l] = pf.cell_r, st.mrow[l] = pf.mrow;
         }
-        kernel(pr, st, r, n);
+        k(pr, st, r, n);
         r += n;
       }
     });

@@ -99,6 +99,10 @@ struct GasRowKernels {
   RunKernel run = nullptr;  // nullptr: every row through the scalar loop
   SmartFacesKernel smart_faces = nullptr;  // nullptr: two faces at a time (SSE2) or one
   PressureRunKernel pressure_run = nullptr;  // nullptr: every pressure row through the scalar loop
+  // The same kernels one row at a time, for the rows of a run beyond its last multiple of the
+  // width (cheaper than the general loops, which look each link up).
+  RunKernel run_one = nullptr;
+  PressureRunKernel pressure_run_one = nullptr;
   int width = 1;
   const char* name = "scalar";
 };

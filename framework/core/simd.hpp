@@ -12,6 +12,10 @@ namespace vb::simd {
 // W doubles and a mask of W lanes. (GCC ignores a vector_size that depends on a template
 // parameter: one specialisation per width.)
 template <int W> struct Lanes;
+template <> struct Lanes<1> {  // one lane: the same kernels row by row
+  typedef double value __attribute__((vector_size(8)));
+  typedef std::int64_t mask __attribute__((vector_size(8)));
+};
 template <> struct Lanes<2> {
   typedef double value __attribute__((vector_size(16)));
   typedef std::int64_t mask __attribute__((vector_size(16)));
