@@ -617,48 +617,40 @@ void for_set(int nt, const RowSet& set, F&& f) {
   for (std::ptrdiff_t p = 0; p < std::ptrdiff_t(set.parts.size()); ++p)
     for (std::size_t r = parts[p].begin; r < parts[p].end; ++r) f(r);
 }
-// f(b, e) for blocks [b, e) that cover the set's rows, shared out as max_over_blocks does.
+// f(b, e, slot) for blocks [b, e) that cover the set's rows: one range (the whole system, a
+// z-slab) split into one block per thread of the team, the short ranges of an x-slab (one per
+// lattice line) shared out whole. Each block has its own slot, below block_slots(nt, set).
+inline std::size_t block_slots(int nt, const RowSet& set) {
+  return set.parts.size() == 1 ? std::size_t(std::max(nt, 1)) : set.parts.size();
+}
 template <class F>
 void for_blocks(int nt, const RowSet& set, F&& f) {
   if (set.parts.size() == 1) {
     const std::size_t b = set.parts[0].begin, n = set.parts[0].size();
-    if (nt <= 1) return f(b, b + n);
+    if (nt <= 1) return f(b, b + n, std::size_t(0));
 #pragma omp parallel num_threads(nt)
     {
+      // The team may be smaller than asked for (OMP_DYNAMIC, thread limits): split by its size.
       const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
-      f(b + n * t / m, b + n * (t + 1) / m);
+      f(b + n * t / m, b + n * (t + 1) / m, t);
     }
     return;
   }
   const RowRange* parts = set.parts.data();
 #pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
-  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(set.parts.size()); ++q) f(parts[q].begin, parts[q].end);
+  for (std::ptrdiff_t q = 0; q < std::ptrdiff_t(set.parts.size()); ++q)
+    f(parts[q].begin, parts[q].end, std::size_t(q));
 }
 
-// max(0, f(b, e) over blocks [b, e) that cover the set's rows): one range (the whole system, a
-// z-slab) split into one block per thread of the team, the short ranges of an x-slab shared out
-// whole. A maximum does not depend on the order, so neither does the result on the split.
+// max(0, f(b, e) over the blocks of for_blocks). A maximum does not depend on the order, so
+// neither does the result on the split.
 template <class F>
 double max_over_blocks(int nt, const RowSet& set, F&& f) {
-  if (set.parts.size() == 1) {
-    const std::size_t b = set.parts[0].begin, n = set.parts[0].size();
-    if (nt <= 1) return std::max(0.0, f(b, b + n));
-    std::vector<double> part(std::size_t(nt), 0.0);
-#pragma omp parallel num_threads(nt)
-    {
-      // The team may be smaller than asked for (OMP_DYNAMIC, thread limits): split by its size.
-      const std::size_t t = std::size_t(omp_get_thread_num()), m = std::size_t(omp_get_num_threads());
-      part[t] = f(b + n * t / m, b + n * (t + 1) / m);
-    }
-    double v = 0.0;
-    for (double q : part) v = std::max(v, q);
-    return v;
-  }
-  const RowRange* parts = set.parts.data();
-  const std::ptrdiff_t np = std::ptrdiff_t(set.parts.size());
+  if (set.parts.size() == 1 && nt <= 1) return std::max(0.0, f(set.parts[0].begin, set.parts[0].end));
+  std::vector<double> part(block_slots(nt, set), 0.0);
+  for_blocks(nt, set, [&](std::size_t b, std::size_t e, std::size_t slot) { part[slot] = f(b, e); });
   double v = 0.0;
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1) reduction(max : v)
-  for (std::ptrdiff_t q = 0; q < np; ++q) v = std::max(v, f(parts[q].begin, parts[q].end));
+  for (double q : part) v = std::max(v, q);
   return v;
 }
 // max(0, f(r) over the set's rows) by std::max (a NaN f(r) is passed over), as max_over_blocks.
@@ -925,8 +917,9 @@ class GasSolver::Step {
         for (int q = outer[r]; q < outer[r + 1]; ++q) rowsum += val[q];
         dcoef_out[r] = fv::velocity_correction_coefficient(eps_f, Ac, rowsum);
       }
-      res_out[r] = rhs - ax;
-      return std::fabs(rhs - ax) / (ap * u_ref);
+      const double residual = rhs - ax;
+      res_out[r] = residual;
+      return std::fabs(residual) / (ap * u_ref);
     };
     const GasRowKernels kernel = m_.rows_kernel;
     // Runs of rows W at a time (bitwise row_residual's numbers), the rest row by row (every row
@@ -1173,7 +1166,7 @@ class GasSolver::Step {
     pr.diag = P.diag.data(), pr.rhs = P.rhs.data();
     for (int l = 0; l < 6; ++l) pr.link[l] = P.link[l].data();
     const std::uint32_t* run = m_.pressure_run_length.data();
-    for_blocks(nt_, own, [&](std::size_t r, std::size_t e) {
+    for_blocks(nt_, own, [&](std::size_t r, std::size_t e, std::size_t) {
       while (r < e) {
         const std::size_t len = kernel != nullptr ? std::min<std::size_t>(run[r], e - r) : 0;
         if (len == 0) {
