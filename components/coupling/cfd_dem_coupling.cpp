@@ -118,10 +118,10 @@ class CfdDemCoupling final : public Component {
         // Onto the ranks that own the nodes where the gas is split (rank_sums.hpp), onto every
         // rank where each holds the whole gas.
         gas::InterphaseExchange sum = accumulator_->accumulated();
-        if (gas_->spans) {
+        if (gas_->boxes) {
           std::vector<GridField*> fields;
           for (int c = 0; c < 3; ++c) fields.push_back(&sum.coefficient[c]), fields.push_back(&sum.source[c]);
-          gas::sum_onto_owners(fields, *gas_->spans, parallel::comm());
+          gas::sum_onto_owners(fields, *gas_->boxes, parallel::comm());
         } else {
           sum = summed_over_ranks(std::move(sum));
         }

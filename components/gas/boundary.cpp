@@ -120,7 +120,7 @@ inline int image_index(const CellImage& im) { return im.image; }
 // n_d only, so it is evaluated once per ghost plane rather than once per node.
 template <class Image, class F>
 void for_halo_along(const GridField& u, int d, const int lo[3], const int hi[3], const int core_lo[3],
-                    const int core_hi[3], Layers layers, Image&& image, F&& f) {
+                    const int core_hi[3], const NodeWindow& window, Image&& image, F&& f) {
   int a0[3], a1[3];
   for (int e = 0; e < 3; ++e) {
     if (e < d) {
@@ -146,8 +146,7 @@ void for_halo_along(const GridField& u, int d, const int lo[3], const int hi[3],
       const std::ptrdiff_t to_image = std::ptrdiff_t(image_index(im) - nd) * stride_d;
       int b0[3] = {a0[0], a0[1], a0[2]}, b1[3] = {a1[0], a1[1], a1[2]};
       b0[d] = b1[d] = nd;
-      b0[layers.axis] = std::max(b0[layers.axis], layers.k0);
-      b1[layers.axis] = std::min(b1[layers.axis], layers.k1 - 1);
+      window.clip(b0, b1);
       for (int k = b0[2]; k <= b1[2]; ++k)
         for (int j = b0[1]; j <= b1[1]; ++j) {
           const std::size_t q = u.index(b0[0], j, k);
@@ -159,7 +158,7 @@ void for_halo_along(const GridField& u, int d, const int lo[3], const int hi[3],
 
 }  // namespace
 
-void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, Layers layers) {
+void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, NodeWindow window) {
   const StaggeredGrid& g = b.grid();
   const int h = f.grid.halo;
   int lo[3], hi[3], clo[3], chi[3];
@@ -176,7 +175,7 @@ void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double
       im.image = b.cell_image(d, n, im.outlet);
       return im;
     };
-    for_halo_along(f, d, lo, hi, clo, chi, layers, image, [&](const CellImage& im, std::size_t q, std::ptrdiff_t to) {
+    for_halo_along(f, d, lo, hi, clo, chi, window, image, [&](const CellImage& im, std::size_t q, std::ptrdiff_t to) {
       const double x = v[std::ptrdiff_t(q) + to];
       v[q] = (im.outlet && kind == CellHalo::pressure) ? 2.0 * outlet_pressure - x : x;
     });
@@ -184,7 +183,7 @@ void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double
 }
 
 void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const BoundaryValues& v,
-                        const GridField& eps, Layers layers) {
+                        const GridField& eps, NodeWindow window) {
   const StaggeredGrid& g = b.grid();
   const int h = u.grid.halo;
   int lo[3], hi[3], clo[3], chi[3];
@@ -200,8 +199,7 @@ void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const Boun
     int a0[3] = {clo[0], clo[1], clo[2]}, a1[3] = {chi[0], chi[1], chi[2]};
     a0[c] = a1[c] = plane;
     if (!b.is_fixed(c, c, plane) && !b.is_inlet(c, c, plane)) continue;
-    a0[layers.axis] = std::max(a0[layers.axis], layers.k0);
-    a1[layers.axis] = std::min(a1[layers.axis], layers.k1 - 1);
+    window.clip(a0, a1);
     for (int k = a0[2]; k <= a1[2]; ++k)
       for (int j = a0[1]; j <= a1[1]; ++j)
         for (int i = a0[0]; i <= a1[0]; ++i) {
@@ -215,7 +213,7 @@ void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const Boun
   double* x = u.values.data();
   for (int d = 0; d < 3; ++d) {
     auto image = [&](int n) { return b.face_image(c, d, n); };
-    for_halo_along(u, d, lo, hi, clo, chi, layers, image, [&](const NodeImage& im, std::size_t q, std::ptrdiff_t to) {
+    for_halo_along(u, d, lo, hi, clo, chi, window, image, [&](const NodeImage& im, std::size_t q, std::ptrdiff_t to) {
       x[q] = im.sign * x[std::ptrdiff_t(q) + to] + im.wall_factor * v.wall_velocity_z;
     });
   }
@@ -257,7 +255,7 @@ void fill_gradient_halo(const BoundaryLayout& b, int c, GridField& f) {
   double* x = f.values.data();
   for (int d = 0; d < 3; ++d) {
     auto image = [&](int n) { return b.face_image(c, d, n); };
-    for_halo_along(f, d, lo, hi, clo, chi, Layers{}, image,
+    for_halo_along(f, d, lo, hi, clo, chi, NodeWindow{}, image,
                    [&](const NodeImage&, std::size_t q, std::ptrdiff_t to) { x[q] = x[std::ptrdiff_t(q) + to]; });
   }
 }

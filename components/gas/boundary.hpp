@@ -10,6 +10,8 @@
 //
 // One set of rules serves both the halo fill (explicit terms, TVD upwind values, interpolation
 // to particles) and the links of the implicit matrices, so the two can never disagree.
+#include <algorithm>
+#include <array>
 #include <functional>
 
 #include "components/gas/fields.hpp"
@@ -103,21 +105,30 @@ BoundaryValues evaluate_boundaries(const BoundaryConditions& bc, double t);
 // outlet either zero gradient (scalars) or odd reflection about the outlet pressure.
 enum class CellHalo { zero_gradient, pressure };
 
-// The layers along one axis a fill touches, [k0, k1) (ghost layers included: k may be negative
-// or past the last cell): a rank of the gas's slabs fills only its window, whose nodes are
-// current (gas_solver.cpp). A ghost's image lies in the same layer for the ghosts across the
-// other axes and in the core next to the ghost layer along this one, so the window's ghosts read
-// only the window (x_slabs refuse a periodic x, whose images would lie across the box).
-struct Layers {
-  int axis = 2;
-  int k0 = -(1 << 28), k1 = 1 << 28;
+// The nodes a fill touches, [lo[d], hi[d]) along each axis (ghost layers included: an index may
+// be negative or past the last cell): a rank of the gas's split fills only its window, whose
+// nodes are current (gas_solver.cpp). A ghost's image lies in the same layers as the ghost
+// along the other axes and in the core next to the ghost layer along its own, so the window's
+// ghosts read only the window (a box split along x refuses a periodic x, whose images would lie
+// across the box).
+struct NodeWindow {
+  static constexpr int kUnbounded = 1 << 28;
+  std::array<int, 3> lo{-kUnbounded, -kUnbounded, -kUnbounded}, hi{kUnbounded, kUnbounded, kUnbounded};
+  bool bounded(int d) const { return lo[std::size_t(d)] > -kUnbounded || hi[std::size_t(d)] < kUnbounded; }
+  // b0/b1 (inclusive node ranges per axis) cut to the window.
+  void clip(int b0[3], int b1[3]) const {
+    for (int d = 0; d < 3; ++d) {
+      b0[d] = std::max(b0[d], lo[std::size_t(d)]);
+      b1[d] = std::min(b1[d], hi[std::size_t(d)] - 1);
+    }
+  }
 };
-void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, Layers layers = {});
+void fill_cell_halo(const BoundaryLayout& b, GridField& f, CellHalo kind, double outlet_pressure, NodeWindow window = {});
 
 // Ghost and fixed nodes of the face lattice of velocity component c. `void_fraction` (halo
 // filled) gives the inlet's interstitial velocity U / eps.
 void fill_velocity_halo(const BoundaryLayout& b, int c, GridField& u, const BoundaryValues& v,
-                        const GridField& void_fraction, Layers layers = {});
+                        const GridField& void_fraction, NodeWindow window = {});
 
 // Ghost and boundary nodes of a face-lattice gradient field (the pressure gradient read by the
 // particles): boundary faces copy their active neighbour, ghosts are even images, periodic wraps.

@@ -165,50 +165,73 @@ GasSolver::GasSolver(GasConfig config)
     m.flux[c].allocate(grid_.faces(c), 1, 0.0);
   }
 
-  // Over ranks: this rank's slab of cells (along z, or along x as the DEM cuts its box) and the
-  // rows it owns in each system (rank_slabs.hpp).
+  // Over ranks: this rank's box of cells in a grid of columns along x by rows along z (z_slabs:
+  // one column, x_slabs: one row) and the rows it owns in each system (rank_slabs.hpp).
   const GasDecomposition dec = config_.solver.decomposition;
   m.slabs = dec != GasDecomposition::none;
-  m.split_axis = dec == GasDecomposition::x_slabs ? 0 : 2;
-  const int a = m.split_axis;
-  if (dec == GasDecomposition::x_slabs && layout_.kind(0) == AxisKind::periodic)
-    throw ConfigError("the gas's x-slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
+  const bool periodic_x = layout_.kind(0) == AxisKind::periodic;
   const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
   const int me = nranks > 1 ? parallel::rank() : 0;
   if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
-  // At most one slab per cell layer: past n_a ranks the others hold no rows (they wait for the
-  // gas's reductions and gathers, as for its whole step on every rank before).
-  const int na = grid_.n(a);
-  const int slabs = std::min(nranks, na);
-  constexpr int kUnbounded = 1 << 28;
-  // Rank r's nodes along a: [lo, hi) in cell layers (a lattice's last face to the last slab);
-  // its window kWindowLayers further on either side (unbounded at the ends of the row of slabs).
+  // At most one box per cell along each axis: past them the other ranks hold no rows (they wait
+  // for the gas's reductions and gathers, as for its whole step on every rank before).
+  std::array<int, 2> shape{1, 1};  // columns along x, rows along z
+  if (dec == GasDecomposition::z_slabs) shape = {1, std::min(nranks, grid_.n(2))};
+  if (dec == GasDecomposition::x_slabs) shape = {std::min(nranks, grid_.n(0)), 1};
+  if (dec == GasDecomposition::boxes) {
+    const std::array<int, 2> asked = config_.solver.rank_grid;
+    if (asked[0] > 0 && asked[1] > 0) {
+      if (asked[0] * asked[1] != nranks && nranks > 1)
+        throw ConfigError("the gas's rank_grid " + std::to_string(asked[0]) + " x " + std::to_string(asked[1]) +
+                          " needs " + std::to_string(asked[0] * asked[1]) + " ranks; the run has " +
+                          std::to_string(nranks));
+      if (asked[0] > grid_.n(0) || asked[1] > grid_.n(2))
+        throw ConfigError("the gas's rank_grid cuts more boxes than there are cells along x or z");
+      shape = nranks > 1 ? asked : std::array<int, 2>{1, 1};
+    } else {
+      shape = gas_rank_grid(grid_.n(0), grid_.n(2), nranks, !periodic_x);
+    }
+  }
+  if (shape[0] > 1 && periodic_x)
+    throw ConfigError("the gas's boxes cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
+  m.rank_grid = shape;
+  const int nboxes = shape[0] * shape[1];
+  constexpr int kUnbounded = NodeWindow::kUnbounded;
+  // Rank r's nodes along x and z: [lo, hi) in cell layers (a lattice's last face to the last box
+  // along the axis); its window kWindowLayers further on either side (unbounded at the grid's
+  // ends). Rank r holds column r % columns of row r / columns.
   struct Span {
     int lo, hi;
   };
-  std::vector<Span> owned_span(std::size_t(nranks), Span{0, 0}), window_span(std::size_t(nranks), Span{0, 0});
-  for (int r = 0; r < slabs; ++r) {
-    const ZSlab sl = z_slab(na, r, slabs);
-    owned_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0, r + 1 == slabs ? kUnbounded : sl.k1};
-    window_span[std::size_t(r)] = {r == 0 ? -kUnbounded : sl.k0 - kWindowLayers,
-                                   r + 1 == slabs ? kUnbounded : sl.k1 + kWindowLayers};
+  struct Box {
+    Span x{0, 0}, z{0, 0};
+  };
+  auto cut = [&](int n, int part, int parts, int widen) {
+    const ZSlab sl = z_slab(n, part, parts);
+    return Span{part == 0 ? -kUnbounded : sl.k0 - widen, part + 1 == parts ? kUnbounded : sl.k1 + widen};
+  };
+  std::vector<Box> owned_box(static_cast<std::size_t>(nranks)), window_box(static_cast<std::size_t>(nranks));
+  for (int r = 0; r < nboxes; ++r) {
+    const int bx = r % shape[0], bz = r / shape[0];
+    owned_box[std::size_t(r)] = {cut(grid_.n(0), bx, shape[0], 0), cut(grid_.n(2), bz, shape[1], 0)};
+    window_box[std::size_t(r)] = {cut(grid_.n(0), bx, shape[0], kWindowLayers),
+                                  cut(grid_.n(2), bz, shape[1], kWindowLayers)};
   }
-  m.spans.axis = a;
-  for (const Span& o : owned_span) m.spans.span.push_back({o.lo, o.hi});
+  for (const Box& o : owned_box)
+    m.boxes.box.push_back({std::array<int, 2>{o.x.lo, o.x.hi}, std::array<int, 2>{-kUnbounded, kUnbounded},
+                           std::array<int, 2>{o.z.lo, o.z.hi}});
 
-  // The row order. Rows run i fastest, then j, then k; with x_slabs over several ranks, block by
-  // block of the slabs along x (each block i fastest within its slab), so that a rank's rows are
-  // one block in every system, as a z-slab's are without reordering (rank_slabs.hpp).
-  const int x_blocks = a == 0 ? slabs : 1;
-  auto block_of = [&](int i) {  // the slab along x of a node (the last face to the last slab)
+  // The row order: box by box (rank order), i fastest, then j, then k within each box, so that a
+  // rank's rows are one block in every system (rank_slabs.hpp). With one column it is the plain
+  // i, j, k order, whatever the rows along z.
+  auto column_of = [&](int i) {  // the column of boxes along x holding a node
     int b = 0;
-    while (b + 1 < x_blocks && i >= owned_span[std::size_t(b)].hi) ++b;
+    while (b + 1 < shape[0] && i >= owned_box[std::size_t(b)].x.hi) ++b;
     return b;
   };
-  auto block_span = [&](int b, int lo, int hi) {  // [lo, hi] (inclusive) cut to block b
-    if (x_blocks == 1) return std::array<int, 2>{lo, hi};
-    const Span o = owned_span[std::size_t(b)];
-    return std::array<int, 2>{std::max(lo, o.lo), std::min(hi, o.hi - 1)};
+  auto in_box = [&](const Box& bx, int lo_x, int hi_x, int lo_z, int hi_z) {  // inclusive ranges cut to a box
+    return std::array<int, 4>{std::max(lo_x, bx.x.lo), std::min(hi_x, bx.x.hi - 1), std::max(lo_z, bx.z.lo),
+                              std::min(hi_z, bx.z.hi - 1)};
   };
   // Momentum systems: rows are the active face nodes.
   std::array<std::vector<int>, 3> row_at;  // lattice node (GridField index) -> row, or -1
@@ -216,11 +239,12 @@ GasSolver::GasSolver(GasConfig config)
     const std::size_t n = layout_.unknowns(c);
     m.rows[c].clear();
     m.rows[c].reserve(n);
-    for (int b = 0; b < x_blocks; ++b) {
-      const auto is = block_span(b, layout_.active_lo(c, 0), layout_.active_hi(c, 0));
-      for (int k = layout_.active_lo(c, 2); k <= layout_.active_hi(c, 2); ++k)
+    for (int b = 0; b < nboxes; ++b) {
+      const auto e = in_box(owned_box[std::size_t(b)], layout_.active_lo(c, 0), layout_.active_hi(c, 0),
+                            layout_.active_lo(c, 2), layout_.active_hi(c, 2));
+      for (int k = e[2]; k <= e[3]; ++k)
         for (int j = layout_.active_lo(c, 1); j <= layout_.active_hi(c, 1); ++j)
-          for (int i = is[0]; i <= is[1]; ++i) m.rows[c].push_back({i, j, k});
+          for (int i = e[0]; i <= e[1]; ++i) m.rows[c].push_back({i, j, k});
     }
     if (m.rows[c].size() != n) throw std::logic_error("gas: the row order misses active nodes");
     row_at[c].assign(fields_.velocity[c].values.size(), -1);
@@ -251,8 +275,10 @@ GasSolver::GasSolver(GasConfig config)
     }
     m.momentum[c].build(n, cols);
     // Rows whose six links are plain unknowns one step away (no wall, image or periodic wrap)
-    // in the row's own block: their compressed row is, in column order, -z, -y, -x, the
-    // diagonal, +x, +y, +z (within a block the rows run i fastest).
+    // in the row's own column of boxes: their compressed row is, in column order, -z, -y, -x,
+    // the diagonal, +x, +y, +z (within a box the rows run i fastest; the box below comes before
+    // a box in the numbering and the one above after it, but a box beside it along x would put
+    // its link out of that order).
     m.interior[c].assign(n, 0);
     const int* outer = m.momentum[c].matrix().outerIndexPtr();
     for (std::size_t r = 0; r < n; ++r) {
@@ -262,7 +288,7 @@ GasSolver::GasSolver(GasConfig config)
         const MomentumLink& lk = m.links[c][r][l];
         std::array<int, 3> next = nd;
         next[std::size_t(kLinkAxis[l])] += kLinkSide[l];
-        plain = plain && lk.column >= 0 && lk.node == next && block_of(next[0]) == block_of(nd[0]) &&
+        plain = plain && lk.column >= 0 && lk.node == next && column_of(next[0]) == column_of(nd[0]) &&
                 lk.sign == 1.0 && lk.wall_factor == 0.0;
       }
       m.interior[c][r] = plain ? 1 : 0;
@@ -284,11 +310,11 @@ GasSolver::GasSolver(GasConfig config)
   const int nx = grid_.n(0), ny = grid_.n(1), nz = grid_.n(2);
   const std::size_t ncell = grid_.cells().owned_count();
   m.cells.reserve(ncell);
-  for (int b = 0; b < x_blocks; ++b) {
-    const auto is = block_span(b, 0, nx - 1);
-    for (int k = 0; k < nz; ++k)
+  for (int b = 0; b < nboxes; ++b) {
+    const auto e = in_box(owned_box[std::size_t(b)], 0, nx - 1, 0, nz - 1);
+    for (int k = e[2]; k <= e[3]; ++k)
       for (int j = 0; j < ny; ++j)
-        for (int i = is[0]; i <= is[1]; ++i) m.cells.push_back({i, j, k});
+        for (int i = e[0]; i <= e[1]; ++i) m.cells.push_back({i, j, k});
   }
   std::vector<int> cell_at(std::size_t(nx) * std::size_t(ny) * std::size_t(nz), -1);
   for (std::size_t r = 0; r < m.cells.size(); ++r)
@@ -398,14 +424,14 @@ GasSolver::GasSolver(GasConfig config)
                    std::vector<RowSet>& windows) {
     owned.assign(std::size_t(nranks), {});
     windows.assign(std::size_t(nranks), {});
-    for (int r = 0; r < slabs; ++r) {
-      const Span o = owned_span[std::size_t(r)], w = window_span[std::size_t(r)];
+    auto inside = [](const Box& b, const std::array<int, 3>& n) {
+      return n[0] >= b.x.lo && n[0] < b.x.hi && n[2] >= b.z.lo && n[2] < b.z.hi;
+    };
+    for (int r = 0; r < nboxes; ++r)
       for (std::size_t q = 0; q < nodes.size(); ++q) {
-        const int n = nodes[q][std::size_t(a)];
-        if (n >= o.lo && n < o.hi) owned[std::size_t(r)].add(q, q + 1);
-        if (n >= w.lo && n < w.hi) windows[std::size_t(r)].add(q, q + 1);
+        if (inside(owned_box[std::size_t(r)], nodes[q])) owned[std::size_t(r)].add(q, q + 1);
+        if (inside(window_box[std::size_t(r)], nodes[q])) windows[std::size_t(r)].add(q, q + 1);
       }
-    }
   };
   split(m.cells, m.cell_ranges, m.cell_windows);
   m.own_cells = m.cell_ranges[std::size_t(me)];
@@ -415,11 +441,14 @@ GasSolver::GasSolver(GasConfig config)
     split(m.rows[c], m.ranges[c], m.windows[c]);
     m.own[c] = m.ranges[c][std::size_t(me)];
     m.win[c] = m.windows[c][std::size_t(me)];
-    // The owned rows' first and last node along a (the face pass of the assembly reads from them).
-    m.own_first[c] = kUnbounded, m.own_last[c] = -kUnbounded;
+    // The owned rows' first and last node along each axis (the face pass of the assembly reads
+    // from them).
+    for (int d = 0; d < 3; ++d) m.own_first[c][d] = kUnbounded, m.own_last[c][d] = -kUnbounded;
     m.own[c].for_each([&](std::size_t q) {
-      m.own_first[c] = std::min(m.own_first[c], m.rows[c][q][std::size_t(a)]);
-      m.own_last[c] = std::max(m.own_last[c], m.rows[c][q][std::size_t(a)]);
+      for (int d = 0; d < 3; ++d) {
+        m.own_first[c][d] = std::min(m.own_first[c][d], m.rows[c][q][std::size_t(d)]);
+        m.own_last[c][d] = std::max(m.own_last[c][d], m.rows[c][q][std::size_t(d)]);
+      }
     });
     if (nranks > 1) {
       m.halo[c].build(m.momentum[c].matrix(), m.ranges[c], me);
@@ -429,7 +458,13 @@ GasSolver::GasSolver(GasConfig config)
   // The light stages (fluxes, divergence, corrections) run over the window only, and after each
   // solve the neighbours' rows of the window come from their owners (WindowExchange); the fields
   // are made whole on every rank once, at the end of the step (Step::finish).
-  m.win_lo = window_span[std::size_t(me)].lo, m.win_hi = window_span[std::size_t(me)].hi;
+  if (me < nboxes) {
+    const Box& w = window_box[std::size_t(me)];
+    m.window.lo = {w.x.lo, -kUnbounded, w.z.lo};
+    m.window.hi = {w.x.hi, kUnbounded, w.z.hi};
+  } else {
+    m.window.lo = {0, 0, 0}, m.window.hi = {0, 0, 0};  // past the boxes: no nodes
+  }
 
   m.threads = row_threads(config_.solver.threads, ncell);
   PressureSolverSettings ps = config_.solver.pressure_solver;
@@ -437,11 +472,16 @@ GasSolver::GasSolver(GasConfig config)
   if (m.slabs) {
     if (ps.kind != PressureSolverKind::pfmg)
       throw ConfigError("the gas's slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
-    const ZSlab sl = me < slabs ? z_slab(na, me, slabs) : ZSlab{na, na};
     ps.ranks = m.ranks;
-    ps.slab_axis = a;
-    ps.slab_k0 = sl.k0;
-    ps.slab_k1 = sl.k1;
+    // The box's cells, one block of rows in box order (empty past the boxes).
+    if (me < nboxes) {
+      const auto e = in_box(owned_box[std::size_t(me)], 0, nx - 1, 0, nz - 1);
+      ps.box_lo = {e[0], 0, e[2]};
+      ps.box_hi = {e[1] + 1, ny, e[3] + 1};
+      ps.box_first_row = m.own_cells.empty() ? 0 : m.own_cells.parts.front().begin;
+    } else {
+      ps.box_lo = {0, 0, 0}, ps.box_hi = {0, 0, 0};
+    }
   }
   m.p_solver = make_pressure_solver(ps, m.pressure.dims, m.pressure.periodic);
   m.dt_next = config_.solver.dt_max;
@@ -450,7 +490,7 @@ GasSolver::GasSolver(GasConfig config)
 
 GasSolver::~GasSolver() = default;
 
-const RankSpans* GasSolver::rank_spans() const { return impl_->ranks.distributed() ? &impl_->spans : nullptr; }
+const RankBoxes* GasSolver::rank_boxes() const { return impl_->ranks.distributed() ? &impl_->boxes : nullptr; }
 
 void GasSolver::commit_void_fraction_history() {
   fill_cell_halo(layout_, fields_.void_fraction, CellHalo::zero_gradient, 0.0);
@@ -670,7 +710,7 @@ double max_over_set(int nt, const RowSet& set, F&& f) {
 // thread on a loaded machine; the assembly loops (most of the arithmetic) use the step's threads.
 constexpr int kLightThreads = 1;
 
-void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, Layers window) {
+void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, const NodeWindow& window) {
   const double* eps = f.void_fraction.values.data();
   const double* rho = f.density.values.data();
   const GridField& p = f.pressure;
@@ -684,9 +724,8 @@ void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridF
       lo[d] = -1;
       hi[d] = grid.n(d) + (d == c ? 1 : 0);
     }
-    lo[window.axis] = std::max(lo[window.axis], window.k0);
-    hi[window.axis] = std::min(hi[window.axis], window.k1 - 1);
-    if (hi[window.axis] < lo[window.axis]) continue;
+    window.clip(lo, hi);
+    if (hi[0] < lo[0] || hi[1] < lo[1] || hi[2] < lo[2]) continue;
     const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
     const GridField& fl = flux[c];
     const std::size_t csc = std::size_t(cs[c]);
@@ -713,7 +752,6 @@ class GasSolver::Step {
     bv_ = evaluate_boundaries(s.config_.boundaries, t1_);
     pout_ = bv_.outlet_pressure;
     uwall_ = bv_.wall_velocity_z;
-    zw_ = {m_.split_axis, m_.win_lo, m_.win_hi};
     cs_ = strides(f_.pressure);
     for (int c = 0; c < 3; ++c) fs_[c] = strides(f_.velocity[c]);
     for (int d = 0; d < 3; ++d) dcoef_[d] = mu_ * grid_.face_area(d) / grid_.h(d);
@@ -727,12 +765,12 @@ class GasSolver::Step {
   void start() {
     m_.p_solver->next_step();
     const BoundaryLayout& lay = s_.layout_;
-    fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0, zw_);
+    fill_cell_halo(lay, f_.void_fraction, CellHalo::zero_gradient, 0.0, m_.window);
     m_.rho_old.values = f_.density.values;
     m_.p_old.values = f_.pressure.values;
     for (int c = 0; c < 3; ++c) m_.u_old[c].values = f_.velocity[c].values;
-    for (int c = 0; c < 3; ++c) fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
-    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, zw_);
+    for (int c = 0; c < 3; ++c) fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, m_.window);
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, m_.window);
     update_density();
   }
   void restore() {
@@ -744,7 +782,7 @@ class GasSolver::Step {
 
   // Mass flow through the faces of the three lattices that the assembly reads (mass_fluxes),
   // over this rank's window.
-  void fluxes() { mass_fluxes(grid_, f_, m_.flux, zw_); }
+  void fluxes() { mass_fluxes(grid_, f_, m_.flux, m_.window); }
 
   // div u of the owned cells (for the explicit viscous term), zero-gradient halo.
   void divergence() {
@@ -761,7 +799,7 @@ class GasSolver::Step {
       m_.div.values[m_.pcell[r]] =
           (ux[a + 1] - ux[a]) * ih[0] + (uy[b + sy] - uy[b]) * ih[1] + (uz[c + sz] - uz[c]) * ih[2];
     });
-    fill_cell_halo(s_.layout_, m_.div, CellHalo::zero_gradient, 0.0, zw_);
+    fill_cell_halo(s_.layout_, m_.div, CellHalo::zero_gradient, 0.0, m_.window);
   }
 
   double max_abs_velocity() const {
@@ -971,20 +1009,18 @@ class GasSolver::Step {
     const double* u = f_.velocity[c].values.data();
     const double* const F[3] = {m_.flux[0].values.data(), m_.flux[1].values.data(), m_.flux[2].values.data()};
     const GridField& lat = f_.velocity[c];
-    const BoundaryLayout& lay = s_.layout_;
-    // The owned rows' nodes along the slabs' axis (a rank owns whole planes of them).
-    const int a = m_.split_axis, first = m_.own_first[c], last = m_.own_last[c];
+    // The owned rows' nodes along each axis (a rank owns a box of them).
+    const std::array<int, 3>& first = m_.own_first[c];
+    const std::array<int, 3>& last = m_.own_last[c];
     const SmartFacesKernel faces = m_.rows_kernel.smart_faces;
     for (int d = 0; d < 3; ++d) {
       double* Fh = m_.face_flux[d].data();
       double* Dh = m_.face_dc[d].data();
       int lo[3], hi[3];
       for (int e = 0; e < 3; ++e) {
-        lo[e] = lay.active_lo(c, e) - (e == d ? 1 : 0);
-        hi[e] = lay.active_hi(c, e);
+        lo[e] = first[std::size_t(e)] - (e == d ? 1 : 0);
+        hi[e] = last[std::size_t(e)];
       }
-      lo[a] = first - (d == a ? 1 : 0);
-      hi[a] = last;
       const std::ptrdiff_t sd = fs_[c][d];
       const int nj = hi[1] - lo[1] + 1, nk = hi[2] - lo[2] + 1;
       // The two flux-lattice values that straddle the high face along d (outward_flux): along
@@ -1107,7 +1143,7 @@ class GasSolver::Step {
     auto t_other = Clock::now();
     double* u = f_.velocity[c].values.data();
     for_set(kLightThreads, m_.win[c], [&](std::size_t r) { u[m_.mrows[c][r].u] = m_.x[c][Eigen::Index(r)]; });
-    fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
+    fill_velocity_halo(s_.layout_, c, f_.velocity[c], bv_, f_.void_fraction, m_.window);
     rep_.timings.other_s += seconds_since(t_other);
   }
 
@@ -1214,7 +1250,7 @@ class GasSolver::Step {
     double* pcorr = m_.p_corr.values.data();
     const RowSet& wc = m_.win_cells;
     for_set(kLightThreads, wc, [&](std::size_t r) { pcorr[m_.pcell[r]] = m_.pc[r]; });
-    fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0, zw_);
+    fill_cell_halo(lay, m_.p_corr, CellHalo::pressure, 0.0, m_.window);
     for (int c = 0; c < 3; ++c) {
       double* u = f_.velocity[c].values.data();
       const std::size_t csc = std::size_t(cs_[c]);
@@ -1224,7 +1260,7 @@ class GasSolver::Step {
         const MomentumRow& mr = rows[r];
         u[mr.u] -= dc[r] * (pcorr[mr.cell] - pcorr[mr.cell - csc]);
       });
-      fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, zw_);
+      fill_velocity_halo(lay, c, f_.velocity[c], bv_, f_.void_fraction, m_.window);
     }
     const double ap = st_.pressure_relaxation;
     double* pp = f_.pressure.values.data();
@@ -1232,7 +1268,7 @@ class GasSolver::Step {
       const std::size_t cell = m_.pcell[r];
       pp[cell] += ap * pcorr[cell];
     });
-    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, zw_);
+    fill_cell_halo(lay, f_.pressure, CellHalo::pressure, pout_, m_.window);
     update_density();
   }
 
@@ -1263,14 +1299,14 @@ class GasSolver::Step {
   // rho = psi p over the window's layers (halos included; every layer without a decomposition).
   void update_density() {
     const GridField& p = f_.pressure;
-    if (zw_.axis != 2) {  // an x-slab's layers are not one block: the whole array
+    if (m_.window.bounded(0)) {  // a window cut along x is not one block: the whole array
       double* rho = f_.density.values.data();
       const double* pp = p.values.data();
       for_rows(kLightThreads, p.values.size(), [&](std::size_t q) { rho[q] = psi_ * pp[q]; });
       return;
     }
     const int h = p.grid.halo, nz = p.grid.cells[2];
-    const int k0 = std::clamp(zw_.k0, -h, nz + h), k1 = std::clamp(zw_.k1, -h, nz + h);
+    const int k0 = std::clamp(m_.window.lo[2], -h, nz + h), k1 = std::clamp(m_.window.hi[2], -h, nz + h);
     if (k1 <= k0) return;
     const std::size_t q0 = p.index(-h, -h, k0), q1 = k1 == nz + h ? p.values.size() : p.index(-h, -h, k1);
     double* rho = f_.density.values.data() + q0;
@@ -1288,7 +1324,6 @@ class GasSolver::Step {
   int nt_;
   Eigen::Vector3d g_;
   BoundaryValues bv_;
-  Layers zw_;  // this rank's window (Impl::win_lo, win_hi along split_axis): the layers the light stages fill
   std::array<std::ptrdiff_t, 3> cs_;
   std::array<std::array<std::ptrdiff_t, 3>, 3> fs_;  // strides of lattice c (velocity and flux)
   double dcoef_[3];

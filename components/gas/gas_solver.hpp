@@ -61,12 +61,16 @@ enum class PressureCoupling {
             // needs pressure_relaxation < 1 (about 0.3)
 };
 
-// How the gas runs over the ranks of one run (rank_slabs.hpp).
+// How the gas runs over the ranks of one run (rank_slabs.hpp): a grid of boxes of cells, columns
+// along x by rows along z (y is never cut), one per rank.
 enum class GasDecomposition {
   none,     // whole on every rank (each rank solves the same gas, bitwise)
-  z_slabs,  // one slab of cells along z per rank; the pressure solve is hypre's PFMG over the
-            // ranks (on one rank too), the momentum solve bicgstab_rows over the slabs' rows
-  x_slabs,  // the same with slabs along x, as the DEM cuts its box (no periodic x)
+  z_slabs,  // one slab of cells along z per rank (the 1 x P grid); the pressure solve is hypre's
+            // PFMG over the ranks (on one rank too), the momentum solve bicgstab_rows over the
+            // ranks' rows
+  x_slabs,  // the same with slabs along x (the P x 1 grid; no periodic x)
+  boxes,    // boxes along x and z, as the DEM cuts its box on many ranks: rank_grid, or the
+            // shape with the least halo (gas_rank_grid, rank_slabs.hpp; no periodic x if cut)
 };
 
 // The momentum systems' solve: BiCGSTAB with the diagonal (Jacobi) preconditioner on the rows a
@@ -81,6 +85,7 @@ struct MomentumSolveSettings {
 struct SolverSettings {
   ConvectionScheme convection = ConvectionScheme::smart;
   GasDecomposition decomposition = GasDecomposition::none;
+  std::array<int, 2> rank_grid{0, 0};  // boxes: [columns along x, rows along z]; 0: chosen
   PressureCoupling coupling = PressureCoupling::simplec;
   int max_iterations = 40;      // outer iterations per step
   int pressure_correctors = 1;  // pressure corrections per outer iteration
@@ -124,13 +129,12 @@ struct GasConfig {
   SolverSettings solver;
 };
 
-// Which rank owns which nodes of a gas split into slabs (solver.decomposition): a node whose index
-// along `axis` is n (a cell or a face of any lattice) belongs to the rank r with
-// span[r][0] <= n < span[r][1] (the ends unbounded; ranks past the slabs own nothing). The gas
-// reads the interphase exchange only at the nodes it owns.
-struct RankSpans {
-  int axis = 2;
-  std::vector<std::array<int, 2>> span;
+// Which rank owns which nodes of a gas split over ranks (solver.decomposition): a node whose
+// indices along the three axes are n (a cell or a face of any lattice) belongs to the rank r with
+// box[r][d][0] <= n[d] < box[r][d][1] along every axis d (the ends of the grid unbounded; ranks
+// past the boxes own nothing). The gas reads the interphase exchange only at the nodes it owns.
+struct RankBoxes {
+  std::vector<std::array<std::array<int, 2>, 3>> box;
 };
 
 // Momentum from the particles, on the face lattices of the velocity: the gas receives
@@ -210,7 +214,7 @@ class GasSolver {
   InterphaseExchange& exchange() { return exchange_; }
   const InterphaseExchange& exchange() const { return exchange_; }
   // The gas's split over ranks, or nullptr where every rank holds the whole gas.
-  const RankSpans* rank_spans() const;
+  const RankBoxes* rank_boxes() const;
 
   // One implicit step from t to t + dt. Throws RunError (state restored) if it does not converge.
   StepReport step(double t, double dt);

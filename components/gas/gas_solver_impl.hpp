@@ -53,7 +53,7 @@ struct PressureFace {
 // The mass flow through the faces of the three lattices (the assembly reads it; gas_solver.cpp):
 // the nodes of each flux lattice from one ghost layer below to one above, those along
 // window.axis cut to [window.k0, window.k1) (a rank's window; all of them by default).
-void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, Layers window = {});
+void mass_fluxes(const StaggeredGrid& grid, const GasFields& f, std::array<GridField, 3>& flux, const NodeWindow& window = {});
 
 struct GasSolver::Impl {
   std::array<std::vector<detail::MomentumRow>, 3> mrows;
@@ -98,24 +98,25 @@ struct GasSolver::Impl {
   // decomposition `own` is every row and `ranks` one process.
   GasRanks ranks;
   bool slabs = false;
-  int split_axis = 2;  // the axis the slabs cut (z_slabs: 2, x_slabs: 0)
+  std::array<int, 2> rank_grid{1, 1};  // the boxes: columns along x, rows along z
   std::array<RowSet, 3> own;
   RowSet own_cells;
-  std::array<int, 3> own_first{0, 0, 0}, own_last{0, 0, 0};  // the owned rows' nodes along split_axis
+  // The owned rows' first and last node along each axis, per lattice.
+  std::array<std::array<int, 3>, 3> own_first{}, own_last{};
   std::array<std::vector<RowSet>, 3> ranges;
   std::vector<RowSet> cell_ranges;
   std::array<RowHalo, 3> halo;
   // Every rank's window of each system (the rows whose values its light stages keep current:
   // its own and the neighbours' within kWindowLayers cell layers, gas_solver.cpp) and this
-  // rank's window in cell layers along split_axis, [win_lo, win_hi) (unbounded without a
-  // decomposition); the exchanges that keep them current.
+  // rank's window as a box of nodes (unbounded without a decomposition); the exchanges that keep
+  // them current.
   std::array<std::vector<RowSet>, 3> windows;
   std::vector<RowSet> cell_windows;
   std::array<RowSet, 3> win;
   RowSet win_cells;
-  int win_lo = -(1 << 28), win_hi = 1 << 28;
+  NodeWindow window;
   std::array<WindowExchange, 3> window_exchange;
-  RankSpans spans;  // every rank's nodes along split_axis (GasSolver::rank_spans)
+  RankBoxes boxes;  // every rank's nodes (GasSolver::rank_boxes)
   WindowExchange cell_exchange;
   RowKrylovWork krylov;
 

@@ -14,7 +14,7 @@ struct GasView {
   std::function<double(double)> wall_velocity_z;  // tangential side-wall velocity at t
   // The gas's split over ranks (nullptr: whole on every rank): the coupling sums the reaction of
   // the particles onto the ranks that own its nodes only.
-  const gas::RankSpans* spans = nullptr;
+  const gas::RankBoxes* boxes = nullptr;
   double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
 };
 

@@ -33,16 +33,16 @@ constexpr HYPRE_Int kOffsets[7][3] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 
 class HyprePfmg final : public PressureSolver {
  public:
   HyprePfmg(const PressureSolverSettings& s, std::array<int, 3> dims, std::array<bool, 3> periodic)
-      : s_(s), dims_(dims), periodic_(periodic), comm_(s.ranks.distributed() ? s.ranks.comm() : MPI_COMM_SELF),
-        axis_(s.slab_axis), k0_(s.slab_k0), k1_(s.slab_k1 < 0 ? dims[std::size_t(s.slab_axis)] : s.slab_k1) {
-    // This rank's box and its rows in box order (i fastest): one block of rows, layers k0 to k1
-    // of the other two axes' cells each (the gas numbers an x-slab's rows block by block,
-    // gas_solver.cpp).
-    for (int d = 0; d < 3; ++d) lo_[d] = 0, hi_[d] = dims_[std::size_t(d)] - 1;
-    lo_[axis_] = k0_, hi_[axis_] = k1_ - 1;
-    const std::size_t layer = std::size_t(dims_[0]) * std::size_t(dims_[1]) * std::size_t(dims_[2]) /
-                              std::size_t(dims_[std::size_t(axis_)]);
-    r0_ = std::size_t(k0_) * layer, r1_ = std::size_t(std::max(k0_, k1_)) * layer;
+      : s_(s), dims_(dims), periodic_(periodic), comm_(s.ranks.distributed() ? s.ranks.comm() : MPI_COMM_SELF) {
+    // This rank's box and its rows in box order (i fastest): one block of rows (the gas numbers
+    // the rows box by box, gas_solver.cpp).
+    std::size_t cells = 1;
+    for (int d = 0; d < 3; ++d) {
+      lo_[d] = s.box_lo[std::size_t(d)];
+      hi_[d] = (s.box_hi[std::size_t(d)] < 0 ? dims_[std::size_t(d)] : s.box_hi[std::size_t(d)]) - 1;
+      cells *= std::size_t(std::max<HYPRE_Int>(hi_[d] - lo_[d] + 1, 0));
+    }
+    r0_ = s.box_first_row, r1_ = r0_ + cells;
   }
   ~HyprePfmg() override {
     if (!ready_) return;
@@ -179,7 +179,7 @@ class HyprePfmg final : public PressureSolver {
     if (ready_) return;
     ensure_hypre_initialised();
     HYPRE_StructGridCreate(comm_, 3, &grid_);
-    if (k1_ > k0_) HYPRE_StructGridSetExtents(grid_, lo_, hi_);
+    if (r1_ > r0_) HYPRE_StructGridSetExtents(grid_, lo_, hi_);
     HYPRE_Int period[3] = {0, 0, 0};
     for (int d = 0; d < 3; ++d) {
       self_link_[d] = periodic_[d] && dims_[d] == 1;
@@ -203,7 +203,6 @@ class HyprePfmg final : public PressureSolver {
   std::array<int, 3> dims_;
   std::array<bool, 3> periodic_;
   MPI_Comm comm_;
-  int axis_, k0_, k1_;  // this rank's cells along axis_
   HYPRE_Int lo_[3], hi_[3];
   std::size_t r0_ = 0, r1_ = 0;  // the box's rows, in box order
   std::array<bool, 3> self_link_{false, false, false};

@@ -61,13 +61,13 @@ struct PressureSolverSettings {
   int threads = 1;                         // for the solvers that use threads (multigrid)
   double multigrid_correction_scale = 1.4;  // multigrid: scale of the coarse-grid correction
   LinearSolverSettings eigen{KrylovMethod::bicgstab, Preconditioner::multigrid, 1e-6, 500};
-  // pfmg only: the ranks the cells are split over and this rank's slab of cells, those whose
-  // index along slab_axis (2: z, 0: x) is in [slab_k0, slab_k1) (rank_slabs.hpp; -1: to the
-  // end). The solver then reads and writes only the slab's rows of the stencil and of x; the
-  // caller exchanges x.
+  // pfmg only: the ranks the cells are split over and this rank's box of cells, [box_lo,
+  // box_hi) along each axis (rank_slabs.hpp; box_hi -1: to the end), whose rows are the block
+  // from box_first_row in box order (i fastest). The solver then reads and writes only the box's
+  // rows of the stencil and of x; the caller exchanges x.
   GasRanks ranks{};
-  int slab_axis = 2;
-  int slab_k0 = 0, slab_k1 = -1;
+  std::array<int, 3> box_lo{0, 0, 0}, box_hi{-1, -1, -1};
+  std::size_t box_first_row = 0;
 };
 
 class PressureSolver {

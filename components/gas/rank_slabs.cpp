@@ -12,6 +12,30 @@ ZSlab z_slab(int nz, int rank, int ranks) {
   return {int(n * r / p), int(n * (r + 1) / p)};
 }
 
+std::array<int, 2> gas_rank_grid(int nx, int nz, int ranks, bool x_cut_allowed) {
+  // The halo of the busiest box: two cut faces along each cut axis (one at the ends of the row),
+  // each as long as the box's side across it. An x-cut costs more per cell of its face than a
+  // z-cut: its window's rows come in one short range per lattice line and PFMG's boxes are narrow
+  // along x (bench_gas_ranks on 2 ranks, 100 x 5 x 80 cells, 22 Dec: 27.4-27.6 ms a step in
+  // x-slabs against 24.3-24.9 in z-slabs, whose cut face is 100 cells long against 80).
+  auto halo = [&](int cx, int cz) {
+    const double wide = double((nx + cx - 1) / cx), tall = double((nz + cz - 1) / cz);
+    return (cx > 1 ? (cx > 2 ? 2.0 : 1.0) * kXCutWeight * tall : 0.0) + (cz > 1 ? (cz > 2 ? 2.0 : 1.0) * wide : 0.0);
+  };
+  std::array<int, 2> best{1, 1};
+  double best_halo = 0.0;
+  const int p = std::max(ranks, 1);
+  for (int cx = 1; cx <= (x_cut_allowed ? std::min(p, nx) : 1); ++cx)
+    for (int cz = std::min(p / cx, nz); cz >= 1; --cz) {
+      const int boxes = cx * cz, best_boxes = best[0] * best[1];
+      const double h = halo(cx, cz);
+      // More boxes first, then less halo, then fewer columns (the loop's order keeps the first).
+      if (boxes > best_boxes || (boxes == best_boxes && h < best_halo)) best = {cx, cz}, best_halo = h;
+      break;  // the largest cz for this cx: fewer rows give fewer boxes
+    }
+  return best;
+}
+
 double GasRanks::max(double v) const {
   if (!distributed()) return v;
   double out = v;

@@ -1,29 +1,31 @@
 #pragma once
-// The gas over ranks (issue 13): the cell grid is cut into slabs, one per rank, along z
-// (solver.decomposition: z_slabs) or along x as the DEM cuts its box (x_slabs), and each rank
-// assembles and solves the rows of its slab.
+// The gas over ranks (issue 13): the cell grid is cut into boxes, one per rank, in a grid of
+// columns along x by rows along z (solver.decomposition: boxes, as the DEM cuts its box on many
+// ranks; z_slabs and x_slabs are its 1 x P and P x 1 grids), and each rank assembles and solves
+// the rows of its box. y, the thin depth, is never cut.
 //
-// The rows of every system (the three momentum lattices and the cells) run i fastest, then j,
-// then k, so a z-slab owns one contiguous block of rows in each system. With x_slabs over
-// several ranks the rows are numbered block by block of the slabs, i fastest within each
-// (gas_solver.cpp), so an x-slab owns one block too. A rank's window (its slab and layers of its
-// neighbours') is not one block in that numbering: the neighbours' layers come one short range
-// per lattice line. So a set of rows is a RowSet, its ranges in ascending order, and the loops,
-// the solvers and the exchanges below work on such sets. hypre's Struct interface takes the slab
-// as the rank's box; its values in box order (i fastest) are the block's rows in order. A periodic
-// image along the slabs' axis would lie on another rank: x_slabs refuse a periodic x (z is never
-// periodic).
+// The rows of every system (the three momentum lattices and the cells) are numbered box by box
+// (the boxes row by row along z, each row's boxes along x), i fastest, then j, then k within a
+// box (gas_solver.cpp), so a rank owns one contiguous block of rows in each system. With one
+// column (z_slabs) that is the plain i, j, k order. A rank's window (its box and layers of its
+// neighbours') is not one block in that numbering: the neighbours' layers come in short ranges.
+// So a set of rows is a RowSet, its ranges in ascending order, and the loops, the solvers and the
+// exchanges below work on such sets. hypre's Struct interface takes the box as the rank's box;
+// its values in box order (i fastest) are the block's rows in order. A periodic image along a cut
+// axis would lie on another rank: a cut along x refuses a periodic x (z is never periodic).
 //
 // What is decomposed and what is not. The assembly of the momentum and pressure-correction
 // systems (most of the step's arithmetic) and both linear solves run on each rank's rows only;
-// the momentum Krylov products exchange one layer of halo rows with the neighbouring slabs
+// the momentum Krylov products exchange one layer of halo rows with the neighbouring boxes
 // (RowHalo), the pressure solve is hypre's over the communicator. The light stages (fluxes,
-// divergence, corrections, halo fills, density) run on the rank's window: its slab and three cell
-// layers of each neighbour, which after each solve come from their owners (WindowExchange).
-// The fields are made whole on every rank once per step, at its end (gather_rows), so the
-// coupling, the probes and the checkpoints read the gas as before.
+// divergence, corrections, halo fills, density) run on the rank's window: its box and three cell
+// layers of its neighbours' along each cut axis (the corners included), which after each solve
+// come from their owners (WindowExchange). The fields are made whole on every rank once per
+// step, at its end (gather_rows), so the coupling, the probes and the checkpoints read the gas
+// as before.
 #include <mpi.h>
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -61,12 +63,18 @@ struct RowSet {
 };
 RowSet intersect(const RowSet& a, const RowSet& b);
 
-// Cells k in [k0, k1) of rank r of P over nz cells: nz r / P to nz (r + 1) / P (the same cut
-// along x for x_slabs).
+// Cells [k0, k1) of part r of P along an axis of n cells: n r / P to n (r + 1) / P.
 struct ZSlab {
   int k0 = 0, k1 = 0;
 };
 ZSlab z_slab(int nz, int rank, int ranks);
+
+// The grid of boxes, [columns along x, rows along z], for `ranks` ranks over nx x nz cells: the
+// most boxes (at most one cell wide along each axis, at most `ranks`), and among those the shape
+// whose busiest box has the least halo, a cut along x counting kXCutWeight times a cut along z.
+// x_cut_allowed false (a periodic x) keeps one column.
+constexpr double kXCutWeight = 1.5;
+std::array<int, 2> gas_rank_grid(int nx, int nz, int ranks, bool x_cut_allowed);
 
 // The ranks the gas is split over; default-constructed it is one process and every call below is
 // local (no MPI call), so one code path serves one and many ranks.

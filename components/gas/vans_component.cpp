@@ -24,7 +24,8 @@ const Choices<gas::ConvectionScheme> kConvectionSchemes{"gas/vans", "solver.conv
 const Choices<gas::GasDecomposition> kDecompositions{"gas/vans", "solver.decomposition",
                                                      {{"none", gas::GasDecomposition::none},
                                                       {"z_slabs", gas::GasDecomposition::z_slabs},
-                                                      {"x_slabs", gas::GasDecomposition::x_slabs}}};
+                                                      {"x_slabs", gas::GasDecomposition::x_slabs},
+                                                      {"boxes", gas::GasDecomposition::boxes}}};
 const Choices<gas::PressureSolverKind> kPressureSolvers{"gas/vans", "solver.pressure_solver",
                                                         {{"multigrid", gas::PressureSolverKind::multigrid},
                                                          {"pfmg", gas::PressureSolverKind::pfmg}}};
@@ -78,18 +79,45 @@ class VansComponent final : public Component {
     config_.solver.convection = s.choice("convection", kConvectionSchemes);
     config_.solver.pressure_solver.kind = s.choice("pressure_solver", kPressureSolvers);
     config_.solver.decomposition = s.choice("decomposition", kDecompositions);
-    if (config_.solver.decomposition != gas::GasDecomposition::none) {
-      const bool along_x = config_.solver.decomposition == gas::GasDecomposition::x_slabs;
-      const char* key = along_x ? "x_slabs" : "z_slabs";
+    using gas::GasDecomposition;
+    const GasDecomposition dec = config_.solver.decomposition;
+    if (s.has("rank_grid")) {
+      // [columns along x, rows along z] of the boxes (the schema keeps them integers >= 1).
+      if (dec != GasDecomposition::boxes) s.fail("rank_grid", "rank_grid shapes the boxes: set solver.decomposition: boxes");
+      const auto g = s.numbers("rank_grid");
+      config_.solver.rank_grid = {int(g[0]), int(g[1])};
+      if (parallel::size() > 1 && int(g[0] * g[1]) != parallel::size())
+        s.fail("rank_grid", std::to_string(int(g[0])) + " x " + std::to_string(int(g[1])) + " boxes for a run over " +
+                                std::to_string(parallel::size()) + " ranks: the product must be the rank count");
+      if (int(g[0]) > config_.grid.cells[0] || int(g[1]) > config_.grid.cells[2])
+        s.fail("rank_grid", "more boxes than cells along x or z (" + std::to_string(config_.grid.cells[0]) + " x " +
+                                std::to_string(config_.grid.cells[2]) + ")");
+    }
+    if (dec != GasDecomposition::none) {
+      const char* key = dec == GasDecomposition::x_slabs ? "x_slabs" : dec == GasDecomposition::z_slabs ? "z_slabs" : "boxes";
       if (config_.solver.pressure_solver.kind != gas::PressureSolverKind::pfmg)
         s.fail("decomposition", std::string(key) + " solves the pressure with hypre's PFMG over the ranks: set solver.pressure_solver: pfmg");
-      if (along_x && config_.boundaries.x_walls == gas::SideWall::periodic)
-        s.fail("decomposition", "x_slabs cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
+      const bool periodic_x = config_.boundaries.x_walls == gas::SideWall::periodic;
+      if (periodic_x && (dec == GasDecomposition::x_slabs || config_.solver.rank_grid[0] > 1))
+        s.fail(dec == GasDecomposition::x_slabs ? "decomposition" : "rank_grid",
+               std::string(key) + " cannot cut a periodic x axis (x_walls: periodic): use z_slabs or one column");
+      // The grid of boxes this run takes (the same rule as GasSolver's).
+      const int P = parallel::size();
+      const int nx = config_.grid.cells[0], nz = config_.grid.cells[2];
+      std::array<int, 2> shape = dec == GasDecomposition::z_slabs   ? std::array<int, 2>{1, std::min(P, nz)}
+                                 : dec == GasDecomposition::x_slabs ? std::array<int, 2>{std::min(P, nx), 1}
+                                 : config_.solver.rank_grid[0] > 0  ? config_.solver.rank_grid
+                                                                    : gas::gas_rank_grid(nx, nz, P, !periodic_x);
       static bool said = false;  // once, though `run` builds the components twice (check, then run)
-      if (parallel::size() > 1 && parallel::is_root() && !said)
-        said = true, spdlog::info("{}: the gas is split over {} of the {} ranks in slabs along {} (solver.decomposition: {})",
-                                  name_, std::min(parallel::size(), config_.grid.cells[along_x ? 0 : 2]), parallel::size(),
-                                  along_x ? "x" : "z", key);
+      if (P > 1 && parallel::is_root() && !said) {
+        said = true;
+        if (dec == GasDecomposition::boxes)
+          spdlog::info("{}: the gas is split over {} of the {} ranks in {} x {} boxes along x and z (solver.decomposition: boxes)",
+                       name_, shape[0] * shape[1], P, shape[0], shape[1]);
+        else
+          spdlog::info("{}: the gas is split over {} of the {} ranks in slabs along {} (solver.decomposition: {})", name_,
+                       shape[0] * shape[1], P, dec == GasDecomposition::x_slabs ? "x" : "z", key);
+      }
     }
     config_.solver.threads = int(s.integer("threads"));
     config_.solver.max_iterations = int(s.integer("max_iterations"));
@@ -118,7 +146,7 @@ class VansComponent final : public Component {
     view.layout = &solver_->layout();
     view.properties = config_.gas;
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
-    view.spans = solver_->rank_spans();
+    view.boxes = solver_->rank_boxes();
     publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
                               std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
     publish();

@@ -154,8 +154,8 @@ void replicate_over_ranks(const ConfigView& component) {
   if (size() <= 1) return;
   static bool said = false;  // one line for all of them
   if (!said && is_root())
-    spdlog::info("over {} ranks the DEM splits into slabs and the coupling follows it; the grid's components "
-                 "(the gas unless its solver.decomposition is z_slabs or x_slabs, the grid's probes) run whole on every "
+    spdlog::info("over {} ranks the DEM splits its box into subdomains and the coupling follows it; the grid's "
+                 "components (the gas unless its solver.decomposition splits it, the grid's probes) run whole on every "
                  "rank ({} is the first)",
                  size(), component.string("type"));
   said = true;

@@ -1,9 +1,11 @@
 // The gas step over ranks (issue 13): one gas step on the paper's grid (100 x 5 x 80 cells of
 // 2 mm) with the gas whole on one process (solver.decomposition: none) and split into z-slabs
-// (z_slabs) or x-slabs (x_slabs), on as many ranks as the launcher starts.
+// (z_slabs), x-slabs (x_slabs) or boxes along x and z (boxes: the chosen grid, or
+// GAS_RANK_GRID=columns,rows), on as many ranks as the launcher starts.
 //
-//   bench_gas_ranks [steps (10)] [decompositions (none,z_slabs; or x_slabs)]
+//   bench_gas_ranks [steps (10)] [decompositions (none,z_slabs; or x_slabs, boxes)]
 //   mpirun -np 2 bench_gas_ranks 10 z_slabs
+//   GAS_RANK_GRID=2,2 mpirun -np 4 bench_gas_ranks 10 boxes
 //
 // The scene is bench_gas_step's: 200,000 beads of 0.5 mm in a packed layer 11 mm thick above
 // z = 17 mm (the same random positions on every rank), U = 0.3 m/s, the paper's gas step of
@@ -41,6 +43,8 @@ static GasConfig paper_grid(GasDecomposition d) {
   c.solver.convection = ConvectionScheme::smart;
   c.solver.pressure_solver.kind = PressureSolverKind::pfmg;
   c.solver.decomposition = d;
+  if (const char* g = std::getenv("GAS_RANK_GRID"); g != nullptr && d == GasDecomposition::boxes)
+    std::sscanf(g, "%d,%d", &c.solver.rank_grid[0], &c.solver.rank_grid[1]);
   c.solver.dt_max = 1e-4;
   return c;
 }
@@ -92,6 +96,7 @@ static void run(GasDecomposition d, int steps) {
       vb::parallel::size(),
       d == GasDecomposition::z_slabs   ? "z_slabs"
       : d == GasDecomposition::x_slabs ? "x_slabs"
+      : d == GasDecomposition::boxes   ? "boxes"
                                        : "none",
       gas.grid().cells().owned_count(),
       steps, slowest * ms, asm_s * ms, sol_s * ms, oth_s * ms, whole_s * ms, double(outer) / steps, double(miters) / steps,
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
     if (d == "none" && vb::parallel::size() > 1) continue;  // the whole gas on every rank: one rank's time
     run(d == "z_slabs"   ? GasDecomposition::z_slabs
         : d == "x_slabs" ? GasDecomposition::x_slabs
+        : d == "boxes"   ? GasDecomposition::boxes
                          : GasDecomposition::none,
         steps);
   }

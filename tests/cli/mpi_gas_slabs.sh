@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The gas split over ranks (issue 13; components/gas/rank_slabs.hpp): `solver.decomposition:
-# z_slabs` gives each rank a slab of cells along z to assemble and solve, `x_slabs` one along x
-# (as the DEM cuts its box; the rows then numbered block by block).
+# z_slabs` gives each rank a slab of cells along z to assemble and solve, `x_slabs` one along x,
+# `boxes` a box of a grid along x and z (as the DEM cuts its box; the rows then numbered box by
+# box).
 #   - Mini Method 4 (the gas, the coupling, the DEM, moving side walls), 20 gas steps with its
 #     probes and fields every 5 gas steps: on 2 and 3 ranks within rtol 1e-6 of one rank (issue
 #     13's criterion for a coupled run), and on one rank within rtol 1e-6 of the whole gas
@@ -13,8 +14,10 @@
 #   - More ranks than cell layers along z: the ranks past them hold no rows.
 #   - x_slabs: the same scene on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas, split for
 #     real, and a 2-rank checkpoint resumed on 3 ranks.
+#   - boxes: 2 x 2 on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas, split for real,
+#     and a 4-rank checkpoint resumed on 2 ranks.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key;
-#     x_slabs with a periodic x too.
+#     x_slabs with a periodic x too, and rank grids that do not fit.
 set -u
 vb="$1"; src="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -110,4 +113,40 @@ sed -e 's/decomposition: z_slabs/decomposition: x_slabs/' -e 's/inlet: inlet$/in
 grep -q "periodic.yaml.*solver.decomposition" "$work/bad.txt" && grep -qF "x_slabs cannot cut a periodic x axis" "$work/bad.txt" ||
   { cat "$work/bad.txt"; fail "the refusal of x_slabs with a periodic x does not name the file, the key and the fix"; }
 
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused"
+# Boxes along x and z (solver.decomposition: boxes), as the DEM cuts its box on many ranks: 2 x 2
+# boxes on 4 ranks (5 x 10 cells each) and 3 x 2 on 6 (3, 3 and 4 cells along x, narrower than
+# a window) within rtol 1e-6 of the whole gas, split for real; a window without its corner cells
+# (the cells diagonally beside a box) changes the fields by 7e-3 here, which this catches. The
+# 4-rank run's first checkpoint resumed on 2 ranks (the shape chosen there: 1 x 2).
+bx=("${common[@]}" --set components.gas.solver.decomposition=boxes --set run.checkpoint.every=0.001)
+for g in 2,2 3,2; do
+  n=$(( ${g%,*} * ${g#*,} ))
+  on "$n" "$vb" run "$m4" -o "$work/b$n" "${bx[@]}" --set "components.gas.solver.rank_grid=[$g]" >"$work/b$n.txt" 2>&1; code=$?
+  [ "$code" = 0 ] || { cat "$work/b$n.txt"; fail "mini method 4 in ${g/,/ x } boxes over $n ranks exited $code"; }
+  [ "$(grep -cF "the gas is split over $n of the $n ranks in ${g/,/ x } boxes along x and z" "$work/b$n.txt")" = 1 ] ||
+    { cat "$work/b$n.txt"; fail "over $n ranks the log does not say once that the gas is split in ${g/,/ x } boxes"; }
+  agree whole "b$n" "${g/,/ x } boxes over $n ranks against the whole gas"
+  ! "$vb" diff "$work/x1/fields.h5" "$work/b$n/fields.h5" --rtol 0 --atol 0 >/dev/null ||
+    fail "${g/,/ x } boxes over $n ranks gave one rank's fields to the bit: was the gas split at all?"
+done
+rm -rf "$work/bre"; cp -r "$work/b4" "$work/bre"
+ls "$work/bre/checkpoints" | tail -n +2 | while read -r c; do rm "$work/bre/checkpoints/$c"; done
+on 2 "$vb" run --resume "$work/bre" --set components.gas.solver.rank_grid=[1,2] >"$work/bre.txt" 2>&1 ||
+  { cat "$work/bre.txt"; fail "resuming the 4-rank boxes run on 2 ranks exited $?"; }
+agree whole bre "the 4-rank boxes run resumed on 2 ranks against the whole gas"
+# Bad input, by file and key: a rank_grid whose product is not the rank count; a rank_grid
+# without boxes; boxes cutting a periodic x.
+on 2 "$vb" run "$m4" -o "$work/bad22" "${bx[@]}" --set "components.gas.solver.rank_grid=[2,2]" >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] || { cat "$work/bad.txt"; fail "a 2 x 2 rank_grid on 2 ranks: exit $code, not 2"; }
+grep -q "method4.yaml" "$work/bad.txt" && grep -q "rank_grid=\[2,2\]):.*solver.rank_grid: 2 x 2 boxes" "$work/bad.txt" &&
+  grep -qF "the product must be the rank count" "$work/bad.txt" ||
+  { cat "$work/bad.txt"; fail "the refusal of a 2 x 2 rank_grid on 2 ranks does not name the file, the key and the rule"; }
+"$vb" check "$m4" "${common[@]}" --set "components.gas.solver.rank_grid=[2,2]" >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] && grep -qF "set solver.decomposition: boxes" "$work/bad.txt" ||
+  { cat "$work/bad.txt"; fail "a rank_grid without boxes: exit $code, or the message does not say what to set"; }
+sed -e 's/decomposition: z_slabs/decomposition: boxes, rank_grid: [2, 1]/' -e 's/inlet: inlet$/inlet: inlet\n    x_walls: periodic/' "$work/gas.yaml" >"$work/periodic_boxes.yaml"
+"$vb" check "$work/periodic_boxes.yaml" >"$work/bad.txt" 2>&1; code=$?
+[ "$code" = 2 ] && grep -q "periodic_boxes.yaml.*solver.rank_grid" "$work/bad.txt" && grep -qF "cannot cut a periodic x axis" "$work/bad.txt" ||
+  { cat "$work/periodic_boxes.yaml" "$work/bad.txt"; fail "boxes cutting a periodic x: exit $code, or the message does not name the file, the key and the fix"; }
+
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused"

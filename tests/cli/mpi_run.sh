@@ -37,7 +37,7 @@ often=(--set run.end_time=0.003 --set components.monitors.every=0.0005 --set com
   { cat "$work/gas1.txt"; fail "mini method 4 on one rank exited $?"; }
 run_two gas "$src/pipelines/mini/method4.yaml" -o "$work/gas" "${often[@]}"
 [ "$code" = 0 ] || { cat "$work/gas.txt"; fail "a gas pipeline over 2 ranks exited $code"; }
-[ "$(count "the grid's components (the gas unless its solver.decomposition is z_slabs or x_slabs, the grid's probes) run whole on every rank" "$work/gas.txt")" = 1 ] ||
+[ "$(count "components (the gas unless its solver.decomposition splits it, the grid's probes) run whole on every rank" "$work/gas.txt")" = 1 ] ||
   { cat "$work/gas.txt"; fail "the note on the replicated gas is not printed exactly once"; }
 timeout 180 mpirun --allow-run-as-root --oversubscribe -np 3 "$vb" run "$src/pipelines/mini/method4.yaml" -o "$work/gas3" \
   "${often[@]}" >"$work/gas3.txt" 2>&1 || { cat "$work/gas3.txt"; fail "a gas pipeline over 3 ranks exited $?"; }

@@ -47,9 +47,10 @@ const std::map<std::tuple<std::string, std::string, std::string>, json> kAlongsi
     {{"probe/scalar_series", "quantities.*.reduce", "mean_velocity"}, json{{"component", "z"}}},
     {{"probe/scalar_series", "quantities.*.reduce", "height_percentile"}, json{{"percentile", 50.0}}},
     {{"probe/scalar_series", "quantities.*.component", "*"}, json{{"reduce", "centre_of_mass"}}},
-    // The gas's slabs solve the pressure with hypre's PFMG (multigrid with slabs is refused).
+    // The gas split over ranks solves the pressure with hypre's PFMG (multigrid split is refused).
     {{"gas/vans", "solver.decomposition", "z_slabs"}, json{{"pressure_solver", "pfmg"}}},
     {{"gas/vans", "solver.decomposition", "x_slabs"}, json{{"pressure_solver", "pfmg"}}},
+    {{"gas/vans", "solver.decomposition", "boxes"}, json{{"pressure_solver", "pfmg"}}},
 };
 
 std::vector<std::string> split(const std::string& path) {

@@ -1,6 +1,6 @@
-// The layer pieces of the reaction's sum onto its owners (components/coupling/rank_sums.hpp), on
+// The box pieces of the reaction's sum onto its owners (components/coupling/rank_sums.hpp), on
 // one process; the sum over ranks itself runs in tests/cli/mpi_gas_slabs.sh (mini Method 4 on 2
-// and 3 ranks within rtol 1e-6 of the whole gas, z- and x-slabs).
+// and 3 ranks within rtol 1e-6 of the whole gas, z- and x-slabs, and 2 x 2 boxes on 4).
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -24,48 +24,57 @@ GridField lattice(int nx, int ny, int nz) {
 
 }  // namespace
 
-TEST(CouplingRankSums, NonzeroLayersAreTheDepositsExtent) {
+TEST(CouplingRankSums, NonzeroBoxIsTheDepositsExtent) {
   GridField f = lattice(6, 3, 5);
-  EXPECT_TRUE(nonzero_layers(f, 0).empty());
+  EXPECT_TRUE(nonzero_box(f).empty());
   f(2, 1, 4) = 1.0;
   f(4, 0, 1) = -2.0;
   f(-1, 2, 3) = 0.5;  // a halo node counts: the deposit may reach it
-  const LayerRange x = nonzero_layers(f, 0), z = nonzero_layers(f, 2);
-  EXPECT_EQ(x.lo, -1);
-  EXPECT_EQ(x.hi, 5);
-  EXPECT_EQ(z.lo, 1);
-  EXPECT_EQ(z.hi, 5);
+  const NodeBox b = nonzero_box(f);
+  EXPECT_EQ(b.lo[0], -1);
+  EXPECT_EQ(b.hi[0], 5);
+  EXPECT_EQ(b.lo[1], 0);
+  EXPECT_EQ(b.hi[1], 3);
+  EXPECT_EQ(b.lo[2], 1);
+  EXPECT_EQ(b.hi[2], 5);
 }
 
-TEST(CouplingRankSums, OwnedLayersStayInTheField) {
+TEST(CouplingRankSums, OwnedBoxStaysInTheField) {
   const GridField f = lattice(6, 3, 5);
-  const LayerRange all = owned_layers(f, 0, {-(1 << 28), 1 << 28});  // a single rank: all, halo too
-  EXPECT_EQ(all.lo, -2);
-  EXPECT_EQ(all.hi, 8);
-  const LayerRange mid = owned_layers(f, 2, {2, 4});
-  EXPECT_EQ(mid.lo, 2);
-  EXPECT_EQ(mid.hi, 4);
-  EXPECT_TRUE(owned_layers(f, 2, {0, 0}).empty());  // a rank past the slabs
+  constexpr int U = 1 << 28;
+  const NodeBox all = owned_box(f, {{{-U, U}, {-U, U}, {-U, U}}});  // a single rank: all, halo too
+  EXPECT_EQ(all.lo[0], -2);
+  EXPECT_EQ(all.hi[0], 8);
+  EXPECT_EQ(all.hi[2], 7);
+  const NodeBox mid = owned_box(f, {{{-U, 3}, {-U, U}, {2, 4}}});  // a low column's middle row
+  EXPECT_EQ(mid.lo[0], -2);
+  EXPECT_EQ(mid.hi[0], 3);
+  EXPECT_EQ(mid.lo[2], 2);
+  EXPECT_EQ(mid.hi[2], 4);
+  EXPECT_TRUE(owned_box(f, {{{0, 0}, {-U, U}, {0, 0}}}).empty());  // a rank past the boxes
+  EXPECT_TRUE(overlap(mid, owned_box(f, {{{3, U}, {-U, U}, {-U, U}}})).empty());  // beside it along x
 }
 
-TEST(CouplingRankSums, PackedLayersAddIntoTheOwnersLayersInPlace) {
-  // Layers 1..2 along x of one field added into the packed layers 0..3 of another, then written
-  // back: each node gets exactly its own value added, for x (strided layers) and z (blocks).
-  for (int axis : {0, 2}) {
+TEST(CouplingRankSums, PackedBoxAddsIntoTheOwnersBoxInPlace) {
+  // A box of one field added into the packed, larger box of another, then written back: each
+  // node gets exactly its own value added, for a part cut along x, along z and along both.
+  const NodeBox into{{-1, 0, 0}, {4, 2, 4}};
+  for (const NodeBox& from : {NodeBox{{1, 0, 0}, {3, 2, 4}}, NodeBox{{-1, 0, 1}, {4, 2, 3}}, NodeBox{{0, 1, 2}, {4, 2, 4}}}) {
     GridField a = lattice(5, 2, 4), b = lattice(5, 2, 4);
     for (std::size_t q = 0; q < a.values.size(); ++q) a.values[q] = double(q % 97) + 0.25, b.values[q] = 1000.0 + double(q % 89);
-    const LayerRange into{0, 4}, from{1, 3};
-    std::vector<double> acc = pack_layers(b, axis, into);
-    const std::vector<double> part = pack_layers(a, axis, from);
-    add_packed(a, axis, from, part.data(), into, acc.data());
+    std::vector<double> acc = pack_box(b, into);
+    const std::vector<double> part = pack_box(a, from);
+    add_packed(a, from, part.data(), into, acc.data());
     GridField c = b;
-    unpack_layers(c, axis, into, acc.data());
+    unpack_box(c, into, acc.data());
     for (int k = -2; k < 6; ++k)
       for (int j = -2; j < 4; ++j)
         for (int i = -2; i < 7; ++i) {
-          const int n = axis == 0 ? i : k;
-          const double want = n >= from.lo && n < from.hi ? b(i, j, k) + a(i, j, k) : b(i, j, k);
-          EXPECT_EQ(c(i, j, k), want) << "axis " << axis << " node " << i << "," << j << "," << k;
+          const int n[3] = {i, j, k};
+          bool in = true;
+          for (int d = 0; d < 3; ++d) in = in && n[d] >= from.lo[d] && n[d] < from.hi[d];
+          const double want = in ? b(i, j, k) + a(i, j, k) : b(i, j, k);
+          EXPECT_EQ(c(i, j, k), want) << "node " << i << "," << j << "," << k;
         }
   }
 }

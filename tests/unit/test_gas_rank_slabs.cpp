@@ -1,5 +1,5 @@
 // The pieces of the gas over ranks (components/gas/rank_slabs.hpp) on one process: the slab
-// split, row sets, the halo lists a rank works out for a split matrix, and the row-split BiCGSTAB.
+// split, the grid of boxes, row sets, the halo lists a rank works out for a split matrix, and the row-split BiCGSTAB.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseLU>
@@ -49,6 +49,29 @@ TEST(GasRankSlabs, ZSlabsCoverTheCellsInOrder) {
   EXPECT_EQ(z_slab(80, 2, 3).k1, 80);
   for (int r = 0; r < 80; ++r) EXPECT_EQ(z_slab(80, r, 80).k1 - z_slab(80, r, 80).k0, 1);
   EXPECT_EQ(z_slab(5, 0, 1).k1, 5);
+}
+
+TEST(GasRankSlabs, RankGridIsTheMostBoxesWithTheLeastHalo) {
+  // The paper's 100 x 80 cells (x by z). The busiest box's halo: a z-cut face is as long as the
+  // box is wide, an x-cut face as tall, times kXCutWeight (1.5); two faces a box past two boxes.
+  // 2 ranks: one z-cut face of 100 against one x-cut of 1.5 x 80 = 120: slabs along z.
+  EXPECT_EQ(gas_rank_grid(100, 80, 2, true), (std::array<int, 2>{1, 2}));
+  // 24 ranks: 4 x 6 has 2 x 1.5 x 14 + 2 x 25 = 92 (6 x 4: 94, 3 x 8: 98, 8 x 3: 107, 1 x 24: 200).
+  EXPECT_EQ(gas_rank_grid(100, 80, 24, true), (std::array<int, 2>{4, 6}));
+  // A periodic x is never cut: one column, as many rows as there are ranks (up to the 80 layers).
+  EXPECT_EQ(gas_rank_grid(100, 80, 24, false), (std::array<int, 2>{1, 24}));
+  EXPECT_EQ(gas_rank_grid(100, 80, 96, false), (std::array<int, 2>{1, 80}));
+  // Every rank a box where the cells allow it, even when no shape with one cut axis fits: 384
+  // ranks over 100 x 80; 7 ranks over 10 x 2 (7 is prime and more than the 2 rows).
+  for (auto [nx, nz, p] : {std::array<int, 3>{100, 80, 384}, std::array<int, 3>{10, 2, 7}, std::array<int, 3>{10, 20, 6}}) {
+    const std::array<int, 2> g = gas_rank_grid(nx, nz, p, true);
+    EXPECT_EQ(g[0] * g[1], p) << nx << " x " << nz << " on " << p;
+    EXPECT_LE(g[0], nx);
+    EXPECT_LE(g[1], nz);
+  }
+  // More ranks than cells: one box a cell, the other ranks idle.
+  EXPECT_EQ(gas_rank_grid(2, 3, 10, true), (std::array<int, 2>{2, 3}));
+  EXPECT_EQ(gas_rank_grid(5, 5, 1, true), (std::array<int, 2>{1, 1}));
 }
 
 TEST(GasRankSlabs, HaloIsTheNeighbouringLayers) {
