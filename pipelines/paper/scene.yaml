@@ -61,9 +61,10 @@ components:
     inlet: inlet
     void_fraction: void_fraction
     exchange: interphase_exchange
-    # Over MPI ranks each rank assembles and solves a slab of cells along z (README "One run over
-    # many ranks"); on one rank the same solvers, PFMG being the faster pressure solve there too.
-    solver: {convection: smart, pressure_solver: pfmg, decomposition: z_slabs}
+    # Over MPI ranks each rank assembles and solves a box of cells of a grid along x and z, the
+    # one with the least halo (README "One run over many ranks": slabs along z on 2 and 3 ranks,
+    # 4 x 6 boxes on 24); on one rank the same solvers, PFMG being the faster pressure solve there too.
+    solver: {convection: smart, pressure_solver: pfmg, decomposition: boxes}
   points:
     type: probe/point_monitor
     every: 0.005

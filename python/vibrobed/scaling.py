@@ -19,7 +19,7 @@ what an owned particle costs: its row is computed in full.
 
 Every input has a command-line option; the defaults and where they were measured are in
 DEFAULTS (README, "One run over many ranks"). The last column adds the rest of a coupled run: the
-gas in z-slabs (gas_step_seconds), the coupling, split as the DEM is, and what they move.
+gas in boxes along x and z (gas_hours), the coupling, split as the DEM is, and what they move.
 """
 import argparse
 import math
@@ -59,19 +59,28 @@ DEFAULTS = {
     # (rank_sums.hpp): the 1/P of the grid a rank's particles reach, in a message to each of the
     # gas's slabs (at most 80) in z-slabs.
     "gas_hours": 1.0,
-    # The gas in z-slabs (solver.decomposition: z_slabs, bench_gas_ranks 10 z_slabs, 22 Dec): each
-    # rank assembles and solves its slab's rows and runs the light stages on its window (the slab
-    # and 3 cell layers of each neighbour); what it does on the whole grid whatever its share (the
-    # start-of-step copies, the end-of-step gather and halos: whole_ms) is 1.04 of a one-rank step's
-    # 42.3 ms, so 0.975 of the step splits, over at most one rank per cell layer (80). Per gas step
-    # the end gathers 4 fields (3 velocities, p) of 40,000 cells to every rank, each outer iteration
-    # (2) exchanges 7 window vectors with both neighbours (3 layers of 500 cells), and the Krylov
-    # iterations (about 12 momentum and 6 pressure per step) with the residuals take about 115
-    # reductions or halo exchanges, each log2(P) latencies. (18 Dec, before the windows: 0.81 split,
-    # 7 row fields gathered whole twice a step.)
+    # The gas in boxes (solver.decomposition: boxes, the paper scene's setting; on 2 and 3 ranks
+    # the grid it picks is slabs along z, bench_gas_ranks 10 z_slabs, 22 Dec): each rank assembles
+    # and solves its box's rows and runs the light stages on its window (the box and 3 cell layers
+    # of each neighbour along x and z, corners included); what it does on the whole grid whatever
+    # its share (the start-of-step copies, the end-of-step gather and halos: whole_ms) is 1.04 of a
+    # one-rank step's 42.3 ms, so 0.975 of the step splits, over at most one rank per cell of the
+    # x-z plane (100 x 80). Of the split part the light stages (other_ms less whole_ms: 5.0 of 41.3
+    # ms) scale with the window's cells, the assembly and the solves with the box's. Per gas step
+    # the end gathers 4 fields (3 velocities, p) of 40,000 cells to every rank, each outer
+    # iteration (2) exchanges 7 window vectors with the neighbours (3 layers along each cut face),
+    # and the Krylov iterations (about 12 momentum and 6 pressure per step) with the residuals take
+    # about 115 reductions or halo exchanges, each log2(P) latencies. (18 Dec, before the windows:
+    # 0.81 split, 7 row fields gathered whole twice a step.)
     "gas_split_fraction": 0.975,
-    "gas_layers": 80,
-    "gas_gathered_bytes_per_step": 4 * 40_000 * 8 + 2 * 7 * 2 * 3 * 500 * 8,
+    "gas_light_fraction": 5.0 / 41.3,
+    "gas_cells_xz": [100, 80],
+    "gas_cells_y": 5,
+    "gas_window_layers": 3,
+    "gas_x_cut_weight": 1.5,
+    "gas_gathered_bytes_per_step": 4 * 40_000 * 8,
+    "gas_outer_iterations": 2,
+    "gas_window_vectors": 7,
     "gas_collectives_per_step": 115,
     "coupling_hours": 1.09,
     "coupling_steps": 40_000,
@@ -128,14 +137,51 @@ def step_seconds(ranks, t_particle, p):
             "volume": volume, "total": compute + redistribute + latency + volume}
 
 
+def gas_rank_grid(nx, nz, ranks, weight):
+    """Columns x rows of the gas's boxes (components/gas/rank_slabs.cpp, gas_rank_grid): the most
+    boxes, then the least halo of the busiest box (an x-cut face weighted `weight`), then fewer
+    columns."""
+    best, best_h = (1, 1), 0.0
+    for cx in range(1, min(ranks, nx) + 1):
+        cz = min(ranks // cx, nz)
+        if cz < 1:
+            continue
+        wide, tall = -(-nx // cx), -(-nz // cz)
+        h = ((2 if cx > 2 else 1) * weight * tall if cx > 1 else 0.0) + ((2 if cz > 2 else 1) * wide if cz > 1 else 0.0)
+        if cx * cz > best[0] * best[1] or (cx * cz == best[0] * best[1] and h < best_h):
+            best, best_h = (cx, cz), h
+    return best
+
+
+def gas_box(ranks, p):
+    """The busiest gas box: (columns, rows), its share of the cells, its window's share."""
+    nx, nz = p["gas_cells_xz"]
+    cx, cz = gas_rank_grid(nx, nz, ranks, p["gas_x_cut_weight"])
+    wide, tall = -(-nx // cx), -(-nz // cz)
+    w = p["gas_window_layers"]
+    win_x = min(nx, wide + (0 if cx == 1 else (w if cx == 2 else 2 * w)))
+    win_z = min(nz, tall + (0 if cz == 1 else (w if cz == 2 else 2 * w)))
+    return (cx, cz), wide * tall / (nx * nz), win_x * win_z / (nx * nz), (wide, tall)
+
+
 def gas_hours(ranks, p):
-    """The gas of the whole run on each rank, in z-slabs over min(ranks, gas_layers) of them."""
+    """The gas of the whole run on each rank, in the boxes gas_rank_grid picks for `ranks`."""
     if ranks == 1:
         return p["gas_hours"]
-    split = min(ranks, p["gas_layers"])
-    compute = p["gas_hours"] * (p["gas_split_fraction"] / split + 1.0 - p["gas_split_fraction"])
-    per_step = (p["gas_gathered_bytes_per_step"] / p["bandwidth"]
-                + p["gas_collectives_per_step"] * math.log2(ranks) * p["latency"])
+    (cx, cz), own, window, (wide, tall) = gas_box(ranks, p)
+    light = p["gas_light_fraction"]
+    split = p["gas_split_fraction"] * ((1.0 - light) * own + light * window)
+    compute = p["gas_hours"] * (split + 1.0 - p["gas_split_fraction"])
+    # The windows' exchanges: 3 layers along each cut face of the busiest box, and its corners.
+    faces_x = 0 if cx == 1 else (1 if cx == 2 else 2)
+    faces_z = 0 if cz == 1 else (1 if cz == 2 else 2)
+    w, ny = p["gas_window_layers"], p["gas_cells_y"]
+    window_cells = ny * w * (faces_x * tall + faces_z * wide + faces_x * faces_z * w)
+    neighbours = faces_x + faces_z + faces_x * faces_z
+    window_bytes = p["gas_outer_iterations"] * p["gas_window_vectors"] * 2 * window_cells * 8
+    per_step = ((p["gas_gathered_bytes_per_step"] + window_bytes) / p["bandwidth"]
+                + (p["gas_collectives_per_step"] * math.log2(ranks)
+                   + p["gas_outer_iterations"] * p["gas_window_vectors"] * neighbours) * p["latency"])
     return compute + p["coupling_steps"] * per_step / 3600.0
 
 
@@ -145,11 +191,13 @@ def table(ranks_list, p):
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
         moved = (p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
                  + p["bytes_of_reaction"] / ranks)
-        messages = min(ranks - 1, p["gas_layers"]) * p["latency"]
+        (cx, cz), _, _, _ = gas_box(ranks, p)
+        messages = min(ranks - 1, 9) * p["latency"]  # the reaction's parts to the owners of the boxes its particles reach
         gather = 0.0 if ranks == 1 else p["coupling_steps"] * (moved / p["bandwidth"] + messages)
         replicated = gas_hours(ranks, p) + p["coupling_hours"] / ranks + gather / 3600.0
         shape = grid_shape(ranks, p["width"], p["height"], p["cutoff"])
-        rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"], "shape": shape,
+        rows.append({"ranks": ranks, "ghost_fraction": fast["ghost_fraction"], "shape": shape, "gas_shape": (cx, cz),
+                     "gas_hours": gas_hours(ranks, p),
                      "run_hours": (p["steps"] * fast["total"] / 3600.0 + replicated,
                                    p["steps"] * slow["total"] / 3600.0 + replicated),
                      "step_ms": (1e3 * fast["total"], 1e3 * slow["total"]),
@@ -170,11 +218,12 @@ def main(argv=None):
             p[key] = getattr(a, key)
     rows = table([int(x) for x in a.ranks.split(",")], p)
     print("ranks  grid    ghosts/owned  ms per step (bubbling .. dense)  DEM hours (bubbling .. dense)  speed-up  "
-          "communication share  run hours (gas in z-slabs)")
+          "communication share  gas boxes  gas hours  run hours")
     for r in rows:
         print(f"{r['ranks']:5d}  {r['shape'][0]:3d}x{r['shape'][1]:<3d} {r['ghost_fraction']:12.3f}  {r['step_ms'][0]:9.3f} .. {r['step_ms'][1]:7.3f}"
               f"           {r['hours'][0]:8.2f} .. {r['hours'][1]:6.2f}      {rows[0]['step_ms'][0] / r['step_ms'][0]:7.1f}"
-              f"  {100 * r['communication_share']:5.1f} %               {r['run_hours'][0]:6.2f} .. {r['run_hours'][1]:6.2f}")
+              f"  {100 * r['communication_share']:5.1f} %              {r['gas_shape'][0]:3d}x{r['gas_shape'][1]:<3d}  {r['gas_hours']:8.3f}"
+              f"  {r['run_hours'][0]:6.2f} .. {r['run_hours'][1]:6.2f}")
     return 0
 
 

@@ -32,16 +32,28 @@ class ScalingModel(unittest.TestCase):
         self.assertEqual(scaling.grid_shape(24, 0.2, 0.06, 0.00066), (8, 3))
         self.assertEqual(scaling.grid_shape(7, 0.2, 0.06, 0.00066), (7, 1))
 
-    def test_the_gas_splits_over_its_layers_and_keeps_its_whole_part(self):
-        # Without messages the gas on P ranks is the split part over min(P, 80) plus the rest whole:
-        # on 2 ranks 0.975 / 2 + 0.025 of one rank's (bench_gas_ranks, 22 Dec: 24.5 and 26.7 ms on
-        # 2 ranks against 42.3 on one, 0.58 to 0.63, the messages and the wait for the slower slab
-        # included); past 80 ranks it gains nothing more.
-        p = dict(scaling.DEFAULTS, latency=0.0, gas_gathered_bytes_per_step=0.0)
+    def test_the_gas_splits_over_its_boxes_and_keeps_its_whole_part(self):
+        # Without messages the gas on P ranks is the split part over its busiest box plus the rest
+        # whole. On 2 ranks, slabs of 40 of the 80 layers, whose light stages (5.0 of 41.3 ms)
+        # run on 43 (the window's 3 more): 0.975 (0.879 x 0.5 + 0.121 x 43/80) + 0.025 of one
+        # rank's (bench_gas_ranks, 22 Dec: 24.5 and 26.7 ms on 2 ranks against 42.3 on one, 0.58
+        # to 0.63, the messages and the wait for the slower slab included). Past 80 ranks, one per
+        # layer, boxes still gain.
+        p = dict(scaling.DEFAULTS, latency=0.0, bandwidth=float("inf"))
         one = scaling.gas_hours(1, p)
-        self.assertAlmostEqual(scaling.gas_hours(2, p) / one, 0.975 / 2 + 0.025)
-        self.assertAlmostEqual(scaling.gas_hours(384, p), scaling.gas_hours(80, p))
+        light = 5.0 / 41.3
+        self.assertAlmostEqual(scaling.gas_hours(2, p) / one, 0.975 * ((1 - light) * 0.5 + light * 43 / 80) + 0.025)
+        self.assertLess(scaling.gas_hours(384, p), scaling.gas_hours(80, p))
         self.assertGreater(scaling.gas_hours(384, dict(scaling.DEFAULTS)), scaling.gas_hours(384, p))
+
+    def test_the_gas_grid_is_the_solvers_choice(self):
+        # As rank_slabs.cpp's gas_rank_grid (tests/unit/test_gas_rank_slabs.cpp).
+        self.assertEqual(scaling.gas_rank_grid(100, 80, 2, 1.5), (1, 2))
+        self.assertEqual(scaling.gas_rank_grid(100, 80, 24, 1.5), (4, 6))
+        self.assertEqual(scaling.gas_rank_grid(100, 80, 96, 1.5), (8, 12))
+        self.assertEqual(scaling.gas_rank_grid(100, 80, 384, 1.5), (24, 16))
+        self.assertEqual(scaling.gas_rank_grid(10, 2, 7, 1.5), (7, 1))
+        self.assertEqual(scaling.gas_rank_grid(2, 3, 10, 1.5), (2, 3))
 
 
 if __name__ == "__main__":

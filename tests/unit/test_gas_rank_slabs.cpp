@@ -58,6 +58,10 @@ TEST(GasRankSlabs, RankGridIsTheMostBoxesWithTheLeastHalo) {
   EXPECT_EQ(gas_rank_grid(100, 80, 2, true), (std::array<int, 2>{1, 2}));
   // 24 ranks: 4 x 6 has 2 x 1.5 x 14 + 2 x 25 = 92 (6 x 4: 94, 3 x 8: 98, 8 x 3: 107, 1 x 24: 200).
   EXPECT_EQ(gas_rank_grid(100, 80, 24, true), (std::array<int, 2>{4, 6}));
+  // 96 ranks: 8 x 12 (boxes 13 x 7 cells) has 2 x 1.5 x 7 + 2 x 13 = 47 (12 x 8: 48, 6 x 16: 49);
+  // 384: 24 x 16 (5 x 5 cells) 2 x 1.5 x 5 + 2 x 5 = 25 (16 x 24: 26, 12 x 32: 27, 32 x 12: 29).
+  EXPECT_EQ(gas_rank_grid(100, 80, 96, true), (std::array<int, 2>{8, 12}));
+  EXPECT_EQ(gas_rank_grid(100, 80, 384, true), (std::array<int, 2>{24, 16}));
   // A periodic x is never cut: one column, as many rows as there are ranks (up to the 80 layers).
   EXPECT_EQ(gas_rank_grid(100, 80, 24, false), (std::array<int, 2>{1, 24}));
   EXPECT_EQ(gas_rank_grid(100, 80, 96, false), (std::array<int, 2>{1, 80}));
