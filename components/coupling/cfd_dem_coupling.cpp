@@ -17,6 +17,7 @@
 // The distributor's particles take part like any other: they act on the gas only through void
 // fraction and drag (docs/CASE.md); their forces are not used by the DEM, which never integrates them.
 #include <mpi.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 
@@ -78,6 +79,10 @@ class CfdDemCoupling final : public Component {
     // Over ranks the forces go to every rank only if some reader needs them all (a particle
     // probe); the DEM applies those of the particles its rank owns, which are this rank's share.
     gather_forces_ = !ctx.only_rank_shares_read(forces_);
+    // Whether every reader of the void fraction reads only its rank's window of it (a split gas,
+    // a porous distributor feeding one): asked at the first deposit after the set-up, once every
+    // reader has been set up.
+    rank_shares_read_ = ctx.every_reader_takes_rank_share;
     if (gas_->layout) {
       const auto& h = gas_->layout->grid().cells().spacing;
       const double cell = std::min({h[0], h[1], h[2]});
@@ -121,7 +126,7 @@ class CfdDemCoupling final : public Component {
         if (gas_->boxes) {
           std::vector<GridField*> fields;
           for (int c = 0; c < 3; ++c) fields.push_back(&sum.coefficient[c]), fields.push_back(&sum.source[c]);
-          gas::sum_onto_owners(fields, *gas_->boxes, parallel::comm());
+          gas::sum_onto_boxes(fields, *gas_->boxes, parallel::comm());
         } else {
           sum = summed_over_ranks(std::move(sum));
         }
@@ -177,12 +182,43 @@ class CfdDemCoupling final : public Component {
     std::fill(solid_.values.begin(), solid_.values.end(), 0.0);
     if (split()) {
       take_share();
+      // The solid volume summed onto the ranks whose gas windows read it, where the gas is split
+      // and nothing else reads the void fraction whole (a reverse halo exchange, rank_sums.hpp);
+      // onto every rank otherwise. The set-up's deposit and the first step's are whole: the gas
+      // starts from them (hydrostatic pressure and plug flow through the whole bed).
+      const bool to_windows = deposits_++ >= 2 && windows_read();
       gas::compute_void_fraction(*gas_->layout, eps_, share_pos_, share_rad_, solid_, *eps_out_,
-                                 [](GridField& solid) { sum_over_ranks(solid.values); });
+                                 [&](GridField& solid) {
+                                   if (to_windows) gas::sum_onto_boxes({&solid}, solid_targets(), parallel::comm());
+                                   else sum_over_ranks(solid.values);
+                                 });
       return;
     }
     gas::compute_void_fraction(*gas_->layout, eps_, std::span(particles_->position.data(), particles_->n_owned),
                                std::span(particles_->radius.data(), particles_->n_owned), solid_, *eps_out_);
+  }
+
+  // Whether the void fraction need be whole only on each rank's gas window (decided once).
+  bool windows_read() {
+    if (windows_read_ < 0) {
+      windows_read_ = gas_->windows != nullptr && rank_shares_read_ && rank_shares_read_(eps_out_.name()) ? 1 : 0;
+      if (windows_read_ && parallel::is_root())
+        spdlog::info("{}: the solid volume goes to the ranks whose gas windows it reaches (a reverse halo exchange), "
+                     "not to every rank", name_);
+    }
+    return windows_read_ == 1;
+  }
+  // Every rank's window, wider by the smoothing's passes (each pass reads one cell further), and
+  // to the field's halo where it reaches the grid's end.
+  const gas::RankBoxes& solid_targets() {
+    if (targets_.box.empty()) {
+      const int wider = std::max(eps_.smoothing_passes, 0);
+      targets_ = *gas_->windows;
+      for (auto& b : targets_.box)
+        for (int d = 0; d < 3; ++d)
+          if (b[std::size_t(d)][1] > b[std::size_t(d)][0]) b[std::size_t(d)][0] -= wider, b[std::size_t(d)][1] += wider;
+    }
+    return targets_;
   }
 
   // Over ranks (issue 13): each rank computes the void fraction and the drag of its share of the
@@ -240,6 +276,10 @@ class CfdDemCoupling final : public Component {
   std::unique_ptr<gas::DragAccumulator> accumulator_;
   std::int64_t exchange_ticks_ = 0;
   bool gather_forces_ = true;  // over ranks: some reader needs every particle's force
+  std::function<bool(const std::string&)> rank_shares_read_;
+  int windows_read_ = -1;  // -1: not yet asked
+  int deposits_ = 0;
+  gas::RankBoxes targets_;
   std::vector<Eigen::Vector3d> share_pos_, share_vel_, share_force_;
   std::vector<double> share_rad_;
 };

@@ -76,7 +76,7 @@ void unpack_box(GridField& f, const NodeBox& b, const double* v) {
   for_box(f, b, [&](std::size_t at, std::size_t q) { f.values[at] = v[q]; });
 }
 
-void sum_onto_owners(const std::vector<GridField*>& fields, const RankBoxes& boxes, MPI_Comm comm) {
+void sum_onto_boxes(const std::vector<GridField*>& fields, const RankBoxes& boxes, MPI_Comm comm) {
   int me = 0, P = 1;
   MPI_Comm_rank(comm, &me);
   MPI_Comm_size(comm, &P);

@@ -9,7 +9,8 @@
 // neighbours that own them), instead of an allreduce of every field onto every rank. Each rank
 // sends only the box of nodes where its part is not zero, cut to each owner's box, and each owner
 // adds the parts in rank order, so the sums do not depend on when the messages arrive. Nodes a
-// rank does not own keep its own part.
+// rank does not own keep its own part. The solid volume of the void fraction goes the same way
+// onto the ranks whose gas windows read it.
 #include <mpi.h>
 
 #include <array>
@@ -41,8 +42,9 @@ void add_packed(const GridField& f, const NodeBox& from, const double* v, const 
 // Writes v (pack_box's order over b) into those nodes of f.
 void unpack_box(GridField& f, const NodeBox& b, const double* v);
 
-// The fields summed over the ranks of comm onto the owners of their nodes under `boxes`; on
-// return each rank holds the total at the nodes it owns. Collective over comm.
-void sum_onto_owners(const std::vector<GridField*>& fields, const RankBoxes& boxes, MPI_Comm comm);
+// The fields summed over the ranks of comm onto the nodes of each rank's box in `boxes` (the
+// nodes it owns, or the window it reads: the boxes may overlap); on return each rank holds the
+// total in its box. Collective over comm.
+void sum_onto_boxes(const std::vector<GridField*>& fields, const RankBoxes& boxes, MPI_Comm comm);
 
 }  // namespace vb::gas

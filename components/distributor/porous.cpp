@@ -89,6 +89,13 @@ class PorousDistributor final : public Component {
     spdlog::info("{}: porous zone z = {:.6g}-{:.6g} m, voidage {:.4f}, d_p = {:.4g} m", name_, z_lo_, z_hi_, voidage_, diameter_);
     exchange_out_->allocate(grid);
     write_void_fraction(ctx.restarting ? ctx.restart_time : 0.0);
+    rank_shares_read_ = ctx.every_reader_takes_rank_share;
+  }
+  // Its void fraction is the particles' one changed cell by cell, and its exchange at a face reads
+  // the two cells beside it: it needs the particles' void fraction only where its own readers
+  // need it, so where they all read only their rank's window (a split gas), so does it.
+  bool takes_rank_share(const std::string& data) const override {
+    return eps_in_.declared() && data == eps_in_.name() && rank_shares_read_ && rank_shares_read_(eps_out_.name());
   }
 
   // Nothing carries over between steps: both outputs are rewritten before the gas reads them.
@@ -219,6 +226,7 @@ class PorousDistributor final : public Component {
   Input<gas::InterphaseExchange> exchange_in_;
   Input<MotionLawPtr> motion_;
   Output<GridField> eps_out_;
+  std::function<bool(const std::string&)> rank_shares_read_;
   Output<gas::InterphaseExchange> exchange_out_;
   gas::DragLaw law_ = gas::DragLaw::gidaspow;
   double minimum_ = 0.37;

@@ -220,6 +220,9 @@ GasSolver::GasSolver(GasConfig config)
   for (const Box& o : owned_box)
     m.boxes.box.push_back({std::array<int, 2>{o.x.lo, o.x.hi}, std::array<int, 2>{-kUnbounded, kUnbounded},
                            std::array<int, 2>{o.z.lo, o.z.hi}});
+  for (const Box& w : window_box)
+    m.window_boxes.box.push_back({std::array<int, 2>{w.x.lo, w.x.hi}, std::array<int, 2>{-kUnbounded, kUnbounded},
+                                  std::array<int, 2>{w.z.lo, w.z.hi}});
 
   // The row order: box by box (rank order), i fastest, then j, then k within each box, so that a
   // rank's rows are one block in every system (rank_slabs.hpp). With one column it is the plain
@@ -491,6 +494,7 @@ GasSolver::GasSolver(GasConfig config)
 GasSolver::~GasSolver() = default;
 
 const RankBoxes* GasSolver::rank_boxes() const { return impl_->ranks.distributed() ? &impl_->boxes : nullptr; }
+const RankBoxes* GasSolver::rank_windows() const { return impl_->ranks.distributed() ? &impl_->window_boxes : nullptr; }
 
 void GasSolver::commit_void_fraction_history() {
   fill_cell_halo(layout_, fields_.void_fraction, CellHalo::zero_gradient, 0.0);
@@ -1278,10 +1282,11 @@ class GasSolver::Step {
     m_.eps_old.values = f_.void_fraction.values;
   }
 
-  // The step's velocities and pressure from the ranks that own them onto every rank (the
-  // coupling, the probes and the checkpoints read the whole gas). The converged iteration's
-  // assembly left the velocity of each owned row in x (assemble_momentum_rows), so x carries
-  // them; the pressure goes through p' 's work vector, which the next solve clears.
+  // The step's velocities, pressure and void fraction from the ranks that own them onto every
+  // rank (the coupling, the probes and the checkpoints read the whole gas; the coupling may have
+  // summed the void fraction onto each rank's window only, rank_windows). The converged
+  // iteration's assembly left the velocity of each owned row in x (assemble_momentum_rows), so x
+  // carries them; the cell fields go through p' 's work vector, which the next solve clears.
   void gather_whole() {
     for (int c = 0; c < 3; ++c) {
       m_.ranks.gather_rows(m_.x[c].data(), m_.ranges[c]);
@@ -1289,10 +1294,12 @@ class GasSolver::Step {
       const auto& rows = m_.mrows[c];
       for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = m_.x[c][Eigen::Index(r)];
     }
-    double* p = f_.pressure.values.data();
-    m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = p[m_.pcell[r]]; });
-    m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
-    for (std::size_t r = 0; r < m_.pc.size(); ++r) p[m_.pcell[r]] = m_.pc[r];
+    for (GridField* f : {&f_.pressure, &f_.void_fraction}) {
+      double* v = f->values.data();
+      m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = v[m_.pcell[r]]; });
+      m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
+      for (std::size_t r = 0; r < m_.pc.size(); ++r) v[m_.pcell[r]] = m_.pc[r];
+    }
   }
 
  private:

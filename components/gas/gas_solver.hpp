@@ -213,8 +213,12 @@ class GasSolver {
   void commit_void_fraction_history();
   InterphaseExchange& exchange() { return exchange_; }
   const InterphaseExchange& exchange() const { return exchange_; }
-  // The gas's split over ranks, or nullptr where every rank holds the whole gas.
+  // The gas's split over ranks, or nullptr where every rank holds the whole gas: the nodes each
+  // rank owns, and the windows its light stages read (its box and kWindowLayers cell layers of
+  // its neighbours' along each cut axis). A split step reads the void fraction only on its rank's
+  // window and makes it whole again at its end with the rest of the fields.
   const RankBoxes* rank_boxes() const;
+  const RankBoxes* rank_windows() const;
 
   // One implicit step from t to t + dt. Throws RunError (state restored) if it does not converge.
   StepReport step(double t, double dt);

@@ -116,7 +116,7 @@ struct GasSolver::Impl {
   RowSet win_cells;
   NodeWindow window;
   std::array<WindowExchange, 3> window_exchange;
-  RankBoxes boxes;  // every rank's nodes (GasSolver::rank_boxes)
+  RankBoxes boxes, window_boxes;  // every rank's nodes and window (GasSolver::rank_boxes, rank_windows)
   WindowExchange cell_exchange;
   RowKrylovWork krylov;
 

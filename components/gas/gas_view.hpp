@@ -13,8 +13,10 @@ struct GasView {
   gas::GasProperties properties;
   std::function<double(double)> wall_velocity_z;  // tangential side-wall velocity at t
   // The gas's split over ranks (nullptr: whole on every rank): the coupling sums the reaction of
-  // the particles onto the ranks that own its nodes only.
+  // the particles onto the ranks that own its nodes only, and the solid volume onto the ranks
+  // whose windows read it (where nothing else reads the void fraction whole).
   const gas::RankBoxes* boxes = nullptr;
+  const gas::RankBoxes* windows = nullptr;
   double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
 };
 

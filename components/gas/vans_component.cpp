@@ -147,6 +147,7 @@ class VansComponent final : public Component {
     view.properties = config_.gas;
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
     view.boxes = solver_->rank_boxes();
+    view.windows = solver_->rank_windows();
     publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
                               std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
     publish();
@@ -185,6 +186,12 @@ class VansComponent final : public Component {
     pressure_solves_ += report.pressure_solves;
     solve_s_ += report.timings.solve_s;
     if (publish_ticks_ > 0 && step.tick % publish_ticks_ == 0) publish();
+  }
+  // Split over ranks, a step reads the void fraction only on its rank's window (and makes it whole
+  // at its end): the coupling need not sum the solid volume onto every rank.
+  bool takes_rank_share(const std::string& data) const override {
+    return eps_in_.declared() && data == eps_in_.name() && parallel::size() > 1 &&
+           config_.solver.decomposition != gas::GasDecomposition::none;
   }
   // Everything the solver carries between steps, so a restart continues bitwise (issue 6).
   void save_state(StateArchive& a) const override {

@@ -16,6 +16,8 @@
 #     real, and a 2-rank checkpoint resumed on 3 ranks.
 #   - boxes: 2 x 2 on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas, split for real,
 #     and a 4-rank checkpoint resumed on 2 ranks.
+#   - The solid volume of the void fraction goes to the windows that read it (the porous
+#     distributor's chain too), or to every rank where something else reads it.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key;
 #     x_slabs with a periodic x too, and rank grids that do not fit.
 set -u
@@ -149,4 +151,28 @@ sed -e 's/decomposition: z_slabs/decomposition: boxes, rank_grid: [2, 1]/' -e 's
 [ "$code" = 2 ] && grep -q "periodic_boxes.yaml.*solver.rank_grid" "$work/bad.txt" && grep -qF "cannot cut a periodic x axis" "$work/bad.txt" ||
   { cat "$work/periodic_boxes.yaml" "$work/bad.txt"; fail "boxes cutting a periodic x: exit $code, or the message does not name the file, the key and the fix"; }
 
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused"
+# The void fraction where the gas is split: every reader of the coupling's void fraction reads
+# only its rank's window (the split gas, or a porous distributor feeding it), so the solid volume
+# goes only to the ranks whose windows it reaches (a reverse halo exchange, rank_sums.hpp) and the
+# gas makes it whole at the end of its step; the log says so once. Summing it onto the owned
+# cells alone (no window layers) changes the fields by more than rtol 1e-6 on 3 ranks here, and so
+# does summing the set-up's and the first step's deposits onto the windows (the gas starts from
+# the whole bed). The z-slab runs above went that way; here the porous distributor's chain on 3
+# ranks, and a probe reading the coupling's void fraction itself, which has it summed onto every
+# rank as before (the log silent), both within rtol 1e-6 of one rank.
+[ "$(grep -cF "the solid volume goes to the ranks whose gas windows it reaches" "$work/s3.txt")" = 1 ] ||
+  { cat "$work/s3.txt"; fail "the split gas's run does not say once that the solid volume goes to the windows"; }
+m3p="$src/pipelines/mini/method3_porous.yaml"
+"$vb" run "$m3p" -o "$work/p1" "${common[@]}" >"$work/p1.txt" 2>&1 || { cat "$work/p1.txt"; fail "mini method 3 porous on one rank exited $?"; }
+on 3 "$vb" run "$m3p" -o "$work/p3" "${slabs[@]}" >"$work/p3.txt" 2>&1 || { cat "$work/p3.txt"; fail "mini method 3 porous in z-slabs over 3 ranks exited $?"; }
+grep -qF "the solid volume goes to the ranks whose gas windows it reaches" "$work/p3.txt" ||
+  { cat "$work/p3.txt"; fail "through the porous distributor the solid volume does not go to the windows"; }
+agree p1 p3 "mini method 3 porous in z-slabs over 3 ranks against the whole gas on one"
+direct=(--set 'components.fields.fields=[void_fraction, gas.pressure]')
+"$vb" run "$m4" -o "$work/d1" "${common[@]}" "${direct[@]}" >"$work/d1.txt" 2>&1 || { cat "$work/d1.txt"; fail "mini method 4 with the void fraction probed on one rank exited $?"; }
+on 3 "$vb" run "$m4" -o "$work/d3" "${slabs[@]}" "${direct[@]}" >"$work/d3.txt" 2>&1 || { cat "$work/d3.txt"; fail "mini method 4 with the void fraction probed over 3 ranks exited $?"; }
+! grep -qF "the solid volume goes to the ranks whose gas windows" "$work/d3.txt" ||
+  fail "with a probe reading the coupling's void fraction, the solid volume went to the windows only"
+agree d1 d3 "the coupling's void fraction probed over 3 ranks against one rank"
+
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused; the solid volume onto the windows (porous chain included) or, with a probe on the coupling's void fraction, onto every rank"
