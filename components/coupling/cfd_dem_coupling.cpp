@@ -73,7 +73,11 @@ class CfdDemCoupling final : public Component {
   }
   double period() const override { return dt_; }
   // Over ranks it deposits and drags its own share of the particles (ParticleSet::share).
-  bool takes_rank_share(const std::string& data) const override { return data == particles_.name(); }
+  // and reads the gas only in the cells about its share's particles, which it asks the gas to
+  // keep current (read_box).
+  bool takes_rank_share(const std::string& data) const override {
+    return data == particles_.name() || data == gas_.name();
+  }
   void setup(SetupContext& ctx) override {
     exchange_ticks_ = ctx.read_interval(exchange_);
     // Over ranks the forces go to every rank only if some reader needs them all (a particle
@@ -103,6 +107,7 @@ class CfdDemCoupling final : public Component {
       // Over ranks: this rank's share, written in place or sent to every rank (where a reader
       // needs the whole set); the reaction is summed over ranks at the interval's end.
       take_share();
+      if (gas_->read_boxes) read_box();
       const std::vector<std::uint32_t>& share = particles_->share;
       share_force_.assign(share.size(), Eigen::Vector3d::Zero());
       accumulator_->add_substep(*coupling_, *gas_->fields, gas_->properties, gas_->wall_velocity_at(step.t_begin),
@@ -198,6 +203,41 @@ class CfdDemCoupling final : public Component {
                                std::span(particles_->radius.data(), particles_->n_owned), solid_, *eps_out_);
   }
 
+  // The cells about this rank's share of the particles, which its drag reads from the gas: the
+  // cells holding them and kStencil more on every side (the interpolation's nodes, the pressure
+  // gradient's cells beside them), asked of the gas kSlack cells wider still, so that it is asked
+  // again only when a particle has moved that far or a new one has come to this rank (a rebuild
+  // of the DEM's subdomains). Every rank decides together (one reduction a coupling step), and
+  // all ranks' boxes go to the gas when any has changed.
+  static constexpr int kStencil = 2, kSlack = 2;
+  void read_box() {
+    const gas::StaggeredGrid& g = gas_->layout->grid();
+    const int nx = g.n(0), nz = g.n(2);
+    const Eigen::Vector3d o = g.cells().origin;
+    int lo[2] = {nx, nz}, hi[2] = {-1, -1};
+    for (const Eigen::Vector3d& x : share_pos_) {
+      const int i = std::clamp(int(std::floor((x.x() - o.x()) / g.h(0))), 0, nx - 1);
+      const int k = std::clamp(int(std::floor((x.z() - o.z()) / g.h(2))), 0, nz - 1);
+      lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i), lo[1] = std::min(lo[1], k), hi[1] = std::max(hi[1], k);
+    }
+    std::array<int, 4> need{0, 0, 0, 0};  // [x0, x1) x [z0, z1) of cells; empty without particles
+    auto widen = [&](int by) {
+      return std::array<int, 4>{std::max(lo[0] - by, 0), std::min(hi[0] + 1 + by, nx), std::max(lo[1] - by, 0),
+                                std::min(hi[1] + 1 + by, nz)};
+    };
+    if (hi[0] >= 0) need = widen(kStencil);
+    const bool inside = need[0] >= need[1] ||
+                        (have_read_box_ && need[0] >= read_box_[0] && need[1] <= read_box_[1] && need[2] >= read_box_[2] &&
+                         need[3] <= read_box_[3]);
+    if (parallel::max_over_ranks(inside ? 0 : 1) == 0) return;
+    if (!inside) read_box_ = hi[0] >= 0 ? widen(kStencil + kSlack) : std::array<int, 4>{0, 0, 0, 0};
+    have_read_box_ = true;
+    std::vector<std::array<int, 4>> all(static_cast<std::size_t>(parallel::size()));
+    MPI_Allgather(read_box_.data(), 4, MPI_INT, all.data(), 4, MPI_INT, parallel::comm());
+    gas_->read_boxes(all);
+    ++read_box_changes_;
+  }
+
   // Whether the void fraction need be whole only on each rank's gas window (decided once).
   bool windows_read() {
     if (windows_read_ < 0) {
@@ -280,6 +320,9 @@ class CfdDemCoupling final : public Component {
   int windows_read_ = -1;  // -1: not yet asked
   int deposits_ = 0;
   gas::RankBoxes targets_;
+  std::array<int, 4> read_box_{0, 0, 0, 0};
+  bool have_read_box_ = false;
+  std::int64_t read_box_changes_ = 0;
   std::vector<Eigen::Vector3d> share_pos_, share_vel_, share_force_;
   std::vector<double> share_rad_;
 };

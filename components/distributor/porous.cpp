@@ -94,7 +94,10 @@ class PorousDistributor final : public Component {
   // Its void fraction is the particles' one changed cell by cell, and its exchange at a face reads
   // the two cells beside it: it needs the particles' void fraction only where its own readers
   // need it, so where they all read only their rank's window (a split gas), so does it.
+  // Its exchange is computed at every face of the zone from the gas about it, but a split gas
+  // reads the exchange only at the nodes its rank owns, whose neighbours lie in its window.
   bool takes_rank_share(const std::string& data) const override {
+    if (data == gas_.name()) return true;
     return eps_in_.declared() && data == eps_in_.name() && rank_shares_read_ && rank_shares_read_(eps_out_.name());
   }
 

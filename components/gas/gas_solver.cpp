@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -169,6 +170,8 @@ GasSolver::GasSolver(GasConfig config)
   // one column, x_slabs: one row) and the rows it owns in each system (rank_slabs.hpp).
   const GasDecomposition dec = config_.solver.decomposition;
   m.slabs = dec != GasDecomposition::none;
+  // A check of the read boxes: what a rank does not keep current is set to NaN at a step's end.
+  if (const char* e = std::getenv("VIBROBED_GAS_POISON_STALE"); e != nullptr && std::string(e) == "1") m.poison_stale = true;
   const bool periodic_x = layout_.kind(0) == AxisKind::periodic;
   const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
   const int me = nranks > 1 ? parallel::rank() : 0;
@@ -496,6 +499,115 @@ GasSolver::~GasSolver() = default;
 const RankBoxes* GasSolver::rank_boxes() const { return impl_->ranks.distributed() ? &impl_->boxes : nullptr; }
 const RankBoxes* GasSolver::rank_windows() const { return impl_->ranks.distributed() ? &impl_->window_boxes : nullptr; }
 
+namespace {
+// The rows [0, n) outside `keep` set to NaN (at(r): the value of row r), so that a read of what
+// a rank does not keep current shows (VIBROBED_GAS_POISON_STALE, tests/cli/mpi_gas_slabs.sh).
+template <class At>
+void poison_outside(const RowSet& keep, std::size_t n, At&& at) {
+  std::size_t next = 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const RowRange& p : keep.parts) {
+    for (std::size_t r = next; r < p.begin; ++r) *at(r) = nan;
+    next = p.end;
+  }
+  for (std::size_t r = next; r < n; ++r) *at(r) = nan;
+}
+}  // namespace
+
+void GasSolver::read_boxes(const std::vector<std::array<int, 4>>& boxes) {
+  Impl& m = *impl_;
+  if (!m.ranks.distributed()) return;
+  const int P = m.ranks.size(), me = m.ranks.rank();
+  m.view_boxes = boxes;
+  m.view = !boxes.empty();
+  if (!m.view) {
+    make_whole();
+    return;
+  }
+  if (int(boxes.size()) != P) throw std::logic_error("gas read_boxes: one box per rank");
+  // Rank r reads a node at n (its indices along x and z) if it lies in r's window or in its box
+  // of cells (a lattice's nodes along its own axis: the faces of those cells, one more).
+  auto reads = [&](int r, int lattice, const std::array<int, 3>& n) {
+    const auto& w = m.window_boxes.box[std::size_t(r)];
+    if (n[0] >= w[0][0] && n[0] < w[0][1] && n[2] >= w[2][0] && n[2] < w[2][1]) return true;
+    const std::array<int, 4>& b = boxes[std::size_t(r)];
+    const int x1 = b[1] + (lattice == 0 ? 1 : 0), z1 = b[3] + (lattice == 2 ? 1 : 0);
+    return n[0] >= b[0] && n[0] < x1 && n[2] >= b[2] && n[2] < z1;
+  };
+  // One system: what this rank sends each rank (its rows the other reads), what it receives from
+  // each (their rows it reads), and the rows then current on it.
+  auto build = [&](const std::vector<std::array<int, 3>>& nodes, const std::vector<RowSet>& owned, int lattice,
+                   WindowExchange& ex, RowSet& current) {
+    std::vector<RowSet> send(static_cast<std::size_t>(P)), recv(static_cast<std::size_t>(P));
+    for (int r = 0; r < P; ++r) {
+      if (r == me) continue;
+      owned[std::size_t(me)].for_each([&](std::size_t q) {
+        if (reads(r, lattice, nodes[q])) send[std::size_t(r)].add(q, q + 1);
+      });
+      owned[std::size_t(r)].for_each([&](std::size_t q) {
+        if (reads(me, lattice, nodes[q])) recv[std::size_t(r)].add(q, q + 1);
+      });
+    }
+    ex.build_links(send, recv, me);
+    current = owned[std::size_t(me)];
+    for (const RowSet& r : recv) current = unite(current, r);
+  };
+  for (int c = 0; c < 3; ++c) build(m.rows[c], m.ranges[c], c, m.view_exchange[c], m.current[c]);
+  build(m.cells, m.cell_ranges, -1, m.view_cell_exchange, m.current_cells);
+  // The fields current in the new boxes now: from the owned rows of the fields as they are.
+  gather_fields(false);
+  refresh(m.t_fields);
+}
+
+void GasSolver::set_whole_at_end(bool whole) { impl_->whole_at_end = whole; }
+std::array<std::int64_t, 2> GasSolver::step_ends() const { return {impl_->ends_whole, impl_->ends_view}; }
+
+void GasSolver::make_whole() {
+  Impl& m = *impl_;
+  if (!m.ranks.distributed() || m.whole) return;
+  gather_fields(true);
+  refresh(m.t_fields);
+  // The step that made these fields took its void fraction as the next one's previous one
+  // (Step::finish), where it was current: whole now, it is whole there too.
+  m.eps_old.values = fields_.void_fraction.values;
+}
+
+// The velocities, the pressure and the void fraction from the rows each rank owns, as they are
+// in the fields, onto every rank (whole) or onto each rank's window and read box.
+void GasSolver::gather_fields(bool whole) {
+  Impl& m = *impl_;
+  for (int c = 0; c < 3; ++c) {
+    double* u = fields_.velocity[c].values.data();
+    const auto& rows = m.mrows[c];
+    std::vector<double>& v = m.gather_work;
+    v.resize(rows.size());
+    m.own[c].for_each([&](std::size_t r) { v[r] = u[rows[r].u]; });
+    if (whole) {
+      m.ranks.gather_rows(v.data(), m.ranges[c]);
+      for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = v[r];
+    } else {
+      m.view_exchange[c].exchange(v.data(), m.ranks);
+      if (m.poison_stale) poison_outside(m.current[c], rows.size(), [&](std::size_t r) { return &u[rows[r].u]; });
+      m.current[c].for_each([&](std::size_t r) { u[rows[r].u] = v[r]; });
+    }
+  }
+  for (GridField* f : {&fields_.pressure, &fields_.void_fraction}) {
+    double* val = f->values.data();
+    std::vector<double>& v = m.gather_work;
+    v.resize(m.pcell.size());
+    m.own_cells.for_each([&](std::size_t r) { v[r] = val[m.pcell[r]]; });
+    if (whole) {
+      m.ranks.gather_rows(v.data(), m.cell_ranges);
+      for (std::size_t r = 0; r < v.size(); ++r) val[m.pcell[r]] = v[r];
+    } else {
+      m.view_cell_exchange.exchange(v.data(), m.ranks);
+      if (m.poison_stale) poison_outside(m.current_cells, v.size(), [&](std::size_t r) { return &val[m.pcell[r]]; });
+      m.current_cells.for_each([&](std::size_t r) { val[m.pcell[r]] = v[r]; });
+    }
+  }
+  m.whole = whole;
+}
+
 void GasSolver::commit_void_fraction_history() {
   fill_cell_halo(layout_, fields_.void_fraction, CellHalo::zero_gradient, 0.0);
   impl_->eps_old = fields_.void_fraction;
@@ -503,6 +615,8 @@ void GasSolver::commit_void_fraction_history() {
 
 void GasSolver::initialise(double t0) {
   Impl& m = *impl_;
+  m.whole = true;  // every rank computes the same whole fields
+  m.t_fields = t0;
   const Eigen::Vector3d g = config_.gravity ? config_.gravity(t0) : Eigen::Vector3d(0, 0, -9.81);
   const BoundaryValues bv = evaluate_boundaries(config_.boundaries, t0);
   const double pout = bv.outlet_pressure;
@@ -1277,9 +1391,38 @@ class GasSolver::Step {
   }
 
   void finish() {
-    if (m_.ranks.distributed()) gather_whole();
+    if (m_.ranks.distributed()) {
+      if (m_.view && !m_.whole_at_end) {
+        gather_view();
+        ++m_.ends_view;
+      } else {
+        gather_whole();
+        m_.whole = true;
+        ++m_.ends_whole;
+      }
+    }
     s_.refresh(t1_);
+    m_.t_fields = t1_;
     m_.eps_old.values = f_.void_fraction.values;
+  }
+
+  // As gather_whole, onto each rank's window and read box only (GasSolver::read_boxes).
+  void gather_view() {
+    for (int c = 0; c < 3; ++c) {
+      m_.view_exchange[c].exchange(m_.x[c].data(), m_.ranks);
+      double* u = f_.velocity[c].values.data();
+      const auto& rows = m_.mrows[c];
+      if (m_.poison_stale) poison_outside(m_.current[c], rows.size(), [&](std::size_t r) { return &u[rows[r].u]; });
+      m_.current[c].for_each([&](std::size_t r) { u[rows[r].u] = m_.x[c][Eigen::Index(r)]; });
+    }
+    for (GridField* f : {&f_.pressure, &f_.void_fraction}) {
+      double* v = f->values.data();
+      m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = v[m_.pcell[r]]; });
+      m_.view_cell_exchange.exchange(m_.pc.data(), m_.ranks);
+      if (m_.poison_stale) poison_outside(m_.current_cells, m_.pc.size(), [&](std::size_t r) { return &v[m_.pcell[r]]; });
+      m_.current_cells.for_each([&](std::size_t r) { v[m_.pcell[r]] = m_.pc[r]; });
+    }
+    m_.whole = false;
   }
 
   // The step's velocities, pressure and void fraction from the ranks that own them onto every

@@ -219,6 +219,19 @@ class GasSolver {
   // window and makes it whole again at its end with the rest of the fields.
   const RankBoxes* rank_boxes() const;
   const RankBoxes* rank_windows() const;
+  // Over ranks (a split gas): the cells each rank reads from the gas beyond its window (the
+  // coupling's particles), a box of cells [x0, x1) x [z0, z1) per rank (y whole; every rank
+  // passes the same list). A step then ends with the fields (velocities, pressure, void
+  // fraction) current on each rank's window and box only, from their owners, instead of whole
+  // on every rank, unless it is to end whole (set_whole_at_end). Collective: the fields are made
+  // current in the new boxes at once. An empty list: whole again.
+  void read_boxes(const std::vector<std::array<int, 4>>& boxes);
+  void set_whole_at_end(bool whole);
+  // Over ranks: how many steps ended with the fields whole on every rank, and how many on the
+  // ranks' windows and read boxes only.
+  std::array<std::int64_t, 2> step_ends() const;
+  // The fields whole on every rank now (collective; nothing to do on one rank or whole already).
+  void make_whole();
 
   // One implicit step from t to t + dt. Throws RunError (state restored) if it does not converge.
   StepReport step(double t, double dt);
@@ -248,6 +261,7 @@ class GasSolver {
   // so neither can miss a field the other has (gas_state.cpp).
   template <class Solver>
   static auto state_fields(Solver& solver);
+  void gather_fields(bool whole);  // read_boxes, make_whole
   class Step;  // the stages of one step (gas_solver.cpp)
   friend class Step;
   struct Impl;

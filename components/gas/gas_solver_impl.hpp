@@ -118,6 +118,18 @@ struct GasSolver::Impl {
   std::array<WindowExchange, 3> window_exchange;
   RankBoxes boxes, window_boxes;  // every rank's nodes and window (GasSolver::rank_boxes, rank_windows)
   WindowExchange cell_exchange;
+  // GasSolver::read_boxes: each system's rows this rank receives at a step's end (from the
+  // owners of the rows in its window and read box) and the rows then current on it (its own and
+  // those), for each lattice and the cells; `whole` while the fields are whole on every rank.
+  bool view = false, whole_at_end = true, whole = true, poison_stale = false;
+  std::vector<std::array<int, 4>> view_boxes;
+  std::array<WindowExchange, 3> view_exchange;
+  WindowExchange view_cell_exchange;
+  std::array<RowSet, 3> current;
+  RowSet current_cells;
+  double t_fields = 0.0;  // the time of the fields (the last step's end)
+  std::vector<double> gather_work;
+  std::int64_t ends_whole = 0, ends_view = 0;  // steps that ended with the fields whole, or on the views
   RowKrylovWork krylov;
 
   std::unique_ptr<PressureSolver> p_solver;

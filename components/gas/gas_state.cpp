@@ -14,11 +14,16 @@ namespace vb::gas {
 void GasSolver::check_inputs(double t) const {
   // What the particles hand over: a NaN or Inf here would spread through the whole field in
   // one step and then read as a step that does not converge. Name the node instead.
+  // Split over ranks, a rank reads them on its window only (elsewhere they may be what nothing
+  // reads: another rank's part of a sum, a porous zone's exchange from the gas it does not keep).
+  const NodeWindow& w = impl_->window;
   auto scan = [&](const GridField& f, const std::string& what, bool faces) {
     const auto& g = f.grid;
-    for (int k = 0; k < g.cells[2]; ++k)
-      for (int j = 0; j < g.cells[1]; ++j)
-        for (int i = 0; i < g.cells[0]; ++i)
+    int lo[3] = {0, 0, 0}, hi[3] = {g.cells[0] - 1, g.cells[1] - 1, g.cells[2] - 1};
+    w.clip(lo, hi);
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i)
           if (!std::isfinite(f(i, j, k))) {
             char buf[320];
             std::snprintf(buf, sizeof buf, "gas: non-finite %s %g at %s (%d, %d, %d) at t = %.9g s, handed over by the "
@@ -115,6 +120,7 @@ void GasSolver::load_state(const StateArchive& a, const std::string& pre) {
     }
   }
   m.dt_next = a.real(pre + "dt_next");
+  m.whole = true;  // the file holds the whole fields
 }
 
 }  // namespace vb::gas

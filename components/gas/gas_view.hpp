@@ -17,6 +17,10 @@ struct GasView {
   // whose windows read it (where nothing else reads the void fraction whole).
   const gas::RankBoxes* boxes = nullptr;
   const gas::RankBoxes* windows = nullptr;
+  // Where the gas is split: the cells each rank reads from it beyond its window, a box
+  // [x0, x1) x [z0, z1) per rank (every rank passes the same list; collective), so that a step
+  // ends with the fields current there only (GasSolver::read_boxes); empty while split is false.
+  std::function<void(const std::vector<std::array<int, 4>>&)> read_boxes;
   double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
 };
 

@@ -66,6 +66,18 @@ RowSet intersect(const RowSet& a, const RowSet& b) {
   return out;
 }
 
+RowSet unite(const RowSet& a, const RowSet& b) {
+  std::vector<RowRange> all(a.parts);
+  all.insert(all.end(), b.parts.begin(), b.parts.end());
+  std::sort(all.begin(), all.end(), [](const RowRange& x, const RowRange& y) { return x.begin < y.begin; });
+  RowSet out;
+  for (const RowRange& r : all) {
+    if (!out.parts.empty() && r.begin <= out.parts.back().end) out.parts.back().end = std::max(out.parts.back().end, r.end);
+    else out.add(r.begin, r.end);
+  }
+  return out;
+}
+
 void GasRanks::gather_rows(double* values, const std::vector<RowSet>& owned) const {
   if (!distributed()) return;
   std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
@@ -95,6 +107,20 @@ void WindowExchange::build(const std::vector<RowSet>& owned, const std::vector<R
     l.rank = q;
     l.send = intersect(owned[std::size_t(rank)], windows[std::size_t(q)]);
     l.recv = intersect(owned[std::size_t(q)], windows[std::size_t(rank)]);
+    if (!l.send.empty() || !l.recv.empty()) links_.push_back(std::move(l));
+  }
+  send_buf_.assign(links_.size(), {});
+  recv_buf_.assign(links_.size(), {});
+}
+
+void WindowExchange::build_links(const std::vector<RowSet>& send_to, const std::vector<RowSet>& recv_from, int rank) {
+  links_.clear();
+  for (int q = 0; q < int(send_to.size()); ++q) {
+    if (q == rank) continue;
+    Link l;
+    l.rank = q;
+    l.send = send_to[std::size_t(q)];
+    l.recv = recv_from[std::size_t(q)];
     if (!l.send.empty() || !l.recv.empty()) links_.push_back(std::move(l));
   }
   send_buf_.assign(links_.size(), {});

@@ -62,6 +62,7 @@ struct RowSet {
   }
 };
 RowSet intersect(const RowSet& a, const RowSet& b);
+RowSet unite(const RowSet& a, const RowSet& b);
 
 // Cells [k0, k1) of part r of P along an axis of n cells: n r / P to n (r + 1) / P.
 struct ZSlab {
@@ -106,6 +107,8 @@ class GasRanks {
 class WindowExchange {
  public:
   void build(const std::vector<RowSet>& owned, const std::vector<RowSet>& windows, int rank);
+  // The same from the rows this rank sends to each rank and receives from each (by rank).
+  void build_links(const std::vector<RowSet>& send_to, const std::vector<RowSet>& recv_from, int rank);
   void exchange(double* values, const GasRanks& ranks) const;
 
  private:

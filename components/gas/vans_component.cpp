@@ -148,6 +148,12 @@ class VansComponent final : public Component {
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
     view.boxes = solver_->rank_boxes();
     view.windows = solver_->rank_windows();
+    if (view.windows) view.read_boxes = [this](const std::vector<std::array<int, 4>>& b) { solver_->read_boxes(b); };
+    // The ticks after which something reads the whole gas: the published copies' readers and
+    // those of the view that do not read only near their rank's particles (point monitors).
+    whole_ticks_ = std::gcd(ctx.whole_read_interval(view_), ctx.read_interval(pressure_));
+    whole_ticks_ = std::gcd(whole_ticks_, std::gcd(ctx.read_interval(void_fraction_out_),
+                                                   std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_))));
     publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
                               std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
     publish();
@@ -176,6 +182,11 @@ class VansComponent final : public Component {
       history_set_ = true;
     }
     if (exchange_in_.declared() && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
+    // Whole at the end of a step after which something reads the whole gas before the next one:
+    // a multiple of whole_ticks_ in [tick, tick + period).
+    const std::int64_t period = step.tick - step.tick_begin;
+    const bool whole = whole_ticks_ > 0 && (step.tick + whole_ticks_ - 1) / whole_ticks_ * whole_ticks_ < step.tick + period;
+    solver_->set_whole_at_end(whole);
     const auto report = solver_->advance(step.t_begin, step.t_end);
     iterations_ += report.steps;
     assemble_s_ += report.timings.assemble_s;
@@ -195,6 +206,7 @@ class VansComponent final : public Component {
   }
   // Everything the solver carries between steps, so a restart continues bitwise (issue 6).
   void save_state(StateArchive& a) const override {
+    solver_->make_whole();  // every rank saves: the fields whole for the file (collective)
     solver_->save_state(a);
     a.put_int("vans.history_set", history_set_ ? 1 : 0);
     a.put_int("vans.steps", iterations_);
@@ -217,7 +229,11 @@ class VansComponent final : public Component {
                   double(outer_) * per_call,
                   pressure_solves_ > 0 ? double(pressure_iterations_) / double(pressure_solves_) : 0.0,
                   static_cast<long long>(rejected_));
-    return buf;
+    std::string note = buf;
+    if (const auto ends = solver_->step_ends(); ends[1] > 0)
+      note += fmt::format("; {} of {} steps ended with the fields whole, the others on the ranks' windows and read boxes",
+                          ends[0], ends[0] + ends[1]);
+    return note;
   }
 
  private:
@@ -263,7 +279,7 @@ class VansComponent final : public Component {
   Output<double> mass_, iterations_out_;
   gas::GasConfig config_;
   std::unique_ptr<gas::GasSolver> solver_;
-  std::int64_t publish_ticks_ = 0, iterations_ = 0;
+  std::int64_t publish_ticks_ = 0, iterations_ = 0, whole_ticks_ = 0;
   double assemble_s_ = 0, solve_s_ = 0;
   std::int64_t calls_ = 0, outer_ = 0, rejected_ = 0, pressure_iterations_ = 0, pressure_solves_ = 0;
   bool history_set_ = false, restarting_ = false;

@@ -58,6 +58,12 @@ struct SetupContext {
   template <class T> bool only_rank_shares_read(const Output<T>& out) const {
     return every_reader_takes_rank_share && every_reader_takes_rank_share(out.name());
   }
+  // As read_interval, over the readers that read the whole of `data` (those whose
+  // takes_rank_share(data) is false) only: the ticks at which it must be whole on every rank.
+  std::function<std::int64_t(const std::string& data)> whole_read_interval_ticks;
+  template <class T> std::int64_t whole_read_interval(const Output<T>& out) const {
+    return whole_read_interval_ticks ? whole_read_interval_ticks(out.name()) : read_interval(out);
+  }
 };
 
 enum class Role {

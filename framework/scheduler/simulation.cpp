@@ -184,6 +184,16 @@ void Simulation::setup(OutputFiles* outputs) {
     }
     return g;
   };
+  ctx.whole_read_interval_ticks = [this](const std::string& data) {
+    std::int64_t g = 0;
+    for (std::size_t i = 0; i < schedule_.components.size(); ++i) {
+      const auto* c = schedule_.components[i].component;
+      for (const auto& r : c->reads())
+        if (r.name == data && !c->takes_rank_share(data))
+          g = std::gcd(g, schedule_.period_ticks[i] > 0 ? schedule_.period_ticks[i] : 1);
+    }
+    return g;
+  };
   ctx.every_reader_takes_rank_share = [this](const std::string& data) {
     for (const auto& sc : schedule_.components)
       for (const auto& r : sc.component->reads())

@@ -18,6 +18,9 @@
 #     and a 4-rank checkpoint resumed on 2 ranks.
 #   - The solid volume of the void fraction goes to the windows that read it (the porous
 #     distributor's chain too), or to every rank where something else reads it.
+#   - The fields are current after a step only where they are read (VIBROBED_GAS_POISON_STALE
+#     below): the window, the coupling's read box about the rank's particles, whole at the
+#     probes' ticks and the checkpoints; the log's gas line says how many steps ended whole.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key;
 #     x_slabs with a periodic x too, and rank grids that do not fit.
 set -u
@@ -32,7 +35,14 @@ agree() {
   done
 }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
-on() { local n=$1; shift; timeout 180 mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
+# Where the gas is split, a step ends with the fields current on each rank's window and on the
+# cells about its particles (the coupling's read box), whole only where something reads them
+# whole (the probes' ticks, checkpoints). Everything else is set to NaN here, so that any read of
+# it shows as a non-finite force or field; the results are the same to the bit without it. (A
+# read box of the particles' cells alone, without the interpolation's stencil, stops mini
+# Method 4 on 3 ranks at t = 0 with a NaN fluid force.)
+export VIBROBED_GAS_POISON_STALE=1
+on() { local n=$1; shift; timeout 180 mpirun --allow-run-as-root --oversubscribe -np "$n" -x VIBROBED_GAS_POISON_STALE "$@"; }
 if ! on 2 "$vb" --version >"$work/probe.txt" 2>&1; then
   echo "SKIPPED: mpirun cannot start 2 processes here:"; cat "$work/probe.txt"; exit 77
 fi
@@ -162,6 +172,8 @@ sed -e 's/decomposition: z_slabs/decomposition: boxes, rank_grid: [2, 1]/' -e 's
 # rank as before (the log silent), both within rtol 1e-6 of one rank.
 [ "$(grep -cF "the solid volume goes to the ranks whose gas windows it reaches" "$work/s3.txt")" = 1 ] ||
   { cat "$work/s3.txt"; fail "the split gas's run does not say once that the solid volume goes to the windows"; }
+grep -qE "gas/vans .* [0-9]+ of [0-9]+ steps ended with the fields whole, the others on the ranks' windows and read boxes" "$work/s3.txt" ||
+  { cat "$work/s3.txt"; fail "the split gas's steps did not end on the windows and read boxes"; }
 m3p="$src/pipelines/mini/method3_porous.yaml"
 "$vb" run "$m3p" -o "$work/p1" "${common[@]}" >"$work/p1.txt" 2>&1 || { cat "$work/p1.txt"; fail "mini method 3 porous on one rank exited $?"; }
 on 3 "$vb" run "$m3p" -o "$work/p3" "${slabs[@]}" >"$work/p3.txt" 2>&1 || { cat "$work/p3.txt"; fail "mini method 3 porous in z-slabs over 3 ranks exited $?"; }
