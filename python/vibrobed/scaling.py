@@ -54,10 +54,10 @@ DEFAULTS = {
     # in place (ParticleSet::share): nothing of them moves. The whole set (16 doubles a free
     # particle) goes to every rank only where its energy and height are read, every 25 coupling
     # steps in the paper's pipelines (monitors every 0.005 s). At every coupling step the solid
-    # volume (1 field on 100 x 5 x 80 cells) is allreduced (an allreduce moves about twice it);
-    # the reaction (6 fields) goes as each rank's part to the gas's owners of its layers
-    # (rank_sums.hpp): the 1/P of the grid a rank's particles reach, in a message to each of the
-    # gas's slabs (at most 80) in z-slabs.
+    # volume (1 field on 100 x 5 x 80 cells) goes as each rank's part to the ranks whose gas
+    # windows it reaches, the reaction (6 fields) to the owners of its nodes (rank_sums.hpp):
+    # the 1/P of the grid a rank's particles reach, in a message to each of the few gas boxes
+    # about them (before 22 Dec's read boxes the solid volume was allreduced, twice the field).
     "gas_hours": 1.0,
     # The gas in boxes (solver.decomposition: boxes, the paper scene's setting; on 2 and 3 ranks
     # the grid it picks is slabs along z, bench_gas_ranks 10 z_slabs, 22 Dec): each rank assembles
@@ -69,6 +69,9 @@ DEFAULTS = {
     # ms) scale with the window's cells, the assembly and the solves with the box's. Per gas step
     # the end gathers 4 fields (3 velocities, p) of 40,000 cells to every rank, each outer
     # iteration (2) exchanges 7 window vectors with the neighbours (3 layers along each cut face),
+    # (the end's gather: whole only every 25th step, where the monitors read the gas; the other
+    # steps end with each rank's window and the cells about its particles current, about its own
+    # box's again, 5 fields),
     # and the Krylov iterations (about 12 momentum and 6 pressure per step) with the residuals take
     # about 115 reductions or halo exchanges, each log2(P) latencies. (18 Dec, before the windows:
     # 0.81 split, 7 row fields gathered whole twice a step.)
@@ -78,7 +81,8 @@ DEFAULTS = {
     "gas_cells_y": 5,
     "gas_window_layers": 3,
     "gas_x_cut_weight": 1.5,
-    "gas_gathered_bytes_per_step": 4 * 40_000 * 8,
+    "gas_gathered_bytes_per_step": 5 * 40_000 * 8,
+    "gas_whole_every": 25,
     "gas_outer_iterations": 2,
     "gas_window_vectors": 7,
     "gas_collectives_per_step": 115,
@@ -86,7 +90,7 @@ DEFAULTS = {
     "coupling_steps": 40_000,
     "whole_set_every": 25,
     "bytes_per_gathered": 128,
-    "bytes_of_grid_sums": 2 * 1 * 40_000 * 8,
+    "bytes_of_solid_volume": 1 * 40_000 * 8,
     "bytes_of_reaction": 6 * 40_000 * 8,
 }
 
@@ -179,7 +183,9 @@ def gas_hours(ranks, p):
     window_cells = ny * w * (faces_x * tall + faces_z * wide + faces_x * faces_z * w)
     neighbours = faces_x + faces_z + faces_x * faces_z
     window_bytes = p["gas_outer_iterations"] * p["gas_window_vectors"] * 2 * window_cells * 8
-    per_step = ((p["gas_gathered_bytes_per_step"] + window_bytes) / p["bandwidth"]
+    view_bytes = p["gas_gathered_bytes_per_step"] * own  # the cells about the rank's particles
+    gathered = p["gas_gathered_bytes_per_step"] / p["gas_whole_every"] + view_bytes
+    per_step = ((gathered + window_bytes) / p["bandwidth"]
                 + (p["gas_collectives_per_step"] * math.log2(ranks)
                    + p["gas_outer_iterations"] * p["gas_window_vectors"] * neighbours) * p["latency"])
     return compute + p["coupling_steps"] * per_step / 3600.0
@@ -189,8 +195,8 @@ def table(ranks_list, p):
     rows = []
     for ranks in ranks_list:
         fast, slow = (step_seconds(ranks, t, p) for t in p["t_particle"])
-        moved = (p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"] + p["bytes_of_grid_sums"]
-                 + p["bytes_of_reaction"] / ranks)
+        moved = (p["particles"] * p["bytes_per_gathered"] / p["whole_set_every"]
+                 + (p["bytes_of_solid_volume"] + p["bytes_of_reaction"]) / ranks)
         (cx, cz), _, _, _ = gas_box(ranks, p)
         messages = min(ranks - 1, 9) * p["latency"]  # the reaction's parts to the owners of the boxes its particles reach
         gather = 0.0 if ranks == 1 else p["coupling_steps"] * (moved / p["bandwidth"] + messages)
