@@ -559,6 +559,51 @@ void GasSolver::read_boxes(const std::vector<std::array<int, 4>>& boxes) {
   refresh(m.t_fields);
 }
 
+HypreMomentumSolver& GasSolver::hypre_momentum(int c) {
+  Impl& m = *impl_;
+  if (m.hypre_momentum[std::size_t(c)]) return *m.hypre_momentum[std::size_t(c)];
+  // The lattice's active nodes, this rank's box of them (one block of rows) and where each of its
+  // rows' stencil entries sits in the compressed rows.
+  HypreMomentumLattice lat;
+  for (int d = 0; d < 3; ++d) {
+    lat.lo[std::size_t(d)] = layout_.active_lo(c, d), lat.hi[std::size_t(d)] = layout_.active_hi(c, d);
+    lat.periodic[std::size_t(d)] = layout_.kind(d) == AxisKind::periodic;
+  }
+  const RowSet& own = m.own[std::size_t(c)];
+  if (own.parts.size() > 1) throw std::logic_error("gas: a rank's momentum rows are not one block");
+  std::vector<std::array<int, 7>> slots;
+  if (!own.empty()) {
+    lat.first_row = own.parts.front().begin;
+    lat.box_lo = m.own_first[std::size_t(c)], lat.box_hi = m.own_last[std::size_t(c)];
+    const StencilMatrix& M = m.momentum[std::size_t(c)];
+    own.for_each([&](std::size_t r) {
+      std::array<int, 7> e;
+      e[0] = M.diagonal_slot(r);
+      for (int l = 0; l < 6; ++l) {
+        const MomentumLink& lk = m.links[std::size_t(c)][r][std::size_t(l)];
+        int q = lk.column >= 0 && lk.column != int(r) ? M.link_slot(r, l) : -1;
+        for (int o = 0; o < l && q >= 0; ++o)
+          if (e[std::size_t(1 + o)] == q) q = -1;  // the entry already given to an earlier link
+        if (q >= 0) {
+          // hypre links a node to its neighbour one step along the link's axis (across a
+          // periodic end): the link's node must be that one.
+          const int d = kLinkAxis[l];
+          const int period = lat.hi[std::size_t(d)] - lat.lo[std::size_t(d)] + 1;
+          int want = m.rows[std::size_t(c)][r][std::size_t(d)] + kLinkSide[l];
+          if (lat.periodic[std::size_t(d)]) want = lat.lo[std::size_t(d)] + ((want - lat.lo[std::size_t(d)]) % period + period) % period;
+          if (lk.node[std::size_t(d)] != want)
+            throw ConfigError("gas: solver.momentum_solver: hypre_bicgstab needs every momentum link to a neighbouring "
+                              "node; this grid's walls give other links (use jacobi_bicgstab)");
+        }
+        e[std::size_t(1 + l)] = q;
+      }
+      slots.push_back(e);
+    });
+  }
+  m.hypre_momentum[std::size_t(c)] = std::make_unique<HypreMomentumSolver>(lat, std::move(slots), m.ranks);
+  return *m.hypre_momentum[std::size_t(c)];
+}
+
 void GasSolver::set_whole_at_end(bool whole) { impl_->whole_at_end = whole; }
 std::array<std::int64_t, 2> GasSolver::step_ends() const { return {impl_->ends_whole, impl_->ends_view}; }
 
@@ -1252,9 +1297,11 @@ class GasSolver::Step {
     // Without under-relaxation the system and the guess are the assembly's, and so is the first
     // residual (summed in the order of a compressed-row product; the halo rows hold the same
     // velocities on every rank of the window).
-    const LinearSolveResult lr = bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks, ms.tolerance,
-                                               ms.max_iterations, m_.krylov, M.diagonal_slots(),
-                                               alpha == 1.0 ? m_.residual[c].data() : nullptr);
+    const LinearSolveResult lr =
+        ms.kind == MomentumSolverKind::hypre_bicgstab
+            ? s_.hypre_momentum(c).solve(M.matrix(), M.rhs(), m_.x[c], ms.tolerance, ms.max_iterations)
+            : bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks, ms.tolerance, ms.max_iterations,
+                            m_.krylov, M.diagonal_slots(), alpha == 1.0 ? m_.residual[c].data() : nullptr);
     if (m_.slabs) m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
     rep_.momentum_iterations += lr.iterations;
     rep_.timings.solve_s += seconds_since(t_sol);

@@ -54,6 +54,8 @@
 
 namespace vb::gas {
 
+class HypreMomentumSolver;
+
 enum class PressureCoupling {
   simplec,  // d = eps A / (a_P - sum a_nb): no pressure relaxation needed when a_P is dominated
             // by the time and drag terms (dt ~ 1e-4 s, packed beds)
@@ -77,7 +79,12 @@ enum class GasDecomposition {
 // process owns (bicgstab_rows, rank_slabs.hpp), whole or split into slabs. The systems are
 // strongly diagonal at the gas step (on the paper's grid two iterations take the residual from
 // 1e-2 to 1e-9 of ||b||).
+enum class MomentumSolverKind {
+  jacobi_bicgstab,  // bicgstab_rows (rank_slabs.hpp): ours, the rows' halo exchanged in its products
+  hypre_bicgstab,   // hypre's Struct BiCGSTAB with diagonal scaling (hypre_momentum.hpp): the same method
+};
 struct MomentumSolveSettings {
+  MomentumSolverKind kind = MomentumSolverKind::jacobi_bicgstab;
   double tolerance = 1e-8;  // on ||b - A u|| / ||b||
   int max_iterations = 500;
 };
@@ -262,6 +269,7 @@ class GasSolver {
   template <class Solver>
   static auto state_fields(Solver& solver);
   void gather_fields(bool whole);  // read_boxes, make_whole
+  HypreMomentumSolver& hypre_momentum(int lattice);  // made at its first solve
   class Step;  // the stages of one step (gas_solver.cpp)
   friend class Step;
   struct Impl;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "components/gas/gas_solver.hpp"
+#include "components/gas/hypre_momentum.hpp"
 #include "components/gas/row_kernels.hpp"
 
 namespace vb::gas {
@@ -131,6 +132,7 @@ struct GasSolver::Impl {
   std::vector<double> gather_work;
   std::int64_t ends_whole = 0, ends_view = 0;  // steps that ended with the fields whole, or on the views
   RowKrylovWork krylov;
+  std::array<std::unique_ptr<HypreMomentumSolver>, 3> hypre_momentum;  // made at the first solve
 
   std::unique_ptr<PressureSolver> p_solver;
   int threads = 1;  // of the row loops, from SolverSettings::threads and the grid size

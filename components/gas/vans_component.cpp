@@ -26,6 +26,9 @@ const Choices<gas::GasDecomposition> kDecompositions{"gas/vans", "solver.decompo
                                                       {"z_slabs", gas::GasDecomposition::z_slabs},
                                                       {"x_slabs", gas::GasDecomposition::x_slabs},
                                                       {"boxes", gas::GasDecomposition::boxes}}};
+const Choices<gas::MomentumSolverKind> kMomentumSolvers{"gas/vans", "solver.momentum_solver",
+                                                        {{"jacobi_bicgstab", gas::MomentumSolverKind::jacobi_bicgstab},
+                                                         {"hypre_bicgstab", gas::MomentumSolverKind::hypre_bicgstab}}};
 const Choices<gas::PressureSolverKind> kPressureSolvers{"gas/vans", "solver.pressure_solver",
                                                         {{"multigrid", gas::PressureSolverKind::multigrid},
                                                          {"pfmg", gas::PressureSolverKind::pfmg}}};
@@ -78,6 +81,7 @@ class VansComponent final : public Component {
     const auto s = cfg.child("solver");
     config_.solver.convection = s.choice("convection", kConvectionSchemes);
     config_.solver.pressure_solver.kind = s.choice("pressure_solver", kPressureSolvers);
+    config_.solver.momentum_solver.kind = s.choice("momentum_solver", kMomentumSolvers);
     config_.solver.decomposition = s.choice("decomposition", kDecompositions);
     using gas::GasDecomposition;
     const GasDecomposition dec = config_.solver.decomposition;

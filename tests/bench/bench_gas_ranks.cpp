@@ -6,6 +6,7 @@
 //   bench_gas_ranks [steps (10)] [decompositions (none,z_slabs; or x_slabs, boxes)]
 //   mpirun -np 2 bench_gas_ranks 10 z_slabs
 //   GAS_RANK_GRID=2,2 mpirun -np 4 bench_gas_ranks 10 boxes
+//   GAS_MOMENTUM=hypre bench_gas_ranks 10 z_slabs     (the momentum by hypre's Struct BiCGSTAB)
 //
 // The scene is bench_gas_step's: 200,000 beads of 0.5 mm in a packed layer 11 mm thick above
 // z = 17 mm (the same random positions on every rank), U = 0.3 m/s, the paper's gas step of
@@ -43,6 +44,9 @@ static GasConfig paper_grid(GasDecomposition d) {
   c.solver.convection = ConvectionScheme::smart;
   c.solver.pressure_solver.kind = PressureSolverKind::pfmg;
   c.solver.decomposition = d;
+  // GAS_MOMENTUM=hypre: the momentum systems by hypre's Struct BiCGSTAB instead of ours.
+  if (const char* h = std::getenv("GAS_MOMENTUM"); h != nullptr && std::string(h) == "hypre")
+    c.solver.momentum_solver.kind = MomentumSolverKind::hypre_bicgstab;
   if (const char* g = std::getenv("GAS_RANK_GRID"); g != nullptr && d == GasDecomposition::boxes)
     std::sscanf(g, "%d,%d", &c.solver.rank_grid[0], &c.solver.rank_grid[1]);
   c.solver.dt_max = 1e-4;
@@ -91,13 +95,14 @@ static void run(GasDecomposition d, int steps) {
   if (!vb::parallel::is_root()) return;
   const double ms = 1e3 / steps;
   std::printf(
-      "bench=gas_ranks ranks=%d decomposition=%s cells=%zu steps=%d step_ms=%.2f assemble_ms=%.2f solve_ms=%.2f "
+      "bench=gas_ranks ranks=%d decomposition=%s momentum=%s cells=%zu steps=%d step_ms=%.2f assemble_ms=%.2f solve_ms=%.2f "
       "other_ms=%.2f whole_ms=%.2f outer_iterations=%.2f momentum_iterations=%.1f pressure_iterations=%.1f\n",
       vb::parallel::size(),
       d == GasDecomposition::z_slabs   ? "z_slabs"
       : d == GasDecomposition::x_slabs ? "x_slabs"
       : d == GasDecomposition::boxes   ? "boxes"
                                        : "none",
+      c.solver.momentum_solver.kind == MomentumSolverKind::hypre_bicgstab ? "hypre" : "jacobi_bicgstab",
       gas.grid().cells().owned_count(),
       steps, slowest * ms, asm_s * ms, sol_s * ms, oth_s * ms, whole_s * ms, double(outer) / steps, double(miters) / steps,
       double(piters) / steps);

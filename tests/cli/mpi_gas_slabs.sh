@@ -21,6 +21,8 @@
 #   - The fields are current after a step only where they are read (VIBROBED_GAS_POISON_STALE
 #     below): the window, the coupling's read box about the rank's particles, whole at the
 #     probes' ticks and the checkpoints; the log's gas line says how many steps ended whole.
+#   - hypre's Struct BiCGSTAB for the momentum (solver.momentum_solver: hypre_bicgstab) split the
+#     same ways, periodic axes included.
 #   - Bad input: z_slabs with the multigrid pressure solve is refused, naming the file and key;
 #     x_slabs with a periodic x too, and rank grids that do not fit.
 set -u
@@ -187,4 +189,20 @@ on 3 "$vb" run "$m4" -o "$work/d3" "${slabs[@]}" "${direct[@]}" >"$work/d3.txt" 
   fail "with a probe reading the coupling's void fraction, the solid volume went to the windows only"
 agree d1 d3 "the coupling's void fraction probed over 3 ranks against one rank"
 
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused; the solid volume onto the windows (porous chain included) or, with a probe on the coupling's void fraction, onto every rank"
+# The momentum systems by hypre's Struct BiCGSTAB with diagonal scaling (solver.momentum_solver:
+# hypre_bicgstab), the same method as ours in hypre's implementation: z-slabs on 3 ranks and 2 x 2
+# boxes on 4 within rtol 1e-6 of the whole gas (ours, one rank); a gas periodic in x and y on 3
+# ranks within rtol 1e-6 of one rank (atol 1e-12: a velocity that is zero but for round-off).
+hy=(--set components.gas.solver.momentum_solver=hypre_bicgstab)
+on 3 "$vb" run "$m4" -o "$work/h3" "${slabs[@]}" "${hy[@]}" >"$work/h3.txt" 2>&1 || { cat "$work/h3.txt"; fail "hypre's momentum solve in z-slabs over 3 ranks exited $?"; }
+agree whole h3 "hypre's momentum solve in z-slabs over 3 ranks against the whole gas"
+on 4 "$vb" run "$m4" -o "$work/h4" "${bx[@]}" "${hy[@]}" --set "components.gas.solver.rank_grid=[2,2]" >"$work/h4.txt" 2>&1 ||
+  { cat "$work/h4.txt"; fail "hypre's momentum solve in 2 x 2 boxes over 4 ranks exited $?"; }
+agree whole h4 "hypre's momentum solve in 2 x 2 boxes over 4 ranks against the whole gas"
+sed -e 's/inlet: inlet$/inlet: inlet\n    x_walls: periodic\n    y_walls: periodic/' "$work/gas.yaml" >"$work/periodic_gas.yaml"
+"$vb" run "$work/periodic_gas.yaml" -o "$work/pg1" >"$work/pg1.txt" 2>&1 || { cat "$work/pg1.txt"; fail "the periodic gas on one rank exited $?"; }
+on 3 "$vb" run "$work/periodic_gas.yaml" -o "$work/pg3" "${hy[@]}" >"$work/pg3.txt" 2>&1 || { cat "$work/pg3.txt"; fail "the periodic gas over 3 ranks with hypre's momentum solve exited $?"; }
+"$vb" diff "$work/pg1/fields.h5" "$work/pg3/fields.h5" --rtol 1e-6 --atol 1e-12 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "the periodic gas with hypre's momentum solve over 3 ranks differs from one rank"; }
+
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused; the solid volume onto the windows (porous chain included) or, with a probe on the coupling's void fraction, onto every rank; hypre's momentum solve in z-slabs, boxes and a periodic gas"
