@@ -114,15 +114,7 @@ LinearSolveResult HypreMomentumSolver::solve(const SparseMatrix& a, const Eigen:
   HYPRE_StructBiCGSTABGetNumIterations(h.krylov, &its);
   HYPRE_StructBiCGSTABGetFinalRelativeResidualNorm(h.krylov, &res);
   if (h.mine) HYPRE_StructVectorGetBoxValues(h.x, h.lo, h.hi, x.data() + r0);
-  HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
-  r.setup_s = std::chrono::duration<double>(t1 - t0).count();
-  r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  r.iterations = int(its);
-  r.relative_residual = res;
-  bool finite = std::isfinite(res);
-  for (std::size_t t = 0; t < n; ++t) finite = finite && std::isfinite(x[Eigen::Index(r0 + t)]);
-  r.converged = finite && res <= tolerance;
-  return r;
+  return hypre_solve_result(int(its), res, tolerance, x.data() + r0, n, t0, t1);
 }
 
 }  // namespace vb::gas

@@ -130,14 +130,9 @@ class HyprePfmg final : public PressureSolver {
       its += more;
     }
     if (mine) HYPRE_StructVectorGetBoxValues(x_, lo_, hi_, x.data() + r0);
-    HYPRE_ClearAllErrors();  // a non-converged solve flags an error; `converged` reports it
-    r.setup_s = std::chrono::duration<double>(t1 - t0).count();
-    r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    r.iterations = int(its);
-    r.relative_residual = res;
-    bool finite = std::isfinite(res);
-    for (std::size_t q = r0; q < r1; ++q) finite = finite && std::isfinite(x[q]);
-    r.converged = finite && res <= s_.tolerance;
+    const bool rebuilt = r.preconditioner_rebuilt;
+    r = hypre_solve_result(int(its), res, s_.tolerance, x.data() + r0, r1 - r0, t0, t1);
+    r.preconditioner_rebuilt = rebuilt;
     return r;
   }
   void next_step() override { rebuild_ = true; }
@@ -217,6 +212,21 @@ class HyprePfmg final : public PressureSolver {
 };
 
 }  // namespace
+
+LinearSolveResult hypre_solve_result(int iterations, double relative_residual, double tolerance, const double* x,
+                                     std::size_t n, std::chrono::steady_clock::time_point t0,
+                                     std::chrono::steady_clock::time_point t1) {
+  HYPRE_ClearAllErrors();
+  LinearSolveResult r;
+  r.setup_s = std::chrono::duration<double>(t1 - t0).count();
+  r.iterate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  r.iterations = iterations;
+  r.relative_residual = relative_residual;
+  bool finite = std::isfinite(relative_residual);
+  for (std::size_t q = 0; q < n; ++q) finite = finite && std::isfinite(x[q]);
+  r.converged = finite && relative_residual <= tolerance;
+  return r;
+}
 
 void ensure_hypre_initialised() {
   static std::once_flag once;

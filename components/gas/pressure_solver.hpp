@@ -14,6 +14,7 @@
 //
 // All three solve A x = b to ||A x - b|| <= tolerance ||b|| from the initial guess in x.
 #include <array>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,5 +90,13 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const PressureSolverSetting
 // hypre needs MPI: initialises it (MPI_THREAD_FUNNELED) if no one has, and finalises it at exit
 // in that case only; HYPRE_Init once. Safe to call from any number of solvers.
 void ensure_hypre_initialised();
+
+// The result of a hypre Krylov solve (the pressure's, the momentum's): its iterations and final
+// relative residual, timed from t0 (set-up) and t1 (iterations) to now, converged if the residual
+// and the n values of x are finite and the residual at most the tolerance. Clears hypre's error
+// flag, which a solve that did not converge sets (`converged` reports it).
+LinearSolveResult hypre_solve_result(int iterations, double relative_residual, double tolerance, const double* x,
+                                     std::size_t n, std::chrono::steady_clock::time_point t0,
+                                     std::chrono::steady_clock::time_point t1);
 
 }  // namespace vb::gas
