@@ -225,6 +225,8 @@ class CfdDemCoupling final : public Component {
       return std::array<int, 4>{std::max(lo[0] - by, 0), std::min(hi[0] + 1 + by, nx), std::max(lo[1] - by, 0),
                                 std::min(hi[1] + 1 + by, nz)};
     };
+    // Across a periodic x the stencil reads the far end's cells (the ghosts' images): all of x.
+    if (gas_->layout->kind(0) == gas::AxisKind::periodic && hi[0] >= 0) lo[0] = 0, hi[0] = nx - 1;
     if (hi[0] >= 0) need = widen(kStencil);
     const bool inside = need[0] >= need[1] ||
                         (have_read_box_ && need[0] >= read_box_[0] && need[1] <= read_box_[1] && need[2] >= read_box_[2] &&
@@ -234,7 +236,7 @@ class CfdDemCoupling final : public Component {
     have_read_box_ = true;
     std::vector<std::array<int, 4>> all(static_cast<std::size_t>(parallel::size()));
     MPI_Allgather(read_box_.data(), 4, MPI_INT, all.data(), 4, MPI_INT, parallel::comm());
-    gas_->read_boxes(all);
+    gas_->read_boxes(this, all);
     ++read_box_changes_;
   }
 

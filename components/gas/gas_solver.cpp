@@ -468,8 +468,12 @@ GasSolver::GasSolver(GasConfig config)
     const Box& w = window_box[std::size_t(me)];
     m.window.lo = {w.x.lo, -kUnbounded, w.z.lo};
     m.window.hi = {w.x.hi, kUnbounded, w.z.hi};
+    const Box& o = owned_box[std::size_t(me)];
+    m.owned_nodes.lo = {o.x.lo, -kUnbounded, o.z.lo};
+    m.owned_nodes.hi = {o.x.hi, kUnbounded, o.z.hi};
   } else {
     m.window.lo = {0, 0, 0}, m.window.hi = {0, 0, 0};  // past the boxes: no nodes
+    m.owned_nodes = m.window;
   }
 
   m.threads = row_threads(config_.solver.threads, ncell);
@@ -514,23 +518,35 @@ void poison_outside(const RowSet& keep, std::size_t n, At&& at) {
 }
 }  // namespace
 
-void GasSolver::read_boxes(const std::vector<std::array<int, 4>>& boxes) {
+void GasSolver::read_boxes(const void* reader, const std::vector<std::array<int, 4>>& boxes) {
   Impl& m = *impl_;
   if (!m.ranks.distributed()) return;
   const int P = m.ranks.size(), me = m.ranks.rank();
-  m.view_boxes = boxes;
-  m.view = !boxes.empty();
+  if (!boxes.empty() && int(boxes.size()) != P) throw std::logic_error("gas read_boxes: one box per rank");
+  // Each reader's boxes kept apart; a rank reads the smallest box holding all of its readers'.
+  std::erase_if(m.readers, [&](const auto& e) { return e.first == reader; });
+  if (!boxes.empty()) m.readers.emplace_back(reader, boxes);
+  m.view_boxes.assign(m.readers.empty() ? 0 : std::size_t(P), std::array<int, 4>{0, 0, 0, 0});
+  for (const auto& [who, b] : m.readers)
+    for (int r = 0; r < P; ++r) {
+      std::array<int, 4>& u = m.view_boxes[std::size_t(r)];
+      const std::array<int, 4>& v = b[std::size_t(r)];
+      if (v[0] >= v[1] || v[2] >= v[3]) continue;
+      if (u[0] >= u[1] || u[2] >= u[3]) u = v;
+      else u = {std::min(u[0], v[0]), std::max(u[1], v[1]), std::min(u[2], v[2]), std::max(u[3], v[3])};
+    }
+  const std::vector<std::array<int, 4>>& all = m.view_boxes;
+  m.view = !m.readers.empty();
   if (!m.view) {
     make_whole();
     return;
   }
-  if (int(boxes.size()) != P) throw std::logic_error("gas read_boxes: one box per rank");
   // Rank r reads a node at n (its indices along x and z) if it lies in r's window or in its box
   // of cells (a lattice's nodes along its own axis: the faces of those cells, one more).
   auto reads = [&](int r, int lattice, const std::array<int, 3>& n) {
     const auto& w = m.window_boxes.box[std::size_t(r)];
     if (n[0] >= w[0][0] && n[0] < w[0][1] && n[2] >= w[2][0] && n[2] < w[2][1]) return true;
-    const std::array<int, 4>& b = boxes[std::size_t(r)];
+    const std::array<int, 4>& b = all[std::size_t(r)];
     const int x1 = b[1] + (lattice == 0 ? 1 : 0), z1 = b[3] + (lattice == 2 ? 1 : 0);
     return n[0] >= b[0] && n[0] < x1 && n[2] >= b[2] && n[2] < z1;
   };
@@ -554,7 +570,9 @@ void GasSolver::read_boxes(const std::vector<std::array<int, 4>>& boxes) {
   };
   for (int c = 0; c < 3; ++c) build(m.rows[c], m.ranges[c], c, m.view_exchange[c], m.current[c]);
   build(m.cells, m.cell_ranges, -1, m.view_cell_exchange, m.current_cells);
-  // The fields current in the new boxes now: from the owned rows of the fields as they are.
+  // The fields current in the new boxes now, from the owned rows of the fields as they are
+  // (whole, they are current there already: the next step ends on the boxes).
+  if (m.whole) return;
   gather_fields(false);
   refresh(m.t_fields);
 }
@@ -572,6 +590,7 @@ HypreMomentumSolver& GasSolver::hypre_momentum(int c) {
   const RowSet& own = m.own[std::size_t(c)];
   if (own.parts.size() > 1) throw std::logic_error("gas: a rank's momentum rows are not one block");
   std::vector<std::array<int, 7>> slots;
+  bool not_neighbour = false;
   if (!own.empty()) {
     lat.first_row = own.parts.front().begin;
     lat.box_lo = m.own_first[std::size_t(c)], lat.box_hi = m.own_last[std::size_t(c)];
@@ -591,15 +610,17 @@ HypreMomentumSolver& GasSolver::hypre_momentum(int c) {
           const int period = lat.hi[std::size_t(d)] - lat.lo[std::size_t(d)] + 1;
           int want = m.rows[std::size_t(c)][r][std::size_t(d)] + kLinkSide[l];
           if (lat.periodic[std::size_t(d)]) want = lat.lo[std::size_t(d)] + ((want - lat.lo[std::size_t(d)]) % period + period) % period;
-          if (lk.node[std::size_t(d)] != want)
-            throw ConfigError("gas: solver.momentum_solver: hypre_bicgstab needs every momentum link to a neighbouring "
-                              "node; this grid's walls give other links (use jacobi_bicgstab)");
+          if (lk.node[std::size_t(d)] != want) not_neighbour = true;
         }
         e[std::size_t(1 + l)] = q;
       }
       slots.push_back(e);
     });
   }
+  // Every rank stops alike (its own rows decide; the first solve is reached by all at once).
+  if (m.ranks.max(not_neighbour ? 1.0 : 0.0) > 0.0)
+    throw RunError("gas: solver.momentum_solver: hypre_bicgstab needs every momentum link to a neighbouring node; this "
+                   "grid's walls give other links (use jacobi_bicgstab)");
   m.hypre_momentum[std::size_t(c)] = std::make_unique<HypreMomentumSolver>(lat, std::move(slots), m.ranks);
   return *m.hypre_momentum[std::size_t(c)];
 }

@@ -232,7 +232,9 @@ class GasSolver {
   // fraction) current on each rank's window and box only, from their owners, instead of whole
   // on every rank, unless it is to end whole (set_whole_at_end). Collective: the fields are made
   // current in the new boxes at once. An empty list: whole again.
-  void read_boxes(const std::vector<std::array<int, 4>>& boxes);
+  // Each reader (any address naming it) keeps its own list; a rank reads the smallest box holding
+  // all of its readers' boxes.
+  void read_boxes(const void* reader, const std::vector<std::array<int, 4>>& boxes);
   void set_whole_at_end(bool whole);
   // Over ranks: how many steps ended with the fields whole on every rank, and how many on the
   // ranks' windows and read boxes only.

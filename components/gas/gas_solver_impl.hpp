@@ -116,6 +116,7 @@ struct GasSolver::Impl {
   std::array<RowSet, 3> win;
   RowSet win_cells;
   NodeWindow window;
+  NodeWindow owned_nodes;  // this rank's own nodes (every node without a decomposition)
   std::array<WindowExchange, 3> window_exchange;
   RankBoxes boxes, window_boxes;  // every rank's nodes and window (GasSolver::rank_boxes, rank_windows)
   WindowExchange cell_exchange;
@@ -123,7 +124,8 @@ struct GasSolver::Impl {
   // owners of the rows in its window and read box) and the rows then current on it (its own and
   // those), for each lattice and the cells; `whole` while the fields are whole on every rank.
   bool view = false, whole_at_end = true, whole = true, poison_stale = false;
-  std::vector<std::array<int, 4>> view_boxes;
+  std::vector<std::array<int, 4>> view_boxes;  // every rank's, over all readers
+  std::vector<std::pair<const void*, std::vector<std::array<int, 4>>>> readers;
   std::array<WindowExchange, 3> view_exchange;
   WindowExchange view_cell_exchange;
   std::array<RowSet, 3> current;

@@ -14,13 +14,13 @@ namespace vb::gas {
 void GasSolver::check_inputs(double t) const {
   // What the particles hand over: a NaN or Inf here would spread through the whole field in
   // one step and then read as a step that does not converge. Name the node instead.
-  // Split over ranks, a rank reads them on its window only (elsewhere they may be what nothing
-  // reads: another rank's part of a sum, a porous zone's exchange from the gas it does not keep).
-  const NodeWindow& w = impl_->window;
+  // Split over ranks, a rank reads the void fraction on its window and the exchange at its own
+  // nodes only (elsewhere they may be what nothing reads: another rank's part of a sum, a porous
+  // zone's exchange from the gas it does not keep).
   auto scan = [&](const GridField& f, const std::string& what, bool faces) {
     const auto& g = f.grid;
     int lo[3] = {0, 0, 0}, hi[3] = {g.cells[0] - 1, g.cells[1] - 1, g.cells[2] - 1};
-    w.clip(lo, hi);
+    (faces ? impl_->owned_nodes : impl_->window).clip(lo, hi);
     for (int k = lo[2]; k <= hi[2]; ++k)
       for (int j = lo[1]; j <= hi[1]; ++j)
         for (int i = lo[0]; i <= hi[0]; ++i)

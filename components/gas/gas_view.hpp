@@ -20,7 +20,8 @@ struct GasView {
   // Where the gas is split: the cells each rank reads from it beyond its window, a box
   // [x0, x1) x [z0, z1) per rank (every rank passes the same list; collective), so that a step
   // ends with the fields current there only (GasSolver::read_boxes); empty while split is false.
-  std::function<void(const std::vector<std::array<int, 4>>&)> read_boxes;
+  // `reader` names the caller: each keeps its own boxes.
+  std::function<void(const void* reader, const std::vector<std::array<int, 4>>&)> read_boxes;
   double wall_velocity_at(double t) const { return wall_velocity_z ? wall_velocity_z(t) : 0.0; }
 };
 

@@ -39,8 +39,12 @@ HypreMomentumSolver::HypreMomentumSolver(const HypreMomentumLattice& lattice, st
   HYPRE_StructGridCreate(h.comm, 3, &h.grid);
   if (h.mine) HYPRE_StructGridSetExtents(h.grid, h.lo, h.hi);
   HYPRE_Int period[3] = {0, 0, 0};
-  for (int d = 0; d < 3; ++d)
-    if (lattice.periodic[std::size_t(d)]) period[d] = lattice.hi[std::size_t(d)] - lattice.lo[std::size_t(d)] + 1;
+  // (A periodic axis of one node links each node to itself: the assembly folded that link into
+  // the diagonal, and hypre gets no period there, as the pressure's solve.)
+  for (int d = 0; d < 3; ++d) {
+    const int n = lattice.hi[std::size_t(d)] - lattice.lo[std::size_t(d)] + 1;
+    if (lattice.periodic[std::size_t(d)] && n > 1) period[d] = n;
+  }
   HYPRE_StructGridSetPeriodic(h.grid, period);
   HYPRE_StructGridAssemble(h.grid);
   HYPRE_StructStencilCreate(3, 7, &h.stencil);

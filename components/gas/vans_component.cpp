@@ -152,7 +152,8 @@ class VansComponent final : public Component {
     view.wall_velocity_z = config_.boundaries.wall_velocity_z;
     view.boxes = solver_->rank_boxes();
     view.windows = solver_->rank_windows();
-    if (view.windows) view.read_boxes = [this](const std::vector<std::array<int, 4>>& b) { solver_->read_boxes(b); };
+    if (view.windows)
+      view.read_boxes = [this](const void* reader, const std::vector<std::array<int, 4>>& b) { solver_->read_boxes(reader, b); };
     // The ticks after which something reads the whole gas: the published copies' readers and
     // those of the view that do not read only near their rank's particles (point monitors).
     whole_ticks_ = std::gcd(ctx.whole_read_interval(view_), ctx.read_interval(pressure_));
@@ -187,9 +188,10 @@ class VansComponent final : public Component {
     }
     if (exchange_in_.declared() && !exchange_in_->coefficient[0].values.empty()) solver_->exchange() = *exchange_in_;
     // Whole at the end of a step after which something reads the whole gas before the next one:
-    // a multiple of whole_ticks_ in [tick, tick + period).
+    // a multiple of whole_ticks_ in [tick, tick + period) where the gas trails its readers, in
+    // (tick_begin, tick] where it leads them; both, so as not to depend on the schedule.
     const std::int64_t period = step.tick - step.tick_begin;
-    const bool whole = whole_ticks_ > 0 && (step.tick + whole_ticks_ - 1) / whole_ticks_ * whole_ticks_ < step.tick + period;
+    const bool whole = whole_ticks_ > 0 && (step.tick_begin + whole_ticks_) / whole_ticks_ * whole_ticks_ < step.tick + period;
     solver_->set_whole_at_end(whole);
     const auto report = solver_->advance(step.t_begin, step.t_end);
     iterations_ += report.steps;
