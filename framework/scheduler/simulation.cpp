@@ -174,7 +174,11 @@ void Simulation::take_snapshots(std::int64_t tick) {
 
 void Simulation::setup(OutputFiles* outputs) {
   bind_ports();
-  SetupContext ctx{outputs, end_time_, restarted_, time(), {}};
+  SetupContext ctx;
+  ctx.outputs = outputs;
+  ctx.end_time = end_time_;
+  ctx.restarting = restarted_;
+  ctx.restart_time = time();
   ctx.read_interval_ticks = [this](const std::string& data) {
     std::int64_t g = 0;
     for (std::size_t i = 0; i < schedule_.components.size(); ++i) {
