@@ -72,9 +72,8 @@ class CfdDemCoupling final : public Component {
     filter_key_ = in.location("filter_width").str() + ": " + in.key_path("filter_width");
   }
   double period() const override { return dt_; }
-  // Over ranks it deposits and drags its own share of the particles (ParticleSet::share).
-  // and reads the gas only in the cells about its share's particles, which it asks the gas to
-  // keep current (read_box).
+  // Over ranks it deposits and drags its own share of the particles (ParticleSet::share), and
+  // reads the gas only in the cells about them, which it asks the gas to keep current (read_box).
   bool takes_rank_share(const std::string& data) const override {
     return data == particles_.name() || data == gas_.name();
   }
@@ -145,6 +144,13 @@ class CfdDemCoupling final : public Component {
  // At a checkpoint (between macro steps) the forces and the void fraction are rewritten before
   // anything reads them; what carries over is the reaction accumulated over the sub-steps of the
   // current gas interval when dt is the DEM step.
+  // Over ranks, where the gas keeps its fields current only where they are read: how often the
+  // ranks asked it for new read boxes (a particle left its rank's box).
+  std::string performance_note(double) const override {
+    if (read_box_changes_ == 0) return {};
+    return "the ranks' read boxes of the gas set " + std::to_string(read_box_changes_) +
+           (read_box_changes_ == 1 ? " time" : " times");
+  }
   void save_state(StateArchive& a) const override {
     a.put_int("coupling.initialised", accumulator_ ? 1 : 0);
     if (!accumulator_) return;
