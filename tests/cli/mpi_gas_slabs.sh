@@ -205,4 +205,16 @@ on 3 "$vb" run "$work/periodic_gas.yaml" -o "$work/pg3" "${hy[@]}" >"$work/pg3.t
 "$vb" diff "$work/pg1/fields.h5" "$work/pg3/fields.h5" --rtol 1e-6 --atol 1e-12 >"$work/diff.txt" ||
   { cat "$work/diff.txt"; fail "the periodic gas with hypre's momentum solve over 3 ranks differs from one rank"; }
 
-echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused; the solid volume onto the windows (porous chain included) or, with a probe on the coupling's void fraction, onto every rank; hypre's momentum solve in z-slabs, boxes and a periodic gas"
+# The paper's rank count: a gas alone of 20 x 2 x 24 cells on 24 ranks takes 4 x 6 boxes (as the
+# paper's 100 x 80 cells would), within rtol 1e-6 of one rank (atol 1e-12: velocities that are
+# zero but for round-off).
+sed -e 's/hi: \[0.02, 0.004, 0.004\], cells: \[10, 2, 2\]/hi: [0.04, 0.004, 0.048], cells: [20, 2, 24]/' \
+    -e 's/decomposition: z_slabs/decomposition: boxes/' "$work/gas.yaml" >"$work/g24.yaml"
+"$vb" run "$work/g24.yaml" -o "$work/g24_1" >"$work/g24_1.txt" 2>&1 || { cat "$work/g24.yaml" "$work/g24_1.txt"; fail "the 20 x 24 gas on one rank exited $?"; }
+on 24 "$vb" run "$work/g24.yaml" -o "$work/g24" >"$work/g24.txt" 2>&1 || { cat "$work/g24.txt"; fail "the 20 x 24 gas over 24 ranks exited $?"; }
+grep -qF "the gas is split over 24 of the 24 ranks in 4 x 6 boxes along x and z" "$work/g24.txt" ||
+  { cat "$work/g24.txt"; fail "24 ranks did not take 4 x 6 boxes"; }
+"$vb" diff "$work/g24_1/fields.h5" "$work/g24/fields.h5" --rtol 1e-6 --atol 1e-12 >"$work/diff.txt" ||
+  { cat "$work/diff.txt"; fail "the gas in 4 x 6 boxes over 24 ranks differs from one rank"; }
+
+echo "cli mpi_gas_slabs: the gas in z-slabs on 1, 2 and 3 ranks agrees within rtol 1e-6 (20 gas steps of mini Method 4), and with the whole gas on one rank; a 2-rank checkpoint resumed on 3; more ranks than layers; x-slabs on 1, 2 and 3 ranks within rtol 1e-6 of the whole gas and resumed on 3; multigrid with z_slabs and x_slabs with a periodic x refused; 2 x 2 boxes on 4 ranks and 3 x 2 on 6 within rtol 1e-6 of the whole gas and resumed on 2; bad rank grids refused; the solid volume onto the windows (porous chain included) or, with a probe on the coupling's void fraction, onto every rank; hypre's momentum solve in z-slabs, boxes and a periodic gas; 4 x 6 boxes on 24 ranks"
