@@ -169,32 +169,24 @@ GasSolver::GasSolver(GasConfig config)
   // Over ranks: this rank's box of cells in a grid of columns along x by rows along z (z_slabs:
   // one column, x_slabs: one row) and the rows it owns in each system (rank_slabs.hpp).
   const GasDecomposition dec = config_.solver.decomposition;
-  m.slabs = dec != GasDecomposition::none;
+  m.split = dec != GasDecomposition::none;
   // A check of the read boxes: what a rank does not keep current is set to NaN at a step's end.
   if (const char* e = std::getenv("VIBROBED_GAS_POISON_STALE"); e != nullptr && std::string(e) == "1") m.poison_stale = true;
   const bool periodic_x = layout_.kind(0) == AxisKind::periodic;
-  const int nranks = m.slabs && parallel::active() ? parallel::size() : 1;
+  const int nranks = m.split && parallel::active() ? parallel::size() : 1;
   const int me = nranks > 1 ? parallel::rank() : 0;
   if (nranks > 1) m.ranks = GasRanks(parallel::comm(), me, nranks);
   // At most one box per cell along each axis: past them the other ranks hold no rows (they wait
   // for the gas's reductions and gathers, as for its whole step on every rank before).
-  std::array<int, 2> shape{1, 1};  // columns along x, rows along z
-  if (dec == GasDecomposition::z_slabs) shape = {1, std::min(nranks, grid_.n(2))};
-  if (dec == GasDecomposition::x_slabs) shape = {std::min(nranks, grid_.n(0)), 1};
-  if (dec == GasDecomposition::boxes) {
+  if (dec == GasDecomposition::boxes && config_.solver.rank_grid[0] > 0 && nranks > 1) {
     const std::array<int, 2> asked = config_.solver.rank_grid;
-    if (asked[0] > 0 && asked[1] > 0) {
-      if (asked[0] * asked[1] != nranks && nranks > 1)
-        throw ConfigError("the gas's rank_grid " + std::to_string(asked[0]) + " x " + std::to_string(asked[1]) +
-                          " needs " + std::to_string(asked[0] * asked[1]) + " ranks; the run has " +
-                          std::to_string(nranks));
-      if (asked[0] > grid_.n(0) || asked[1] > grid_.n(2))
-        throw ConfigError("the gas's rank_grid cuts more boxes than there are cells along x or z");
-      shape = nranks > 1 ? asked : std::array<int, 2>{1, 1};
-    } else {
-      shape = gas_rank_grid(grid_.n(0), grid_.n(2), nranks, !periodic_x);
-    }
+    if (asked[0] * asked[1] != nranks)
+      throw ConfigError("the gas's rank_grid " + std::to_string(asked[0]) + " x " + std::to_string(asked[1]) + " needs " +
+                        std::to_string(asked[0] * asked[1]) + " ranks; the run has " + std::to_string(nranks));
+    if (asked[0] > grid_.n(0) || asked[1] > grid_.n(2))
+      throw ConfigError("the gas's rank_grid cuts more boxes than there are cells along x or z");
   }
+  const std::array<int, 2> shape = decomposition_grid(config_.solver, grid_.n(0), grid_.n(2), nranks, periodic_x);
   if (shape[0] > 1 && periodic_x)
     throw ConfigError("the gas's boxes cannot cut a periodic x axis (x_walls: periodic): use z_slabs");
   m.rank_grid = shape;
@@ -479,9 +471,9 @@ GasSolver::GasSolver(GasConfig config)
   m.threads = row_threads(config_.solver.threads, ncell);
   PressureSolverSettings ps = config_.solver.pressure_solver;
   ps.threads = m.threads;
-  if (m.slabs) {
+  if (m.split) {
     if (ps.kind != PressureSolverKind::pfmg)
-      throw ConfigError("the gas's slabs solve the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
+      throw ConfigError("the gas split over ranks solves the pressure with hypre's PFMG (solver.pressure_solver: pfmg)");
     ps.ranks = m.ranks;
     // The box's cells, one block of rows in box order (empty past the boxes).
     if (me < nboxes) {
@@ -499,6 +491,18 @@ GasSolver::GasSolver(GasConfig config)
 }
 
 GasSolver::~GasSolver() = default;
+
+std::array<int, 2> decomposition_grid(const SolverSettings& s, int nx, int nz, int ranks, bool periodic_x) {
+  switch (s.decomposition) {
+    case GasDecomposition::none: return {1, 1};
+    case GasDecomposition::z_slabs: return {1, std::min(ranks, nz)};
+    case GasDecomposition::x_slabs: return {std::min(ranks, nx), 1};
+    case GasDecomposition::boxes: break;
+  }
+  if (ranks <= 1) return {1, 1};
+  if (s.rank_grid[0] > 0 && s.rank_grid[1] > 0) return s.rank_grid;
+  return gas_rank_grid(nx, nz, ranks, !periodic_x);
+}
 
 const RankBoxes* GasSolver::rank_boxes() const { return impl_->ranks.distributed() ? &impl_->boxes : nullptr; }
 const RankBoxes* GasSolver::rank_windows() const { return impl_->ranks.distributed() ? &impl_->window_boxes : nullptr; }
@@ -639,38 +643,33 @@ void GasSolver::make_whole() {
 }
 
 // The velocities, the pressure and the void fraction from the rows each rank owns, as they are
-// in the fields, onto every rank (whole) or onto each rank's window and read box.
+// in the fields, onto every rank (whole: the coupling, the probes and the checkpoints read the
+// whole gas) or onto each rank's window and read box (read_boxes). The velocities go through the
+// momentum unknowns x (at a step's end its converged assembly left there the owned rows'
+// velocities, the same values), so x is whole too where the fields are; the cell fields through
+// p' 's work vector, which the next solve clears.
 void GasSolver::gather_fields(bool whole) {
   Impl& m = *impl_;
+  auto move = [&](double* field, double* v, std::size_t n, const RowSet& own, const std::vector<RowSet>& ranges,
+                  const WindowExchange& view, const RowSet& current, auto&& at) {
+    own.for_each([&](std::size_t r) { v[r] = field[at(r)]; });
+    if (whole) {
+      m.ranks.gather_rows(v, ranges);
+      for (std::size_t r = 0; r < n; ++r) field[at(r)] = v[r];
+      return;
+    }
+    view.exchange(v, m.ranks);
+    if (m.poison_stale) poison_outside(current, n, [&](std::size_t r) { return &field[at(r)]; });
+    current.for_each([&](std::size_t r) { field[at(r)] = v[r]; });
+  };
   for (int c = 0; c < 3; ++c) {
-    double* u = fields_.velocity[c].values.data();
     const auto& rows = m.mrows[c];
-    std::vector<double>& v = m.gather_work;
-    v.resize(rows.size());
-    m.own[c].for_each([&](std::size_t r) { v[r] = u[rows[r].u]; });
-    if (whole) {
-      m.ranks.gather_rows(v.data(), m.ranges[c]);
-      for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = v[r];
-    } else {
-      m.view_exchange[c].exchange(v.data(), m.ranks);
-      if (m.poison_stale) poison_outside(m.current[c], rows.size(), [&](std::size_t r) { return &u[rows[r].u]; });
-      m.current[c].for_each([&](std::size_t r) { u[rows[r].u] = v[r]; });
-    }
+    move(fields_.velocity[c].values.data(), m.x[c].data(), rows.size(), m.own[c], m.ranges[c], m.view_exchange[c],
+         m.current[c], [&](std::size_t r) { return rows[r].u; });
   }
-  for (GridField* f : {&fields_.pressure, &fields_.void_fraction}) {
-    double* val = f->values.data();
-    std::vector<double>& v = m.gather_work;
-    v.resize(m.pcell.size());
-    m.own_cells.for_each([&](std::size_t r) { v[r] = val[m.pcell[r]]; });
-    if (whole) {
-      m.ranks.gather_rows(v.data(), m.cell_ranges);
-      for (std::size_t r = 0; r < v.size(); ++r) val[m.pcell[r]] = v[r];
-    } else {
-      m.view_cell_exchange.exchange(v.data(), m.ranks);
-      if (m.poison_stale) poison_outside(m.current_cells, v.size(), [&](std::size_t r) { return &val[m.pcell[r]]; });
-      m.current_cells.for_each([&](std::size_t r) { val[m.pcell[r]] = v[r]; });
-    }
-  }
+  for (GridField* f : {&fields_.pressure, &fields_.void_fraction})
+    move(f->values.data(), m.pc.data(), m.pc.size(), m.own_cells, m.cell_ranges, m.view_cell_exchange,
+         m.current_cells, [&](std::size_t r) { return std::size_t(m.pcell[r]); });
   m.whole = whole;
 }
 
@@ -1313,7 +1312,7 @@ class GasSolver::Step {
     // The pressure equation reads d on the faces of the slab's cells, the top ones owned by the
     // rank above; the correction reads all of it. (Without a decomposition `own` is every row, the
     // halo and the exchanges are empty.)
-    if (m_.slabs) m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
+    if (m_.split) m_.window_exchange[c].exchange(m_.d_coef[c].data(), m_.ranks);
     const MomentumSolveSettings& ms = st_.momentum_solver;
     // Without under-relaxation the system and the guess are the assembly's, and so is the first
     // residual (summed in the order of a compressed-row product; the halo rows hold the same
@@ -1323,7 +1322,7 @@ class GasSolver::Step {
             ? s_.hypre_momentum(c).solve(M.matrix(), M.rhs(), m_.x[c], ms.tolerance, ms.max_iterations)
             : bicgstab_rows(M.matrix(), M.rhs(), m_.x[c], own, m_.halo[c], m_.ranks, ms.tolerance, ms.max_iterations,
                             m_.krylov, M.diagonal_slots(), alpha == 1.0 ? m_.residual[c].data() : nullptr);
-    if (m_.slabs) m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
+    if (m_.split) m_.window_exchange[c].exchange(m_.x[c].data(), m_.ranks);
     rep_.momentum_iterations += lr.iterations;
     rep_.timings.solve_s += seconds_since(t_sol);
     auto t_other = Clock::now();
@@ -1416,7 +1415,7 @@ class GasSolver::Step {
   bool solve_pressure() {
     std::fill(m_.pc.begin(), m_.pc.end(), 0.0);
     const LinearSolveResult lr = m_.p_solver->solve(m_.pressure, m_.pc);
-    if (m_.slabs) m_.cell_exchange.exchange(m_.pc.data(), m_.ranks);
+    if (m_.split) m_.cell_exchange.exchange(m_.pc.data(), m_.ranks);
     rep_.pressure_iterations += lr.iterations;
     ++rep_.pressure_solves;
     if (st_.log_iterations)
@@ -1460,57 +1459,13 @@ class GasSolver::Step {
 
   void finish() {
     if (m_.ranks.distributed()) {
-      if (m_.view && !m_.whole_at_end) {
-        gather_view();
-        ++m_.ends_view;
-      } else {
-        gather_whole();
-        m_.whole = true;
-        ++m_.ends_whole;
-      }
+      const bool whole = !m_.view || m_.whole_at_end;
+      s_.gather_fields(whole);
+      ++(whole ? m_.ends_whole : m_.ends_view);
     }
     s_.refresh(t1_);
     m_.t_fields = t1_;
     m_.eps_old.values = f_.void_fraction.values;
-  }
-
-  // As gather_whole, onto each rank's window and read box only (GasSolver::read_boxes).
-  void gather_view() {
-    for (int c = 0; c < 3; ++c) {
-      m_.view_exchange[c].exchange(m_.x[c].data(), m_.ranks);
-      double* u = f_.velocity[c].values.data();
-      const auto& rows = m_.mrows[c];
-      if (m_.poison_stale) poison_outside(m_.current[c], rows.size(), [&](std::size_t r) { return &u[rows[r].u]; });
-      m_.current[c].for_each([&](std::size_t r) { u[rows[r].u] = m_.x[c][Eigen::Index(r)]; });
-    }
-    for (GridField* f : {&f_.pressure, &f_.void_fraction}) {
-      double* v = f->values.data();
-      m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = v[m_.pcell[r]]; });
-      m_.view_cell_exchange.exchange(m_.pc.data(), m_.ranks);
-      if (m_.poison_stale) poison_outside(m_.current_cells, m_.pc.size(), [&](std::size_t r) { return &v[m_.pcell[r]]; });
-      m_.current_cells.for_each([&](std::size_t r) { v[m_.pcell[r]] = m_.pc[r]; });
-    }
-    m_.whole = false;
-  }
-
-  // The step's velocities, pressure and void fraction from the ranks that own them onto every
-  // rank (the coupling, the probes and the checkpoints read the whole gas; the coupling may have
-  // summed the void fraction onto each rank's window only, rank_windows). The converged
-  // iteration's assembly left the velocity of each owned row in x (assemble_momentum_rows), so x
-  // carries them; the cell fields go through p' 's work vector, which the next solve clears.
-  void gather_whole() {
-    for (int c = 0; c < 3; ++c) {
-      m_.ranks.gather_rows(m_.x[c].data(), m_.ranges[c]);
-      double* u = f_.velocity[c].values.data();
-      const auto& rows = m_.mrows[c];
-      for (std::size_t r = 0; r < rows.size(); ++r) u[rows[r].u] = m_.x[c][Eigen::Index(r)];
-    }
-    for (GridField* f : {&f_.pressure, &f_.void_fraction}) {
-      double* v = f->values.data();
-      m_.own_cells.for_each([&](std::size_t r) { m_.pc[r] = v[m_.pcell[r]]; });
-      m_.ranks.gather_rows(m_.pc.data(), m_.cell_ranges);
-      for (std::size_t r = 0; r < m_.pc.size(); ++r) v[m_.pcell[r]] = m_.pc[r];
-    }
   }
 
  private:

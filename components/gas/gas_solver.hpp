@@ -136,6 +136,11 @@ struct GasConfig {
   SolverSettings solver;
 };
 
+// The grid of boxes [columns along x, rows along z] a decomposition takes on `ranks` ranks over
+// nx x nz cells: z_slabs 1 x P, x_slabs P x 1, boxes s.rank_grid (one box on one rank) or
+// gas_rank_grid's choice (rank_slabs.hpp); at most one slab a cell layer; none: 1 x 1.
+std::array<int, 2> decomposition_grid(const SolverSettings& s, int nx, int nz, int ranks, bool periodic_x);
+
 // Which rank owns which nodes of a gas split over ranks (solver.decomposition): a node whose
 // indices along the three axes are n (a cell or a face of any lattice) belongs to the rank r with
 // box[r][d][0] <= n[d] < box[r][d][1] along every axis d (the ends of the grid unbounded; ranks

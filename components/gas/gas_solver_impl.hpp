@@ -98,7 +98,7 @@ struct GasSolver::Impl {
   // rank's (own*) and every rank's (ranges*), and the momentum products' halos. Without a
   // decomposition `own` is every row and `ranks` one process.
   GasRanks ranks;
-  bool slabs = false;
+  bool split = false;  // solver.decomposition is not none (on any rank count)
   std::array<int, 2> rank_grid{1, 1};  // the boxes: columns along x, rows along z
   std::array<RowSet, 3> own;
   RowSet own_cells;
@@ -131,7 +131,6 @@ struct GasSolver::Impl {
   std::array<RowSet, 3> current;
   RowSet current_cells;
   double t_fields = 0.0;  // the time of the fields (the last step's end)
-  std::vector<double> gather_work;
   std::int64_t ends_whole = 0, ends_view = 0;  // steps that ended with the fields whole, or on the views
   RowKrylovWork krylov;
   std::array<std::unique_ptr<HypreMomentumSolver>, 3> hypre_momentum;  // made at the first solve

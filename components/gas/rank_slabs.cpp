@@ -100,17 +100,12 @@ void GasRanks::gather_rows(double* values, const std::vector<RowSet>& owned) con
 }
 
 void WindowExchange::build(const std::vector<RowSet>& owned, const std::vector<RowSet>& windows, int rank) {
-  links_.clear();
-  for (int q = 0; q < int(owned.size()); ++q) {
-    if (q == rank) continue;
-    Link l;
-    l.rank = q;
-    l.send = intersect(owned[std::size_t(rank)], windows[std::size_t(q)]);
-    l.recv = intersect(owned[std::size_t(q)], windows[std::size_t(rank)]);
-    if (!l.send.empty() || !l.recv.empty()) links_.push_back(std::move(l));
+  std::vector<RowSet> send(owned.size()), recv(owned.size());
+  for (std::size_t q = 0; q < owned.size(); ++q) {
+    send[q] = intersect(owned[std::size_t(rank)], windows[q]);
+    recv[q] = intersect(owned[q], windows[std::size_t(rank)]);
   }
-  send_buf_.assign(links_.size(), {});
-  recv_buf_.assign(links_.size(), {});
+  build_links(send, recv, rank);
 }
 
 void WindowExchange::build_links(const std::vector<RowSet>& send_to, const std::vector<RowSet>& recv_from, int rank) {

@@ -105,13 +105,9 @@ class VansComponent final : public Component {
       if (periodic_x && (dec == GasDecomposition::x_slabs || config_.solver.rank_grid[0] > 1))
         s.fail(dec == GasDecomposition::x_slabs ? "decomposition" : "rank_grid",
                std::string(key) + " cannot cut a periodic x axis (x_walls: periodic): use z_slabs or one column");
-      // The grid of boxes this run takes (the same rule as GasSolver's).
       const int P = parallel::size();
-      const int nx = config_.grid.cells[0], nz = config_.grid.cells[2];
-      std::array<int, 2> shape = dec == GasDecomposition::z_slabs   ? std::array<int, 2>{1, std::min(P, nz)}
-                                 : dec == GasDecomposition::x_slabs ? std::array<int, 2>{std::min(P, nx), 1}
-                                 : config_.solver.rank_grid[0] > 0  ? config_.solver.rank_grid
-                                                                    : gas::gas_rank_grid(nx, nz, P, !periodic_x);
+      const std::array<int, 2> shape =
+          gas::decomposition_grid(config_.solver, config_.grid.cells[0], config_.grid.cells[2], P, periodic_x);
       static bool said = false;  // once, though `run` builds the components twice (check, then run)
       if (P > 1 && parallel::is_root() && !said) {
         said = true;
@@ -154,13 +150,11 @@ class VansComponent final : public Component {
     view.windows = solver_->rank_windows();
     if (view.windows)
       view.read_boxes = [this](const void* reader, const std::vector<std::array<int, 4>>& b) { solver_->read_boxes(reader, b); };
-    // The ticks after which something reads the whole gas: the published copies' readers and
-    // those of the view that do not read only near their rank's particles (point monitors).
-    whole_ticks_ = std::gcd(ctx.whole_read_interval(view_), ctx.read_interval(pressure_));
-    whole_ticks_ = std::gcd(whole_ticks_, std::gcd(ctx.read_interval(void_fraction_out_),
-                                                   std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_))));
     publish_ticks_ = std::gcd(std::gcd(ctx.read_interval(pressure_), ctx.read_interval(void_fraction_out_)),
                               std::gcd(ctx.read_interval(velocity_), ctx.read_interval(mass_)));
+    // The ticks after which something reads the whole gas: the published copies' readers and
+    // those of the view that do not read only near their rank's particles (point monitors).
+    whole_ticks_ = std::gcd(publish_ticks_, ctx.whole_read_interval(view_));
     publish();
   }
   // The void fraction of the initial packing is there once the coupling is set up (after the
